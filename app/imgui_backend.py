@@ -240,8 +240,12 @@ class ModernglImguiRenderer:
                     )
                 c = cmd.clip_rect
                 draws.append(
-                    (int(cmd.get_tex_id()), idx_base + cmd.idx_offset, cmd.elem_count,
-                     (c.x, c.y, c.z, c.w))
+                    (
+                        int(cmd.get_tex_id()),
+                        idx_base + cmd.idx_offset,
+                        cmd.elem_count,
+                        (c.x, c.y, c.z, c.w),
+                    )
                 )
             self._ibo.write(idx, offset=idx_base * 4)
             vtx_base += n_vtx
@@ -392,7 +396,9 @@ _KEY_NAMES: dict[str, imgui.Key] = {
 _KEY_NAMES.update({f"F{i}": getattr(imgui.Key, f"f{i}") for i in range(1, 25)})
 _KEY_NAMES.update({f"NUMBER_{i}": getattr(imgui.Key, f"_{i}") for i in range(10)})
 _KEY_NAMES.update({f"NUMPAD_{i}": getattr(imgui.Key, f"keypad{i}") for i in range(10)})
-_KEY_NAMES.update({chr(c): getattr(imgui.Key, chr(c).lower()) for c in range(ord("A"), ord("Z") + 1)})
+_KEY_NAMES.update(
+    {chr(c): getattr(imgui.Key, chr(c).lower()) for c in range(ord("A"), ord("Z") + 1)}
+)
 
 _CTRL_KEYS = (imgui.Key.left_ctrl, imgui.Key.right_ctrl)
 _SHIFT_KEYS = (imgui.Key.left_shift, imgui.Key.right_shift)
@@ -503,7 +509,9 @@ class ImguiEvents:
         self._action_release = getattr(keys, "ACTION_RELEASE", "ACTION_RELEASE")
         self.key_map: dict[Any, imgui.Key] = {}
         codes = {n: getattr(keys, n, "undefined") for n in _KEY_NAMES}
-        codes.update({n: c for n, c in _backend_extra_codes(keys).items() if codes[n] == "undefined"})
+        codes.update(
+            {n: c for n, c in _backend_extra_codes(keys).items() if codes[n] == "undefined"}
+        )
         for name, code in codes.items():
             if code != "undefined" and code is not None:
                 self.key_map.setdefault(code, _KEY_NAMES[name])
@@ -608,13 +616,19 @@ class ImguiEvents:
         io.add_focus_event(bool(focused))
 
     def resize(
-        self, width: int, height: int, buffer_width: int | None = None, buffer_height: int | None = None
+        self,
+        width: int,
+        height: int,
+        buffer_width: int | None = None,
+        buffer_height: int | None = None,
     ) -> None:
         """Set display size (window units) and framebuffer scale (buffer / window)."""
         io = self._io()
         io.display_size = imgui.ImVec2(float(width), float(height))
         if buffer_width is not None and buffer_height is not None and width > 0 and height > 0:
-            io.display_framebuffer_scale = imgui.ImVec2(buffer_width / width, buffer_height / height)
+            io.display_framebuffer_scale = imgui.ImVec2(
+                buffer_width / width, buffer_height / height
+            )
 
     # ---- queries ---------------------------------------------------------------------------
 

@@ -133,7 +133,7 @@ def face_areas(positions: np.ndarray, faces: np.ndarray) -> np.ndarray:
 
 
 def _weld(positions: np.ndarray, tol: float) -> tuple[np.ndarray, np.ndarray]:
-    """Return (canonical original index per vertex, compact welded id per vertex)."""
+    """Return (compact welded id per vertex (N,), canonical original index per welded id (U,))."""
     p = _as_positions(positions)
     n = len(p)
     if n == 0:
@@ -147,39 +147,40 @@ def _weld(positions: np.ndarray, tol: float) -> tuple[np.ndarray, np.ndarray]:
         # Exact match on the float bit patterns; "+ 0.0" maps -0.0 to +0.0.
         q = p + p.dtype.type(0.0)
         keys = q.view(np.int32 if q.dtype == np.float32 else np.int64)
-    # Group equal keys by sorting a 64-bit hash of the row (one fast sort
-    # instead of a 3-pass lexsort); rows are compared exactly afterwards and a
-    # hash collision between different rows falls back to lexsort.
-    ku = np.ascontiguousarray(keys).astype(np.int64).view(np.uint64)
-    h = ku[:, 0] * np.uint64(0x9E3779B97F4A7C15)
-    h ^= ku[:, 1] * np.uint64(0xC2B2AE3D27D4EB4F)
+    k0, k1, k2 = (np.ascontiguousarray(keys[:, i]).astype(np.int64, copy=False) for i in range(3))
+    # Group equal rows by sorting a 64-bit hash (one fast sort instead of a
+    # 3-pass lexsort).  Rows with equal hashes are then compared exactly; any
+    # collision between different rows falls back to the lexsort.
+    u0, u1, u2 = (k.view(np.uint64) for k in (k0, k1, k2))
+    h = u0 * np.uint64(0x9E3779B97F4A7C15)
+    h ^= u1 * np.uint64(0xC2B2AE3D27D4EB4F)
     h = (h ^ (h >> np.uint64(29))) * np.uint64(0x165667B19E3779F9)
-    h ^= ku[:, 2] * np.uint64(0xD6E8FEB86659FD93)
+    h ^= u2 * np.uint64(0xD6E8FEB86659FD93)
     h ^= h >> np.uint64(32)
     order = np.argsort(h)
     hs = h[order]
-    ks = keys[order]
-    same_hash = hs[1:] == hs[:-1]
-    same_key = np.all(ks[1:] == ks[:-1], axis=1)
-    if np.any(same_hash != same_key):
-        order = np.lexsort((keys[:, 2], keys[:, 1], keys[:, 0]))
-        ks = keys[order]
-        same_key = np.all(ks[1:] == ks[:-1], axis=1)
+    same = hs[1:] == hs[:-1]
+    cand = np.flatnonzero(same)
+    if cand.size:
+        i, j = order[cand], order[cand + 1]
+        if not np.all((k0[i] == k0[j]) & (k1[i] == k1[j]) & (k2[i] == k2[j])):
+            order = np.lexsort((k2, k1, k0))
+            i, j = order[:-1], order[1:]
+            same = (k0[i] == k0[j]) & (k1[i] == k1[j]) & (k2[i] == k2[j])
     new_group = np.empty(n, dtype=bool)
     new_group[0] = True
-    np.logical_not(same_key, out=new_group[1:])
+    np.logical_not(same, out=new_group[1:])
     starts = np.flatnonzero(new_group)
-    gid_sorted = np.cumsum(new_group) - 1
     compact = np.empty(n, dtype=np.int64)
-    compact[order] = gid_sorted
+    compact[order] = np.cumsum(new_group) - 1
     # Canonical vertex of a group: its smallest original index.
-    canon_of_group = np.minimum.reduceat(order, starts)
-    return canon_of_group[compact], compact
+    return compact, np.minimum.reduceat(order, starts)
 
 
 def weld_map(positions: np.ndarray, tol: float = 0.0) -> np.ndarray:
     """Map each vertex to the smallest vertex index sharing its position (exact if tol == 0, else quantised to tol)."""
-    return _weld(positions, tol)[0]
+    compact, canon = _weld(positions, tol)
+    return canon[compact]
 
 
 # --------------------------------------------------------------------------- half-edge matching
@@ -201,9 +202,9 @@ class _HalfEdges:
 
 
 def _pair_nonmanifold(
-    g_starts: np.ndarray, g_sizes: np.ndarray, bw: np.ndarray, partner_pos: np.ndarray
-) -> np.ndarray:
-    """Pair half-edges of 3+-face edge groups in place; return sorted positions starting a same-orientation pair.
+    g_starts: np.ndarray, g_sizes: np.ndarray, bw: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Pair half-edges of 3+-face edge groups: (sorted positions, their partners, starts of same-orientation pairs).
 
     Inside a group forward half-edges sort before backward ones, each in face
     order.  Forward rank r pairs with backward rank r (consistent winding); the
@@ -222,14 +223,14 @@ def _pair_nonmanifold(
     n_same = np.where(is_bw, g_bwd, g_fwd)
     n_other = np.where(is_bw, g_fwd, g_bwd)
     cross = rank < n_other
-    partner_pos[pos[cross]] = np.where(is_bw, g_start + rank, g_start + g_fwd + rank)[cross]
+    cross_dst = np.where(is_bw, g_start + rank, g_start + g_fwd + rank)
     j = rank - n_other
     excess = n_same - n_other
     even = (~cross) & (j % 2 == 0) & (j + 1 < excess)
     odd = (~cross) & (j % 2 == 1)
-    partner_pos[pos[even]] = pos[even] + 1
-    partner_pos[pos[odd]] = pos[odd] - 1
-    return pos[even]
+    src = np.concatenate([pos[cross], pos[even], pos[odd]])
+    dst = np.concatenate([cross_dst[cross], pos[even] + 1, pos[odd] - 1])
+    return src, dst, pos[even]
 
 
 def _half_edges(faces: np.ndarray, positions: np.ndarray | None, tol: float) -> _HalfEdges:
@@ -239,21 +240,23 @@ def _half_edges(faces: np.ndarray, positions: np.ndarray | None, tol: float) -> 
     nh = 3 * m
     if positions is None:
         nverts = int(f.max()) + 1 if m else 0
-        canon = np.arange(nverts, dtype=np.int64)
-        compact = canon
+        compact = canon = np.arange(nverts, dtype=np.int64)
     else:
-        canon, compact = _weld(positions, tol)
-    if m and (f.min() < 0 or f.max() >= len(canon)):
+        compact, canon = _weld(positions, tol)
+    if m and (f.min() < 0 or f.max() >= len(compact)):
         raise IndexError("face index out of range of positions")
-    nw = int(compact.max()) + 1 if len(compact) else 1
+    nw = max(len(canon), 1)
 
     # Half-edge h = 3*face + k runs from corner k to corner k+1.
-    a = compact[f].ravel()
-    b = compact[f[:, [1, 2, 0]]].ravel()
+    cf = compact[f]
+    a = cf.ravel()
+    b = np.roll(cf, -1, axis=1).ravel()
     lo_c = np.minimum(a, b)
-    hi_c = np.maximum(a, b)
-    backward = (a > b).astype(np.int64)  # orientation bit
-    sortkey = (lo_c * nw + hi_c) * 2 + backward
+    lo_c *= nw
+    lo_c += np.maximum(a, b)
+    sortkey = lo_c  # undirected key lo * nw + hi ...
+    sortkey <<= 1
+    sortkey |= a > b  # ... with the orientation bit (1 = backward)
 
     # Deterministic order: by (edge, orientation, half-edge id).  If the key and
     # the half-edge id fit together in 63 bits, one fast unstable value sort
@@ -261,15 +264,16 @@ def _half_edges(faces: np.ndarray, positions: np.ndarray | None, tol: float) -> 
     hbits = max(int(nh - 1).bit_length(), 1)
     kbits = max(int(2 * nw * nw).bit_length(), 1)
     if kbits + hbits <= 63:
-        packed = (sortkey << hbits) | np.arange(nh, dtype=np.int64)
-        packed.sort()
-        order = packed & ((1 << hbits) - 1)
-        sk = packed >> hbits
+        sortkey <<= hbits
+        sortkey |= np.arange(nh, dtype=np.int64)
+        sortkey.sort()
+        order = sortkey & ((1 << hbits) - 1)
+        sk = sortkey >> hbits
     else:
         order = np.argsort(sortkey, kind="stable")
         sk = sortkey[order]
-    ek = sk >> 1  # undirected edge key
     bw = sk & 1
+    ek = sk >> 1  # undirected edge key
 
     if nh == 0:
         z = np.zeros(0, dtype=np.int64)
@@ -279,41 +283,37 @@ def _half_edges(faces: np.ndarray, positions: np.ndarray | None, tol: float) -> 
     new_edge[0] = True
     np.not_equal(ek[1:], ek[:-1], out=new_edge[1:])
     starts = np.flatnonzero(new_edge)
-    sizes = np.diff(np.append(starts, nh))
+    sizes = np.diff(starts, append=nh)
     degenerate = a == b
 
-    partner_pos = np.full(nh, -1, dtype=np.int64)
+    partner = np.full(nh, -1, dtype=np.int64)
     # Fast path, nearly every edge: two half-edges pair with each other
-    # (whatever their orientation); one half-edge stays open.
+    # (whatever their orientation); a single half-edge stays open.
     s2 = starts[sizes == 2]
-    partner_pos[s2] = s2 + 1
-    partner_pos[s2 + 1] = s2
-    same2 = (bw[s2] == bw[s2 + 1]) & ~degenerate[order[s2]]
-    same_orient = int(np.count_nonzero(same2))
+    h0, h1 = order[s2], order[s2 + 1]
+    partner[h0] = h1
+    partner[h1] = h0
+    same_orient = int(np.count_nonzero((bw[s2] == bw[s2 + 1]) & ~degenerate[h0]))
     big = np.flatnonzero(sizes >= 3)
     if big.size:
-        ev = _pair_nonmanifold(starts[big], sizes[big], bw, partner_pos)
+        src, dst, ev = _pair_nonmanifold(starts[big], sizes[big], bw)
+        partner[order[src]] = order[dst]
         same_orient += int(np.count_nonzero(~degenerate[order[ev]]))
-
-    partner_sorted = np.where(partner_pos >= 0, order[np.maximum(partner_pos, 0)], -1)
-    partner = np.empty(nh, dtype=np.int64)
-    partner[order] = partner_sorted
     partner[degenerate] = -1  # a degenerate edge's partner is itself degenerate
 
     # Canonical (original-index) endpoints of each undirected edge.
-    first = order[starts]
-    fa = canon[f.ravel()[first]]
-    fb = canon[f[:, [1, 2, 0]].ravel()[first]]
+    ca = canon[ek[starts] // nw]
+    cb = canon[ek[starts] % nw]
     return _HalfEdges(
         order=order,
         starts=starts,
         sizes=sizes,
-        lo=np.minimum(fa, fb),
-        hi=np.maximum(fa, fb),
+        lo=np.minimum(ca, cb),
+        hi=np.maximum(ca, cb),
         partner=partner,
         degenerate=degenerate,
         same_orientation_pairs=same_orient,
-        welded_used=int(np.count_nonzero(np.bincount(a, minlength=nw))),
+        welded_used=len(starts) and int(np.count_nonzero(np.bincount(a, minlength=nw))),
     )
 
 

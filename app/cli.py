@@ -1,0 +1,189 @@
+"""`shaderplay` subcommands. Imports stay lazy: `render` never loads the GUI stack, and trimesh
+is imported only when a mesh file is read."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import logging
+import sys
+import time as _time
+from pathlib import Path
+
+from app.errors import UserError
+
+DEFAULT_EFFECT = "brick"
+
+
+def _add_scene_args(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--param", "-p", action="append", default=[], metavar="ID=VALUE",
+                   help="set a parameter, e.g. brick_size=0.3,0.15 or brick_color=#ff4d33")
+    p.add_argument("--preset", help="a preset name of the effect, or a path to a preset .json")
+    p.add_argument("--mesh", help="built-in mesh (sphere, torus, cube, plane) or a mesh file")
+    p.add_argument("--effects-dir", action="append", default=[], type=Path, metavar="DIR",
+                   help="extra folder of effect plugins (repeatable)")
+
+
+def _add_render_args(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--size", default="512x512", help="image size WxH (default 512x512)")
+    p.add_argument("--camera", help="orbit camera YAW,PITCH,DIST in degrees/units (default 30,20,3.2)")
+    p.add_argument("--time", type=float, default=0.0, help="time uniform in seconds (default 0)")
+    p.add_argument("--out", "-o", type=Path, help="output PNG (default EFFECT.png)")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    ap = argparse.ArgumentParser(prog="shaderplay", description=(
+        "An interactive shader playground. With no command, opens the window on the default "
+        "effect."))
+    ap.add_argument("--verbose", "-v", action="store_true", help="log warnings and details")
+    sub = ap.add_subparsers(dest="command", metavar="COMMAND")
+
+    p = sub.add_parser("list", help="list the effects")
+    p.add_argument("--json", action="store_true", help="effects with their full parameter schemas")
+    p.add_argument("--effects-dir", action="append", default=[], type=Path, metavar="DIR")
+
+    sub.add_parser("info", help="versions, GL renderer, and which window/headless paths work")
+
+    p = sub.add_parser("render", help="render an effect headless to a PNG")
+    p.add_argument("effect")
+    _add_scene_args(p)
+    _add_render_args(p)
+
+    p = sub.add_parser("run", help="open the interactive window")
+    p.add_argument("effect", nargs="?", default=None)
+    _add_scene_args(p)
+    p.add_argument("--window", default=None,
+                   help="moderngl-window backend: glfw (default), pyglet, headless, ...")
+    p.add_argument("--size", default="1280x800", help="window size WxH")
+    p.add_argument("--frames", type=int, default=0, help="render N frames, then exit")
+    p.add_argument("--screenshot", type=Path, help="with --frames: save the window to this PNG")
+
+    p = sub.add_parser("watch", help="re-render a PNG every time the effect's files change")
+    p.add_argument("effect")
+    _add_scene_args(p)
+    _add_render_args(p)
+    p.add_argument("--poll", action="store_true", help="poll files instead of OS events")
+    p.add_argument("--max-reloads", type=int, default=0, help=argparse.SUPPRESS)
+    return ap
+
+
+def parse_size(text: str) -> tuple[int, int]:
+    try:
+        w, h = (int(x) for x in text.lower().split("x"))
+    except ValueError:
+        raise UserError(f"--size {text!r} is not WxH (for example 512x512).") from None
+    if not (1 <= w <= 8192 and 1 <= h <= 8192):
+        raise UserError(f"--size {text!r}: width and height must be between 1 and 8192.")
+    return w, h
+
+
+def resolve_values(registry, effect: str, params: list[str], preset: str | None) -> dict:
+    """Preset values, then --param on top; everything validated against the schema."""
+    from app.params import Schema
+    from app.presets import find_preset, read_preset
+
+    cls = registry.load(effect)
+    schema = Schema(cls.params, owner=f"effect '{effect}'")
+    values = schema.defaults()
+    if preset:
+        values.update(read_preset(find_preset(effect, registry.entry(effect).folder, preset),
+                                  effect, schema))
+    values.update(schema.parse_assignments(params))
+    return values
+
+
+def cmd_list(args) -> int:
+    from app.params import Schema
+    from app.registry import discover
+
+    reg = discover(args.effects_dir)
+    loaded = reg.load_all()
+    if args.json:
+        out = []
+        for name, cls in loaded.items():
+            e = reg.entry(name)
+            if isinstance(cls, str):
+                out.append({"name": name, "folder": str(e.folder), "origin": e.origin,
+                            "error": cls})
+                continue
+            out.append({"name": name, "title": cls.title, "description": cls.description,
+                        "folder": str(e.folder), "origin": e.origin,
+                        "params": Schema(cls.params).to_json()})
+        print(json.dumps({"effects": out, "problems": reg.problems}, indent=2))
+        return 0
+    width = max((len(n) for n in loaded), default=10)
+    for name, cls in loaded.items():
+        desc = cls.description if not isinstance(cls, str) else "BROKEN: " + cls.splitlines()[0]
+        print(f"{name:<{width}}  {desc}")
+    for prob in reg.problems:
+        print(f"warning: {prob}", file=sys.stderr)
+    return 0
+
+
+def cmd_render(args) -> int:
+    from app.headless import RenderRequest, Session, save_png
+    from app.registry import discover
+    from app.scene import Camera, Scene
+
+    size = parse_size(args.size)
+    scene = Scene(camera=Camera.parse(args.camera) if args.camera else Camera())
+    reg = discover(args.effects_dir)
+    for prob in reg.problems:
+        print(f"warning: {prob}", file=sys.stderr)
+    values = resolve_values(reg, args.effect, args.param, args.preset)
+    out = args.out or Path(f"{args.effect}.png")
+    if out.suffix.lower() != ".png":
+        raise UserError(f"--out {out} must end in .png.")
+    if not (out.parent if str(out.parent) else Path(".")).is_dir():
+        raise UserError(f"cannot write {out}: folder {out.parent} does not exist.")
+    session = Session(reg)
+    img = session.render_image(RenderRequest(args.effect, values, args.mesh, scene, size,
+                                             args.time))
+    schema = session.runtime(args.effect).schema
+    meta = {"shaderplay:effect": args.effect, "shaderplay:preset": args.preset or "",
+            "shaderplay:mesh": args.mesh or session.runtime(args.effect).effect.default_mesh,
+            "shaderplay:time": repr(args.time),
+            "shaderplay:params": json.dumps({p.id: p.format(values[p.id]) for p in schema})}
+    save_png(img, out, meta)
+    print(f"wrote {out} ({size[0]}x{size[1]})")
+    return 0
+
+
+def cmd_info(args) -> int:
+    from app.info import print_info
+    return print_info()
+
+
+def cmd_run(args) -> int:
+    from app.window import run_app
+    return run_app(args)
+
+
+def cmd_watch(args) -> int:
+    from app.watch import run_watch
+    return run_watch(args)
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    logging.basicConfig(level=logging.INFO if args.verbose else logging.WARNING,
+                        format="%(levelname)s: %(message)s")
+    if args.command is None:
+        args = build_parser().parse_args(["run", *(argv or sys.argv[1:])])
+    handler = {"list": cmd_list, "render": cmd_render, "info": cmd_info, "run": cmd_run,
+               "watch": cmd_watch}[args.command]
+    t0 = _time.perf_counter()
+    try:
+        return handler(args)
+    except UserError as e:
+        print(f"shaderplay {args.command}: error: {e}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        return 130
+    finally:
+        logging.getLogger("shaderplay").debug("%s took %.3f s", args.command,
+                                              _time.perf_counter() - t0)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,87 @@
+"""The effect plugin API: what an effect declares, and the frame it renders into.
+
+An effect is a folder ``effects/<name>/`` with ``effect.py`` (one :class:`Effect` subclass), its
+GLSL files and ``presets/*.json``. The class declares parameters, programs (shader files by stage)
+and intermediate render targets; :meth:`Effect.render` draws passes through a :class:`Frame`.
+The host owns every GL object: effects never create or release them, so hot reload and the
+window work the same for every effect.
+
+Colour contract: effects write *linear* colour into the frame's output (a float target); the host
+encodes to sRGB once, in its present pass, the same for the window and for PNGs.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any, ClassVar
+
+from app.params import Param
+
+if TYPE_CHECKING:  # pragma: no cover
+    from app.renderer import Frame  # noqa: F401
+
+
+@dataclass(frozen=True)
+class Program:
+    """Shader files of one program, relative to the effect's folder (or ``app/glsl/``)."""
+
+    vertex: str
+    fragment: str | None = None
+    geometry: str | None = None
+    defines: Mapping[str, Any] = field(default_factory=dict)
+    #: transform-feedback outputs (for tests that capture geometry-shader output)
+    varyings: tuple[str, ...] = ()
+
+    def stages(self) -> dict[str, str]:
+        return {s: f for s, f in (("vertex", self.vertex), ("geometry", self.geometry),
+                                  ("fragment", self.fragment)) if f}
+
+
+@dataclass(frozen=True)
+class Target:
+    """An intermediate render target (G-buffer, depth map, layered shells...).
+
+    ``components``/``dtype`` describe the colour attachments (``count`` of them, 0 for a
+    depth-only target); ``layers`` > 0 makes each attachment a 2D texture array for layered
+    rendering (``gl_Layer`` in a geometry shader); ``scale`` is relative to the output size
+    unless ``size`` fixes it. Depth is a depth *texture* with comparison off, so it can be sampled.
+    """
+
+    name: str
+    components: int = 4
+    dtype: str = "f2"
+    count: int = 1
+    depth: bool = True
+    layers: int = 0
+    scale: float = 1.0
+    size: tuple[int, int] | None = None
+    filter: str = "linear"
+
+
+class Effect:
+    """Base class of every effect plugin (built-in or third-party, loaded the same way)."""
+
+    #: id; set by the registry from the folder / entry-point name
+    name: ClassVar[str] = ""
+    title: ClassVar[str] = ""
+    description: ClassVar[str] = ""
+    params: ClassVar[list[Param]] = []
+    programs: ClassVar[dict[str, Program]] = {}
+    targets: ClassVar[list[Target]] = []
+    #: the effect samples mesh UVs; on a mesh without UVs the host says so
+    needs_uvs: ClassVar[bool] = False
+    #: uses GL_TRIANGLES_ADJACENCY indices (built once per mesh on request)
+    needs_adjacency: ClassVar[bool] = False
+    #: the mesh and camera shown when the effect is opened without --mesh/--camera
+    default_mesh: ClassVar[str] = "sphere"
+    #: the effect changes with time (fur, animated noise): the window keeps redrawing
+    animated: ClassVar[bool] = False
+
+    def render(self, frame: Frame) -> None:
+        """Draw one frame. The default: clear, then the mesh with program ``main``."""
+        frame.clear()
+        frame.draw_mesh("main")
+
+    def on_load(self) -> None:
+        """Called once after the programs are built (cache CPU-side data here)."""

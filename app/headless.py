@@ -1,0 +1,158 @@
+"""Headless rendering: one EGL context per process, render-to-PNG, deterministic time.
+
+The same :class:`app.renderer.Renderer` draws here and in the window; this module only adds the
+context, an 8-bit sRGB framebuffer to present into, and PNG writing.
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from app.errors import UserError
+from app.scene import Scene
+
+_CTX: Any = None
+_RENDERER: Any = None
+
+
+def get_context() -> Any:
+    """The process's standalone EGL context (OpenGL 4.1+ core), created once."""
+    global _CTX
+    if _CTX is None:
+        import moderngl
+
+        try:
+            _CTX = moderngl.create_standalone_context(backend="egl", require=410)
+        except Exception as e:
+            raise UserError(f"could not create a headless OpenGL context through EGL ({e}). "
+                            "shaderplay needs OpenGL 4.1 through EGL: on Linux install Mesa "
+                            "(libegl1, libgl1-mesa-dri); 'shaderplay info' shows what works.") \
+                from None
+        _CTX.gc_mode = "auto"
+    return _CTX
+
+
+def get_renderer() -> Any:
+    global _RENDERER
+    if _RENDERER is None:
+        from app.renderer import Renderer
+        _RENDERER = Renderer(get_context())
+    return _RENDERER
+
+
+@dataclass
+class RenderRequest:
+    """Everything that determines an image (so equal requests give identical pixels)."""
+
+    effect: str
+    values: dict[str, Any] = field(default_factory=dict)
+    mesh: str | None = None
+    scene: Scene = field(default_factory=Scene)
+    size: tuple[int, int] = (512, 512)
+    time: float = 0.0
+    preset: str | None = None
+
+
+class Session:
+    """Effects loaded into the headless renderer, kept for repeated renders (tests, watch)."""
+
+    def __init__(self, registry: Any = None) -> None:
+        from app.registry import discover
+
+        self.registry = registry or discover()
+        self.renderer = get_renderer()
+        self.runtimes: dict[str, Any] = {}
+        self.meshes: dict[str, Any] = {}
+
+    def runtime(self, name: str) -> Any:
+        """The effect's GL runtime, built on first use; compile errors raise."""
+        from app.renderer import EffectRuntime
+
+        if name not in self.runtimes:
+            cls = self.registry.load(name)
+            rt = EffectRuntime(self.renderer, cls(), self.registry.entry(name).folder)
+            result = rt.build()
+            if not result.ok:
+                rt.release()
+                raise next(iter(result.errors.values()))
+            rt.effect.on_load()
+            self.runtimes[name] = rt
+        return self.runtimes[name]
+
+    def mesh(self, name: str) -> Any:
+        from app.meshes import get_mesh
+
+        if name not in self.meshes:
+            self.meshes[name] = get_mesh(name)
+        return self.meshes[name]
+
+    def render_array(self, effect: str, values: dict[str, Any] | None = None,
+                     mesh: str | None = None, scene: Scene | None = None,
+                     size: tuple[int, int] = (512, 512), time: float = 0.0,
+                     linear: bool = False) -> Any:
+        """Render and read back: uint8 (H, W, 3) sRGB, or float32 linear with ``linear``."""
+        import numpy as np
+
+        rt = self.runtime(effect)
+        vals = rt.schema.defaults()
+        vals.update(values or {})
+        m = self.mesh(mesh or rt.effect.default_mesh)
+        _check_uvs(rt, m)
+        dest = self._dest(size)
+        self.renderer.render(rt, vals, m, scene or Scene(), size, time, dest)
+        if linear:
+            out = self.renderer.output_target(size)
+            data = out.color.read()
+            a = np.frombuffer(data, dtype=np.float16).reshape(size[1], size[0], 4)
+            return a[::-1, :, :3].astype(np.float32)
+        raw = dest.read(components=3, alignment=1)
+        return np.frombuffer(raw, dtype=np.uint8).reshape(size[1], size[0], 3)[::-1]
+
+    _dests: dict = {}
+
+    def _dest(self, size: tuple[int, int]) -> Any:
+        ctx = self.renderer.ctx
+        fbo = Session._dests.get(size)
+        if fbo is None:
+            fbo = ctx.framebuffer(color_attachments=[ctx.renderbuffer(size, 4)])
+            Session._dests[size] = fbo
+        return fbo
+
+    def render_image(self, req: RenderRequest) -> Any:
+        from PIL import Image
+
+        a = self.render_array(req.effect, req.values, req.mesh, req.scene, req.size, req.time)
+        return Image.fromarray(a, "RGB")
+
+
+def _check_uvs(rt: Any, mesh: Any) -> None:
+    if rt.effect.needs_uvs and not mesh.has_uvs:
+        import logging
+        logging.getLogger("shaderplay").warning(
+            "effect '%s' maps textures by UV but mesh '%s' has no UVs: it uses its documented "
+            "fallback projection instead.", rt.effect.name, mesh.name)
+
+
+def save_png(image: Any, path: Path, text: dict[str, str] | None = None) -> None:
+    """Write a PNG atomically (temporary file + rename), with text metadata."""
+    from PIL import PngImagePlugin
+
+    path = Path(path)
+    if path.suffix.lower() != ".png":
+        raise UserError(f"output {path} must end in .png.")
+    parent = path.parent if str(path.parent) else Path(".")
+    if not parent.is_dir():
+        raise UserError(f"cannot write {path}: folder {parent} does not exist.")
+    info = PngImagePlugin.PngInfo()
+    for k, v in (text or {}).items():
+        info.add_text(k, v)
+    tmp = parent / f".{path.name}.{os.getpid()}.tmp"
+    try:
+        image.save(tmp, format="PNG", pnginfo=info)
+        os.replace(tmp, path)
+    except OSError as e:
+        tmp.unlink(missing_ok=True)
+        raise UserError(f"cannot write {path}: {e.strerror or e}.") from None

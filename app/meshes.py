@@ -1,0 +1,251 @@
+"""Meshes: built-in shapes made here, any file trimesh reads, normalised to unit size.
+
+Every mesh is centred on its bounding box and scaled so the longest side of that box is 2
+(it fits in [-1, 1]^3), gets vertex normals when it has none, and keeps its UVs if it has them.
+Positions stay in object space: procedural textures (brick, noise) are functions of them.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from app.errors import MeshError
+
+ASSETS_DIR = Path(__file__).resolve().parent.parent / "assets"
+MESH_SUFFIXES = (".obj", ".ply", ".stl", ".off", ".glb", ".gltf")
+
+
+@dataclass
+class Mesh:
+    """Indexed triangles: float32 positions/normals (N,3), uvs (N,2) or None, uint32 faces (M,3)."""
+
+    name: str
+    positions: np.ndarray
+    normals: np.ndarray
+    faces: np.ndarray
+    uvs: np.ndarray | None = None
+    source: str = "built-in"
+    _cache: dict = field(default_factory=dict, repr=False)
+
+    @property
+    def has_uvs(self) -> bool:
+        return self.uvs is not None
+
+    @property
+    def vertex_count(self) -> int:
+        return len(self.positions)
+
+    @property
+    def face_count(self) -> int:
+        return len(self.faces)
+
+    def radius(self) -> float:
+        """Bounding-sphere radius around the origin (for framing the camera)."""
+        return float(np.sqrt((self.positions.astype(np.float64) ** 2).sum(1).max()))
+
+    def adjacency(self) -> np.ndarray:
+        """GL_TRIANGLES_ADJACENCY indices (M, 6), built once per mesh and cached."""
+        if "adjacency" not in self._cache:
+            from app.topology import adjacency_indices
+            self._cache["adjacency"] = adjacency_indices(self.faces, self.positions)
+        return self._cache["adjacency"]
+
+
+def _finish(name: str, positions, faces, normals=None, uvs=None, source="built-in",
+            normalise=True) -> Mesh:
+    p = np.ascontiguousarray(positions, dtype=np.float32)
+    f = np.ascontiguousarray(faces, dtype=np.uint32)
+    if normalise:
+        p = normalise_positions(p)
+    n = (np.ascontiguousarray(normals, dtype=np.float32) if normals is not None
+         else vertex_normals(p, f))
+    uv = np.ascontiguousarray(uvs, dtype=np.float32) if uvs is not None else None
+    return Mesh(name, p, n, f, uv, source)
+
+
+def normalise_positions(p: np.ndarray) -> np.ndarray:
+    """Centre the bounding box on the origin and scale its longest side to 2."""
+    lo, hi = p.min(0).astype(np.float64), p.max(0).astype(np.float64)
+    extent = float((hi - lo).max())
+    if not math.isfinite(extent) or extent <= 0:
+        raise MeshError("mesh has zero size (all vertices at one point).")
+    return ((p - (lo + hi) / 2) * (2.0 / extent)).astype(np.float32)
+
+
+def vertex_normals(p: np.ndarray, f: np.ndarray) -> np.ndarray:
+    """Area-weighted vertex normals."""
+    tri = p[f].astype(np.float64)
+    fn = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
+    n = np.zeros((len(p), 3))
+    for k in range(3):
+        np.add.at(n, f[:, k], fn)
+    length = np.linalg.norm(n, axis=1, keepdims=True)
+    n = np.where(length > 1e-20, n / np.maximum(length, 1e-30), [0.0, 0.0, 1.0])
+    return n.astype(np.float32)
+
+
+# --- built-in shapes ---------------------------------------------------------------------
+
+def _grid_faces(rows: int, cols: int) -> np.ndarray:
+    """Two CCW triangles per cell of a (rows+1) x (cols+1) vertex grid."""
+    r, c = np.meshgrid(np.arange(rows), np.arange(cols), indexing="ij")
+    a = (r * (cols + 1) + c).ravel()
+    b, d = a + 1, a + cols + 1
+    return np.stack([np.stack([a, b, d + 1], 1), np.stack([a, d + 1, d], 1)], 1).reshape(-1, 3)
+
+
+def sphere(rows: int = 48, cols: int = 96) -> Mesh:
+    """UV sphere (radius 1) with a seam at u = 0/1 and UVs (u around, v up)."""
+    v, u = np.meshgrid(np.linspace(0, 1, rows + 1), np.linspace(0, 1, cols + 1), indexing="ij")
+    theta, phi = u * 2 * np.pi, v * np.pi
+    p = np.stack([np.sin(phi) * np.cos(theta), -np.cos(phi), -np.sin(phi) * np.sin(theta)], -1)
+    p = p.reshape(-1, 3)
+    uv = np.stack([u, v], -1).reshape(-1, 2)
+    f = _grid_faces(rows, cols)
+    f = f[~_degenerate(p, f)]
+    return _finish("sphere", p, f, normals=p, uvs=uv, normalise=False)
+
+
+def torus(rows: int = 48, cols: int = 96, minor: float = 0.4) -> Mesh:
+    """Torus around the y axis (major radius 1, minor radius ``minor``), normalised."""
+    v, u = np.meshgrid(np.linspace(0, 1, rows + 1), np.linspace(0, 1, cols + 1), indexing="ij")
+    theta, phi = u * 2 * np.pi, v * 2 * np.pi
+    n = np.stack([np.cos(phi) * np.cos(theta), np.sin(phi), -np.cos(phi) * np.sin(theta)], -1)
+    centre = np.stack([np.cos(theta), np.zeros_like(theta), -np.sin(theta)], -1)
+    p = centre + minor * n
+    f = _grid_faces(rows, cols)
+    return _finish("torus", p.reshape(-1, 3), f, normals=n.reshape(-1, 3),
+                   uvs=np.stack([u, v], -1).reshape(-1, 2))
+
+
+def cube(divisions: int = 8) -> Mesh:
+    """Cube [-1,1]^3 with flat normals and per-face UVs; each face a subdivided grid."""
+    ps, ns, uvs, fs = [], [], [], []
+    axes = [(0, 1, 2), (0, 2, 1), (1, 2, 0)]
+    k = divisions
+    g = np.linspace(-1, 1, k + 1)
+    a, b = np.meshgrid(g, g, indexing="ij")
+    uv = np.stack([(b.ravel() + 1) / 2, (a.ravel() + 1) / 2], 1)
+    for (i, j, n_ax) in axes:
+        for sign in (1.0, -1.0):
+            p = np.zeros(((k + 1) ** 2, 3))
+            p[:, i], p[:, j], p[:, n_ax] = b.ravel(), a.ravel(), sign
+            nrm = np.zeros_like(p)
+            nrm[:, n_ax] = sign
+            f = _grid_faces(k, k)
+            tri = p[f]
+            fn = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
+            if (fn[:, n_ax] * sign < 0).any():
+                f = f[:, ::-1]
+            fs.append(f + sum(len(q) for q in ps))
+            ps.append(p)
+            ns.append(nrm)
+            uvs.append(uv)
+    return _finish("cube", np.concatenate(ps), np.concatenate(fs), normals=np.concatenate(ns),
+                   uvs=np.concatenate(uvs), normalise=False)
+
+
+def plane(divisions: int = 16) -> Mesh:
+    """Square [-1,1]^2 in the z = 0 plane facing +z, UVs over [0,1]^2."""
+    g = np.linspace(-1, 1, divisions + 1)
+    y, x = np.meshgrid(g, g, indexing="ij")
+    p = np.stack([x.ravel(), y.ravel(), np.zeros(x.size)], 1)
+    n = np.tile([0.0, 0.0, 1.0], (len(p), 1))
+    uv = np.stack([(x.ravel() + 1) / 2, (y.ravel() + 1) / 2], 1)
+    f = _grid_faces(divisions, divisions)[:, [0, 2, 1]]
+    f = np.where(np.cross(*(p[f][:, 1:] - p[f][:, :1]).transpose(1, 0, 2))[:, 2:3] < 0,
+                 f[:, [0, 2, 1]], f)
+    return _finish("plane", p, f, normals=n, uvs=uv, normalise=False)
+
+
+def _degenerate(p: np.ndarray, f: np.ndarray) -> np.ndarray:
+    tri = p[f]
+    return np.linalg.norm(np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0]), axis=1) < 1e-12
+
+
+BUILTIN_MESHES = {"sphere": sphere, "torus": torus, "cube": cube, "plane": plane}
+DEFAULT_MESH = "sphere"
+
+
+def asset_meshes() -> dict[str, Path]:
+    """Mesh files shipped in assets/meshes (name -> path)."""
+    d = ASSETS_DIR / "meshes"
+    return {p.stem: p for p in sorted(d.glob("*")) if p.suffix.lower() in MESH_SUFFIXES} \
+        if d.is_dir() else {}
+
+
+def mesh_names() -> list[str]:
+    return [*BUILTIN_MESHES, *asset_meshes()]
+
+
+def get_mesh(name_or_path: str | Path) -> Mesh:
+    """A built-in by name, an asset mesh by name, or any file trimesh reads."""
+    s = str(name_or_path)
+    if s in BUILTIN_MESHES:
+        return BUILTIN_MESHES[s]()
+    assets = asset_meshes()
+    if s in assets:
+        return load_mesh(assets[s])
+    p = Path(s).expanduser()
+    if p.suffix == "" and not p.exists():
+        raise MeshError(f"unknown mesh '{s}': built-in meshes are {', '.join(mesh_names())}; "
+                        "or give a path to a mesh file (" + ", ".join(MESH_SUFFIXES) + ").")
+    return load_mesh(p)
+
+
+def load_mesh(path: Path) -> Mesh:
+    """Load any mesh file trimesh reads; a scene is merged into one mesh."""
+    path = Path(path)
+    if not path.exists():
+        raise MeshError(f"mesh file {path} does not exist.")
+    if path.is_dir():
+        raise MeshError(f"mesh path {path} is a directory, not a mesh file.")
+    try:
+        size = path.stat().st_size
+        with open(path, "rb"):
+            pass
+    except OSError as e:
+        raise MeshError(f"mesh file {path} cannot be read: {e.strerror}.") from None
+    if size == 0:
+        raise MeshError(f"mesh file {path} is empty.")
+    import trimesh  # lazy: only when a file is loaded
+
+    try:
+        loaded = trimesh.load(str(path), process=False, force=None)
+    except Exception as e:  # trimesh raises many types for corrupt files
+        raise MeshError(f"mesh file {path} could not be read as a mesh: {e}".rstrip(".") + ".") \
+            from None
+    if isinstance(loaded, trimesh.Scene):
+        geoms = [g for g in loaded.dump() if isinstance(g, trimesh.Trimesh)] \
+            if hasattr(loaded, "dump") else []
+        if not geoms:
+            raise MeshError(f"mesh file {path} holds no triangle meshes.")
+        loaded = trimesh.util.concatenate(geoms) if len(geoms) > 1 else geoms[0]
+    if not isinstance(loaded, trimesh.Trimesh):
+        raise MeshError(f"mesh file {path} holds a {type(loaded).__name__}, not triangles "
+                        "(a point cloud or lines cannot be shaded).")
+    v = np.asarray(loaded.vertices, dtype=np.float64)
+    f = np.asarray(loaded.faces, dtype=np.int64)
+    if len(f) == 0 or len(v) == 0:
+        raise MeshError(f"mesh file {path} has no faces.")
+    if not np.isfinite(v).all():
+        bad = int((~np.isfinite(v)).any(1).sum())
+        raise MeshError(f"mesh file {path} has {bad} vertices with NaN or infinite coordinates.")
+    if f.min() < 0 or f.max() >= len(v):
+        raise MeshError(f"mesh file {path} has faces referring to vertices that do not exist.")
+    uvs = None
+    visual = getattr(loaded, "visual", None)
+    if visual is not None and getattr(visual, "kind", None) == "texture":
+        uv = getattr(visual, "uv", None)
+        if uv is not None and len(uv) == len(v):
+            uvs = np.asarray(uv, dtype=np.float32)
+    normals = None
+    if "vertex_normals" in loaded._cache.cache or getattr(loaded, "_vertex_normals", None) is not None:
+        vn = np.asarray(loaded.vertex_normals, dtype=np.float64)
+        if vn.shape == v.shape and np.isfinite(vn).all() and (np.abs(vn).sum(1) > 0).all():
+            normals = vn / np.linalg.norm(vn, axis=1, keepdims=True)
+    return _finish(path.stem, v, f, normals=normals, uvs=uvs, source=str(path))

@@ -1,0 +1,129 @@
+"""JSON presets: only the values that differ from the defaults, validated on load, written
+atomically (temporary file + rename) so a crash never leaves half a preset.
+
+Format (schema version 1)::
+
+    {"effect": "brick", "schema": 1, "values": {"brick_color": [0.6, 0.2, 0.1]}}
+
+Built-in presets live in ``effects/<name>/presets/``; a user's in
+``$XDG_CONFIG_HOME/shaderplay/presets/<effect>/`` (``~/.config/...`` by default). A user preset
+of the same name shadows the built-in one.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import re
+import tempfile
+from pathlib import Path
+from typing import Any
+
+from app.errors import ParamError, PresetError
+from app.params import Schema
+
+SCHEMA_VERSION = 1
+_NAME_RE = re.compile(r"^[A-Za-z0-9][A-Za-z0-9 _.-]{0,63}$")
+
+
+def user_preset_dir(effect: str) -> Path:
+    base = os.environ.get("XDG_CONFIG_HOME") or str(Path.home() / ".config")
+    return Path(base) / "shaderplay" / "presets" / effect
+
+
+def builtin_preset_dir(folder: Path) -> Path:
+    return Path(folder) / "presets"
+
+
+def list_presets(effect: str, folder: Path) -> dict[str, Path]:
+    """Preset name -> file, built-ins first, user presets shadowing them."""
+    out: dict[str, Path] = {}
+    for d in (builtin_preset_dir(folder), user_preset_dir(effect)):
+        if d.is_dir():
+            for p in sorted(d.glob("*.json")):
+                out[p.stem] = p
+    return out
+
+
+def find_preset(effect: str, folder: Path, name: str) -> Path:
+    """A preset by name, or a path to a preset file."""
+    presets = list_presets(effect, folder)
+    if name in presets:
+        return presets[name]
+    p = Path(name).expanduser()
+    if p.suffix == ".json" and p.is_file():
+        return p
+    known = ", ".join(presets) or "(none)"
+    raise PresetError(f"effect '{effect}' has no preset '{name}'; its presets are: {known}.")
+
+
+def read_preset(path: Path, effect: str, schema: Schema) -> dict[str, Any]:
+    """Parse and validate a preset file: every unknown key and bad value is named."""
+    try:
+        text = Path(path).read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise PresetError(f"preset file {path} does not exist.") from None
+    except (OSError, UnicodeDecodeError) as e:
+        raise PresetError(f"preset file {path} cannot be read: {e}.") from None
+    try:
+        data = json.loads(text)
+    except json.JSONDecodeError as e:
+        raise PresetError(f"preset file {path} is not valid JSON: {e.msg} at line {e.lineno}, "
+                          f"column {e.colno}.") from None
+    if not isinstance(data, dict) or not isinstance(data.get("values", {}), dict):
+        raise PresetError(f"preset file {path} must be a JSON object with a \"values\" object.")
+    if data.get("effect") not in (None, effect):
+        raise PresetError(f"preset file {path} is for effect '{data.get('effect')}', "
+                          f"not '{effect}'.")
+    version = data.get("schema", SCHEMA_VERSION)
+    if version != SCHEMA_VERSION:
+        raise PresetError(f"preset file {path} has schema version {version!r}; this shaderplay "
+                          f"reads version {SCHEMA_VERSION}.")
+    values = data.get("values", {})
+    problems = []
+    out = {}
+    for key, v in values.items():
+        if key not in schema:
+            problems.append(f"unknown parameter '{key}'")
+            continue
+        try:
+            out[key] = schema[key].validate(v)
+        except ParamError as e:
+            problems.append(str(e))
+    if problems:
+        raise PresetError(f"preset file {path} has invalid values: " + "; ".join(problems) +
+                          f". The parameters of '{effect}' are: {', '.join(schema.params)}.")
+    return out
+
+
+def preset_json(effect: str, schema: Schema, values: dict[str, Any]) -> str:
+    diff = schema.diff_from_defaults(values)
+    plain = {k: list(v) if isinstance(v, tuple) else v for k, v in diff.items()}
+    return json.dumps({"effect": effect, "schema": SCHEMA_VERSION, "values": plain},
+                      indent=2, sort_keys=False) + "\n"
+
+
+def write_preset(path: Path, effect: str, schema: Schema, values: dict[str, Any]) -> Path:
+    """Write atomically: a temporary file in the same folder, fsync, then rename."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    text = preset_json(effect, schema, values)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.stem}.", suffix=".tmp", dir=path.parent)
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as f:
+            f.write(text)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    return path
+
+
+def check_name(name: str) -> str:
+    """A preset name that is safe as a file name."""
+    if not _NAME_RE.match(name or ""):
+        raise PresetError(f"preset name {name!r} must be 1-64 letters, digits, spaces, '.', "
+                          "'_' or '-', starting with a letter or digit.")
+    return name

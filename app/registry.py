@@ -1,0 +1,181 @@
+"""Effect discovery and isolation of failures.
+
+Three sources, one loader: the built-in ``effects/`` folder, Python entry points in the group
+``shaderplay.effects`` (value: a module or ``module:Class``; the effect's folder is the module's),
+and extra folders from ``--effects-dir`` / ``SHADERPLAY_EFFECTS_PATH``. Every source yields
+:class:`PluginEntry` s (a name and a folder); loading imports the folder's ``effect.py`` by path.
+Built-ins are an effects folder like any other. A duplicate name is refused with both locations
+named; a plugin that fails to import is recorded with its reason and every other one works.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import os
+import sys
+import traceback
+from dataclasses import dataclass, field
+from importlib import metadata
+from pathlib import Path
+
+from app.effect import Effect
+from app.errors import EffectError
+
+BUILTIN_DIR = Path(__file__).resolve().parent.parent / "effects"
+ENTRY_POINT_GROUP = "shaderplay.effects"
+ENV_PATH = "SHADERPLAY_EFFECTS_PATH"
+
+
+@dataclass
+class PluginEntry:
+    """A discovered effect: its name, folder, where it came from; the class once loaded."""
+
+    name: str
+    folder: Path
+    origin: str
+    cls: type[Effect] | None = None
+    error: str | None = None
+    class_name: str | None = None
+
+    def location(self) -> str:
+        return f"{self.folder} ({self.origin})"
+
+
+@dataclass
+class Registry:
+    """All discovered effects by name, plus the problems found while discovering/loading."""
+
+    entries: dict[str, PluginEntry] = field(default_factory=dict)
+    problems: list[str] = field(default_factory=list)
+
+    def add(self, entry: PluginEntry) -> None:
+        other = self.entries.get(entry.name)
+        if other is not None:
+            self.problems.append(f"effect '{entry.name}' is defined twice: {other.location()} "
+                                 f"and {entry.location()}; the second was refused.")
+            return
+        self.entries[entry.name] = entry
+
+    def names(self) -> list[str]:
+        return sorted(self.entries)
+
+    def entry(self, name: str) -> PluginEntry:
+        if name not in self.entries:
+            known = ", ".join(self.names()) or "(none)"
+            raise EffectError(f"unknown effect '{name}'; the known effects are: {known}.")
+        return self.entries[name]
+
+    def load(self, name: str, reload: bool = False) -> type[Effect]:
+        """Import the effect's module (once, or again with ``reload``) and return its class."""
+        e = self.entry(name)
+        if e.cls is not None and not reload:
+            return e.cls
+        try:
+            e.cls = load_effect_class(e.name, e.folder, e.class_name)
+            e.error = None
+        except EffectError as err:
+            e.error = str(err)
+            raise
+        return e.cls
+
+    def load_all(self) -> dict[str, type[Effect] | str]:
+        """Every effect's class, or the reason it failed (never raises for a broken plugin)."""
+        out: dict[str, type[Effect] | str] = {}
+        for name in self.names():
+            try:
+                out[name] = self.load(name)
+            except EffectError as err:
+                out[name] = str(err)
+        return out
+
+
+def discover(extra_dirs: list[Path] | None = None, entry_points: bool = True) -> Registry:
+    """Find every effect: built-ins, entry points, ``extra_dirs`` and ``$SHADERPLAY_EFFECTS_PATH``."""
+    reg = Registry()
+    _scan_dir(reg, BUILTIN_DIR, "built-in")
+    if entry_points:
+        for ep in metadata.entry_points(group=ENTRY_POINT_GROUP):
+            _add_entry_point(reg, ep)
+    env = [Path(p) for p in os.environ.get(ENV_PATH, "").split(os.pathsep) if p]
+    for d in [*(extra_dirs or []), *env]:
+        d = Path(d).expanduser()
+        origin = f"--effects-dir {d}" if d in (extra_dirs or []) else f"${ENV_PATH}"
+        if not d.is_dir():
+            reg.problems.append(f"effects folder {d} ({origin}) does not exist.")
+            continue
+        if (d / "effect.py").is_file():  # a single effect's folder
+            reg.add(PluginEntry(d.resolve().name, d.resolve(), origin))
+        else:
+            _scan_dir(reg, d, origin)
+    return reg
+
+
+def _scan_dir(reg: Registry, d: Path, origin: str) -> None:
+    for sub in sorted(d.iterdir()) if d.is_dir() else []:
+        if (sub / "effect.py").is_file() and not sub.name.startswith(("_", ".")):
+            reg.add(PluginEntry(sub.name, sub.resolve(), origin))
+
+
+def _add_entry_point(reg: Registry, ep: metadata.EntryPoint) -> None:
+    module, _, attr = ep.value.partition(":")
+    try:
+        spec = importlib.util.find_spec(module)
+    except (ImportError, ValueError) as e:
+        spec, why = None, str(e)
+    else:
+        why = "module not found"
+    if spec is None or not spec.origin:
+        reg.problems.append(f"entry point '{ep.name}' ({ep.value}) of group {ENTRY_POINT_GROUP}: "
+                            f"{why}.")
+        return
+    folder = Path(spec.origin).resolve().parent
+    reg.add(PluginEntry(ep.name, folder, f"entry point {ep.value}", class_name=attr or None))
+
+
+def load_effect_class(name: str, folder: Path, class_name: str | None = None) -> type[Effect]:
+    """Import ``folder/effect.py`` by path (fresh each call) and return its Effect subclass."""
+    path = folder / "effect.py"
+    mod_name = "shaderplay_effects." + name.replace("-", "_")
+    try:
+        spec = importlib.util.spec_from_file_location(mod_name, path)
+        module = importlib.util.module_from_spec(spec)
+        sys.modules[mod_name] = module
+        spec.loader.exec_module(module)
+    except Exception as err:  # a plugin's bug must not take the host down
+        sys.modules.pop(mod_name, None)
+        tb = traceback.format_exception(err)
+        # keep the frames inside the plugin; the importlib frames are noise
+        lines = [ln for ln in tb if "importlib" not in ln and "<frozen" not in ln]
+        raise EffectError(f"effect '{name}' failed to import from {path}: "
+                          f"{type(err).__name__}: {err}\n" + "".join(lines[-6:]).rstrip()) from None
+    candidates = [v for k, v in vars(module).items()
+                  if isinstance(v, type) and issubclass(v, Effect) and v is not Effect
+                  and v.__module__ == mod_name and (class_name is None or k == class_name)]
+    if len(candidates) != 1:
+        found = ", ".join(c.__name__ for c in candidates) or "none"
+        raise EffectError(f"effect '{name}': {path} must define exactly one Effect subclass "
+                          f"(found {found}).")
+    cls = candidates[0]
+    cls.name = name
+    cls.folder = folder
+    _check_class(cls, path)
+    return cls
+
+
+def _check_class(cls: type[Effect], path: Path) -> None:
+    """Validate the declarations before any GL work (npe2-style manifest check)."""
+    from app.params import Schema
+
+    problems = []
+    if not cls.programs:
+        problems.append("declares no programs")
+    for pname, prog in cls.programs.items():
+        for stage, f in prog.stages().items():
+            if not (path.parent / f).is_file() and not (Path(__file__).parent / "glsl" / f).is_file():
+                problems.append(f"program '{pname}' {stage} shader '{f}' does not exist")
+    try:
+        Schema(cls.params, owner=f"effect '{cls.name}'")
+    except (ValueError, TypeError) as e:
+        problems.append(str(e))
+    if problems:
+        raise EffectError(f"effect '{cls.name}' ({path}): " + "; ".join(problems) + ".")

@@ -1,0 +1,462 @@
+"""The one rendering path shared by the window, ``shaderplay render`` and the tests.
+
+* :class:`GpuMesh` — a mesh's vertex/index buffers, VAOs per program and draw mode.
+* :class:`EffectRuntime` — one effect's compiled programs, textures and targets; rebuilds keep
+  the last good program when the new code does not compile (hot reload relies on this).
+* :class:`Frame` — what :meth:`Effect.render` draws with.
+* :class:`Renderer` — owns the context-wide pieces (present pass, output target, meshes) and
+  runs a frame: effect passes into a linear float target, then sRGB encoding into the caller's
+  framebuffer.
+"""
+
+from __future__ import annotations
+
+import logging
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from app.effect import Effect, Program, Target
+from app.meshes import Mesh
+from app.params import Schema
+from app.scene import Scene, gl_bytes
+from app.shaders import GLSL_DIR, ProgramBuild, ShaderError, build_program
+
+log = logging.getLogger("shaderplay")
+
+_MODES = {"triangles", "adjacency", "points", "lines"}
+
+
+class GpuMesh:
+    """GPU buffers of one mesh: positions, normals, uvs (zeros without UVs), indices."""
+
+    def __init__(self, ctx: Any, mesh: Mesh) -> None:
+        self.ctx, self.mesh = ctx, mesh
+        self.vbos = {
+            "in_position": ctx.buffer(mesh.positions.tobytes()),
+            "in_normal": ctx.buffer(mesh.normals.tobytes()),
+            "in_uv": ctx.buffer((mesh.uvs if mesh.uvs is not None else
+                                 np.zeros((mesh.vertex_count, 2), np.float32)).tobytes()),
+        }
+        self.ibo = ctx.buffer(mesh.faces.astype(np.uint32).tobytes())
+        self.ibo_adj = None
+        self._vaos: dict[tuple[int, str], Any] = {}
+
+    def vao(self, program: Any, mode: str) -> Any:
+        key = (program.glo, mode)
+        if key not in self._vaos:
+            if mode == "adjacency" and self.ibo_adj is None:
+                self.ibo_adj = self.ctx.buffer(self.mesh.adjacency().astype(np.uint32).tobytes())
+            fmt = {"in_position": "3f", "in_normal": "3f", "in_uv": "2f"}
+            content = [(self.vbos[n], fmt[n], n) for n in fmt if n in program]
+            index = {"triangles": self.ibo, "adjacency": self.ibo_adj}.get(mode)
+            self._vaos[key] = self.ctx.vertex_array(program, content, index_buffer=index,
+                                                    index_element_size=4)
+        return self._vaos[key]
+
+    def forget_program(self, program: Any) -> None:
+        for key in [k for k in self._vaos if k[0] == program.glo]:
+            self._vaos.pop(key).release()
+
+    def release(self) -> None:
+        for v in self._vaos.values():
+            v.release()
+        self._vaos.clear()
+        for b in [*self.vbos.values(), self.ibo, self.ibo_adj]:
+            if b is not None:
+                b.release()
+
+
+@dataclass
+class RenderTarget:
+    """GL objects of one :class:`Target` at one size."""
+
+    spec: Target
+    size: tuple[int, int]
+    colors: list[Any]
+    depth: Any
+    fbo: Any
+
+    @property
+    def color(self) -> Any:
+        return self.colors[0] if self.colors else None
+
+    def release(self) -> None:
+        self.fbo.release()
+        for t in [*self.colors, self.depth]:
+            if t is not None:
+                t.release()
+
+
+def make_target(ctx: Any, spec: Target, size: tuple[int, int]) -> RenderTarget:
+    """Allocate a target's textures and framebuffer."""
+    w, h = size
+    colors = []
+    for _ in range(spec.count):
+        if spec.layers:
+            tex = ctx.texture_array((w, h, spec.layers), spec.components, dtype=spec.dtype)
+        else:
+            tex = ctx.texture((w, h), spec.components, dtype=spec.dtype)
+        if spec.filter == "nearest":
+            import moderngl
+            tex.filter = (moderngl.NEAREST, moderngl.NEAREST)
+        tex.repeat_x = tex.repeat_y = False
+        colors.append(tex)
+    depth = None
+    if spec.depth:
+        depth = ctx.depth_texture((w, h))
+        depth.compare_func = ""  # sample raw depth, not a comparison
+        depth.repeat_x = depth.repeat_y = False
+    fbo = ctx.framebuffer(color_attachments=colors, depth_attachment=depth)
+    return RenderTarget(spec, (w, h), colors, depth, fbo)
+
+
+@dataclass
+class BuildResult:
+    """Outcome of (re)building an effect's programs."""
+
+    ok: bool
+    errors: dict[str, ShaderError] = field(default_factory=dict)
+    warnings: list[str] = field(default_factory=list)
+
+
+class EffectRuntime:
+    """GL side of one effect instance: programs (last good kept), textures, targets."""
+
+    def __init__(self, renderer: Renderer, effect: Effect, folder: Path) -> None:
+        self.renderer, self.ctx = renderer, renderer.ctx
+        self.effect, self.folder = effect, Path(folder)
+        self.schema = Schema(effect.params, owner=f"effect '{effect.name}'")
+        self.programs: dict[str, Any] = {}
+        self.builds: dict[str, ProgramBuild] = {}
+        self.errors: dict[str, ShaderError] = {}
+        self.warnings: list[str] = []
+        self.textures: dict[str, Any] = {}
+        self.targets: dict[str, RenderTarget] = {}
+
+    # --- programs --------------------------------------------------------------------------
+    def shader_path(self, name: str) -> Path:
+        p = self.folder / name
+        return p if p.exists() else GLSL_DIR / name
+
+    def build(self, only: set[Path] | None = None) -> BuildResult:
+        """Compile every program (or those using a file in ``only``); keep the last good ones."""
+        errors: dict[str, ShaderError] = {}
+        attempted: set[str] = set()
+        for pname, spec in self.effect.programs.items():
+            if only is not None and pname in self.builds and \
+                    not (set(self.builds[pname].files) & only):
+                continue
+            attempted.add(pname)
+            stages = {s: self.shader_path(f) for s, f in spec.stages().items()}
+            try:
+                b = build_program(self.ctx, stages, dict(spec.defines), [self.folder],
+                                  spec.varyings)
+            except ShaderError as e:
+                errors[pname] = e
+                continue
+            old = self.programs.get(pname)
+            self.programs[pname] = b.program
+            self.builds[pname] = b
+            if old is not None:
+                self.renderer.forget_program(old)
+                old.release()
+        # an error stays until its program builds again
+        self.errors = {k: v for k, v in self.errors.items() if k not in attempted}
+        self.errors.update(errors)
+        self.warnings = self.check_schema()
+        for w in self.warnings:
+            log.warning(w)
+        return BuildResult(not errors, errors, self.warnings)
+
+    def check_schema(self) -> list[str]:
+        """Warn about declared parameters with no active uniform or a different type."""
+        active: dict[str, str] = {}
+        for prog in self.programs.values():
+            for name in prog:
+                member = prog[name]
+                gl_type = getattr(member, "gl_type", None)
+                if gl_type is not None:
+                    active[name] = _GL_TYPE_NAMES.get(gl_type, str(gl_type))
+        if not self.programs:
+            return []
+        return self.schema.check_program(active)
+
+    @property
+    def files(self) -> list[Path]:
+        """Every file the programs were built from (includes, transitively)."""
+        out: list[Path] = []
+        for b in self.builds.values():
+            out.extend(f for f in b.files if f not in out)
+        for spec in self.effect.programs.values():
+            for f in spec.stages().values():
+                p = self.shader_path(f).resolve()
+                if p not in out:
+                    out.append(p)
+        return out
+
+    # --- textures ----------------------------------------------------------------------------
+    def texture(self, name: str) -> Any:
+        """A data texture from the effect folder or assets/, loaded once (linear, upright)."""
+        if name not in self.textures:
+            from app.textures import load_texture
+            self.textures[name] = load_texture(self.ctx, name, [self.folder])
+        return self.textures[name]
+
+    def target(self, name: str, out_size: tuple[int, int]) -> RenderTarget:
+        spec = next((t for t in self.effect.targets if t.name == name), None)
+        if spec is None:
+            known = ", ".join(t.name for t in self.effect.targets) or "(none)"
+            raise KeyError(f"effect {self.effect.name!r} declares no target {name!r}: {known}")
+        size = spec.size or (max(1, round(out_size[0] * spec.scale)),
+                             max(1, round(out_size[1] * spec.scale)))
+        rt = self.targets.get(name)
+        if rt is None or rt.size != size:
+            if rt is not None:
+                rt.release()
+            rt = self.targets[name] = make_target(self.ctx, spec, size)
+        return rt
+
+    def release(self) -> None:
+        for p in self.programs.values():
+            self.renderer.forget_program(p)
+            p.release()
+        self.programs.clear()
+        for t in self.textures.values():
+            t.release()
+        self.textures.clear()
+        for rt in self.targets.values():
+            rt.release()
+        self.targets.clear()
+
+
+_GL_TYPE_NAMES = {0x1406: "float", 0x8B50: "vec2", 0x8B51: "vec3", 0x8B52: "vec4",
+                  0x1404: "int", 0x8B53: "ivec2", 0x8B54: "ivec3", 0x8B55: "ivec4",
+                  0x1405: "uint", 0x8B56: "bool", 0x8B5E: "sampler2D", 0x8DC1: "sampler2DArray",
+                  0x8B5C: "mat4", 0x8B5B: "mat3", 0x8B5A: "mat2", 0x8B60: "samplerCube"}
+
+
+class Frame:
+    """What an effect draws with: its programs, targets, the mesh and standard uniforms."""
+
+    def __init__(self, renderer: Renderer, runtime: EffectRuntime, values: dict[str, Any],
+                 mesh: GpuMesh, scene: Scene, size: tuple[int, int], time: float,
+                 output: RenderTarget) -> None:
+        self.renderer, self.runtime = renderer, runtime
+        self.ctx = renderer.ctx
+        self.values, self.mesh, self.scene = values, mesh, scene
+        self.size, self.time, self.output = size, time, output
+        self.effect = runtime.effect
+        aspect = size[0] / size[1]
+        self.model = scene.model
+        self.view = scene.camera.view()
+        self.proj = scene.camera.projection(aspect)
+        self.eye_world = scene.camera.eye()
+        self._std = self._standard_uniforms()
+        self._param_uniforms = runtime.schema.uniforms(values)
+
+    def _standard_uniforms(self) -> dict[str, Any]:
+        m, v, p = self.model, self.view, self.proj
+        mv = v @ m
+        inv_m = np.linalg.inv(m)
+        eye_obj = (inv_m @ np.append(self.eye_world, 1.0))[:3]
+        light = self.scene.light.dir_normalised()
+        if self.scene.headlight:
+            light = (np.linalg.inv(v)[:3, :3] @ np.array([0.0, 0.0, 1.0]))
+        light_obj = inv_m[:3, :3] @ light
+        light_obj = light_obj / max(np.linalg.norm(light_obj), 1e-12)
+        normal_m = np.linalg.inv(m[:3, :3]).T
+        return {
+            "u_model": gl_bytes(m), "u_view": gl_bytes(v), "u_proj": gl_bytes(p),
+            "u_model_view": gl_bytes(mv), "u_mvp": gl_bytes(p @ mv),
+            "u_normal_matrix": gl_bytes(normal_m),
+            "u_eye_world": tuple(self.eye_world), "u_eye_obj": tuple(eye_obj),
+            "u_light_dir": tuple(light), "u_light_dir_obj": tuple(light_obj),
+            "u_light_color": tuple(float(c) for c in self.scene.light.color),
+            "u_ambient": float(self.scene.light.ambient),
+            "u_time": float(self.time), "u_resolution": (float(self.size[0]), float(self.size[1])),
+            "u_has_uvs": int(self.mesh.mesh.has_uvs),
+            "u_mesh_radius": float(self.mesh.mesh.radius()),
+        }
+
+    # --- resources -----------------------------------------------------------------------
+    def program(self, name: str, uniforms: dict[str, Any] | None = None,
+                textures: dict[str, Any] | None = None) -> Any:
+        """The effect's program ``name`` with standard, parameter and given uniforms set."""
+        try:
+            prog = self.runtime.programs[name]
+        except KeyError:
+            err = self.runtime.errors.get(name)
+            raise ShaderError(str(err) if err else
+                              f"effect {self.effect.name!r} has no program {name!r}") from None
+        unit = 0
+        for p in self.runtime.schema:
+            if p.type == "texture" and p.uniform in prog:
+                self.runtime.texture(self.values[p.id]).use(unit)
+                prog[p.uniform].value = unit
+                unit += 1
+        for uname, tex in (textures or {}).items():
+            if uname in prog:
+                tex.use(unit)
+                prog[uname].value = unit
+                unit += 1
+        for src in (self._std, self._param_uniforms, uniforms or {}):
+            for uname, value in src.items():
+                if uname in prog:
+                    _set_uniform(prog[uname], value)
+        return prog
+
+    def target(self, name: str) -> RenderTarget:
+        """One of the effect's declared :class:`Target` s, sized for this frame."""
+        return self.runtime.target(name, self.size)
+
+    def texture(self, name: str) -> Any:
+        return self.runtime.texture(name)
+
+    # --- drawing -------------------------------------------------------------------------
+    def use(self, target: RenderTarget | None = None) -> RenderTarget:
+        rt = target or self.output
+        rt.fbo.use()
+        self.ctx.viewport = (0, 0, *rt.size)
+        return rt
+
+    def clear(self, target: RenderTarget | None = None, color: tuple | None = None,
+              depth: float = 1.0) -> None:
+        """Clear a target (default: the output, to the scene background in linear light)."""
+        rt = self.use(target)
+        if color is None:
+            color = (*self.renderer.background_linear(self.scene), 1.0)
+        rt.fbo.clear(*(tuple(color) + (1.0,) * (4 - len(color))), depth=depth)
+
+    def draw_mesh(self, program: str, target: RenderTarget | None = None, mode: str = "triangles",
+                  uniforms: dict[str, Any] | None = None, textures: dict[str, Any] | None = None,
+                  depth_test: bool = True, cull: bool = False, blend: bool = False,
+                  instances: int = 1, stride: int = 1) -> None:
+        """Draw the scene's mesh with one of the effect's programs.
+
+        ``mode``: ``triangles``; ``adjacency`` (GL_TRIANGLES_ADJACENCY, six indices a face, for
+        geometry shaders); ``points`` (one point per vertex).
+        """
+        import moderngl
+
+        if mode not in _MODES:
+            raise ValueError(f"draw mode {mode!r} is not one of {sorted(_MODES)}")
+        prog = self.program(program, uniforms, textures)
+        self.use(target)
+        self._state(depth_test, cull, blend)
+        vao = self.mesh.vao(prog, mode)
+        gl_mode = {"triangles": moderngl.TRIANGLES, "adjacency": moderngl.TRIANGLES_ADJACENCY,
+                   "points": moderngl.POINTS, "lines": moderngl.LINES}[mode]
+        vao.render(gl_mode, instances=instances)
+        self._state(True, False, False)
+
+    def draw_fullscreen(self, program: str, target: RenderTarget | None = None,
+                        uniforms: dict[str, Any] | None = None,
+                        textures: dict[str, Any] | None = None, blend: bool = False) -> None:
+        """One full-screen triangle (the vertex shader makes it from gl_VertexID)."""
+        prog = self.program(program, uniforms, textures)
+        self.use(target)
+        self._state(False, False, blend)
+        self.renderer.empty_vao(prog).render(vertices=3)
+        self._state(True, False, False)
+
+    def draw_points(self, program: str, count: int, target: RenderTarget | None = None,
+                    uniforms: dict[str, Any] | None = None, blend: bool = False,
+                    depth_test: bool = True) -> None:
+        """``count`` attribute-less points (positions computed from gl_VertexID)."""
+        import moderngl
+
+        prog = self.program(program, uniforms)
+        self.use(target)
+        self._state(depth_test, False, blend)
+        self.renderer.empty_vao(prog).render(moderngl.POINTS, vertices=count)
+        self._state(True, False, False)
+
+    def _state(self, depth: bool, cull: bool, blend: bool) -> None:
+        import moderngl
+
+        flags = (moderngl.DEPTH_TEST if depth else 0) | (moderngl.CULL_FACE if cull else 0) | \
+            (moderngl.BLEND if blend else 0)
+        self.ctx.enable_only(flags | moderngl.PROGRAM_POINT_SIZE)
+        if blend:
+            self.ctx.blend_func = moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA
+
+
+def _set_uniform(member: Any, value: Any) -> None:
+    if isinstance(value, bytes):
+        member.write(value)
+    else:
+        member.value = value
+
+
+class Renderer:
+    """Context-wide rendering: meshes on the GPU, the linear output target, the present pass."""
+
+    OUTPUT = Target("__output__", components=4, dtype="f2", depth=True)
+
+    def __init__(self, ctx: Any) -> None:
+        self.ctx = ctx
+        self._meshes: dict[int, GpuMesh] = {}
+        self._empty: dict[int, Any] = {}
+        self._output: RenderTarget | None = None
+        self.present = build_program(ctx, {"vertex": GLSL_DIR / "fullscreen.vert",
+                                           "fragment": GLSL_DIR / "present.frag"}).program
+
+    def forget_program(self, program: Any) -> None:
+        for gm in self._meshes.values():
+            gm.forget_program(program)
+        vao = self._empty.pop(program.glo, None)
+        if vao is not None:
+            vao.release()
+
+    def gpu_mesh(self, mesh: Mesh) -> GpuMesh:
+        key = id(mesh)
+        gm = self._meshes.get(key)
+        if gm is None or gm.mesh is not mesh:
+            gm = self._meshes[key] = GpuMesh(self.ctx, mesh)
+        return gm
+
+    def drop_mesh(self, mesh: Mesh) -> None:
+        gm = self._meshes.pop(id(mesh), None)
+        if gm is not None:
+            gm.release()
+
+    def empty_vao(self, program: Any) -> Any:
+        if program.glo not in self._empty:
+            self._empty[program.glo] = self.ctx.vertex_array(program, [])
+        return self._empty[program.glo]
+
+    @staticmethod
+    def background_linear(scene: Scene) -> tuple[float, float, float]:
+        from app.color import srgb_to_linear
+        return tuple(srgb_to_linear(c) for c in scene.background)
+
+    def output_target(self, size: tuple[int, int]) -> RenderTarget:
+        if self._output is None or self._output.size != tuple(size):
+            if self._output is not None:
+                self._output.release()
+            self._output = make_target(self.ctx, self.OUTPUT, tuple(size))
+        return self._output
+
+    def render(self, runtime: EffectRuntime, values: dict[str, Any], mesh: Mesh, scene: Scene,
+               size: tuple[int, int], time: float, dest_fbo: Any,
+               dest_viewport: tuple[int, int, int, int] | None = None) -> Frame:
+        """Run the effect into the linear output, then encode to sRGB into ``dest_fbo``."""
+        out = self.output_target(size)
+        frame = Frame(self, runtime, values, self.gpu_mesh(mesh), scene, tuple(size), time, out)
+        runtime.effect.render(frame)
+        self.present_to(dest_fbo, dest_viewport or (0, 0, *size))
+        return frame
+
+    def present_to(self, fbo: Any, viewport: tuple[int, int, int, int]) -> None:
+        """Linear float output -> sRGB-encoded 8-bit destination (once, the same everywhere)."""
+        import moderngl
+
+        fbo.use()
+        self.ctx.viewport = viewport
+        self.ctx.enable_only(0)
+        self._output.color.use(0)
+        self.present["t_image"].value = 0
+        self.empty_vao(self.present).render(moderngl.TRIANGLES, vertices=3)

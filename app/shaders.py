@@ -1,0 +1,273 @@
+"""GLSL preprocessing (#include, #line, defines) and compile errors mapped back to file:line.
+
+``#include "name"`` is resolved relative to the including file, then in ``app/glsl/`` (and any
+extra include dirs); each file is included once; a cycle or a missing file is reported with the
+chain of includes. Each file gets a ``#line`` directive so the driver's line numbers map back.
+
+Mesa reports the source-string number of ``#line N S`` only for syntax errors (semantic errors
+say ``0:``), so we also encode the file in the line number itself: line ``S*LINE_BASE + n``.
+Decoding that is driver-independent; the reported source number is used only as a fallback.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from app.errors import UserError
+
+GLSL_DIR = Path(__file__).resolve().parent / "glsl"
+LINE_BASE = 100_000
+MAX_FILE_BYTES = 2 * 1024 * 1024
+DEFAULT_VERSION = "#version 410 core"
+STAGES = ("vertex", "geometry", "fragment")
+
+_INCLUDE_RE = re.compile(r'^\s*#\s*include\s+[<"]([^">]+)[">]\s*(//.*)?$')
+_VERSION_RE = re.compile(r"^\s*#\s*version\b")
+_DEFINE_NAME_RE = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
+# driver log formats -> (source, line, message)
+_LOG_FORMATS = [
+    re.compile(r"^(?P<src>\d+):(?P<line>\d+)\((?P<col>\d+)\): (?P<msg>.*)$"),          # Mesa
+    re.compile(r"^(?P<src>\d+)\((?P<line>\d+)\) : (?P<msg>.*)$"),                       # NVIDIA
+    re.compile(r"^(?P<kind>ERROR|WARNING): (?P<src>\d+):(?P<line>\d+): (?P<msg>.*)$"),  # AMD/Intel
+]
+
+
+class ShaderError(UserError):
+    """A shader source that cannot be read or preprocessed (missing include, cycle, binary)."""
+
+
+@dataclass
+class ShaderCompileError(ShaderError):
+    """A compile or link error, located in the real file and line."""
+
+    stage: str
+    file: str | None
+    line: int | None
+    message: str
+    source_line: str = ""
+    log: str = ""
+    errors: list[tuple[str | None, int | None, str]] = field(default_factory=list)
+
+    def __post_init__(self) -> None:
+        super().__init__(self.__str__())
+
+    def location(self) -> str:
+        if self.file is None:
+            return f"<{self.stage}>"
+        return f"{self.file}:{self.line}" if self.line else self.file
+
+    def __str__(self) -> str:
+        text = f"{self.location()}: {self.message}"
+        if self.source_line:
+            text += f"\n    {self.line} | {self.source_line.rstrip()}"
+        more = len(self.errors) - 1
+        if more > 0:
+            text += f"\n    (and {more} more error{'s' if more > 1 else ''} in the {self.stage} shader)"
+        return text
+
+
+def display_path(path: Path) -> str:
+    """A path as the user would type it: relative to the working directory when inside it."""
+    try:
+        return str(path.resolve().relative_to(Path.cwd().resolve()))
+    except ValueError:
+        return str(path)
+
+
+@dataclass
+class Preprocessed:
+    """The full GLSL text of one stage, and the files it was made of (index = source number)."""
+
+    text: str
+    files: list[Path]
+
+    def locate(self, src: int, line: int) -> tuple[Path | None, int]:
+        """Map a driver-reported (source, line) back to (file, line in that file)."""
+        if line >= LINE_BASE:
+            src, line = divmod(line, LINE_BASE)
+        if 0 <= src < len(self.files):
+            return self.files[src], line
+        return None, line
+
+
+def read_source(path: Path) -> str:
+    """Read a shader file as text, with a clear message for missing, huge or binary files."""
+    try:
+        size = path.stat().st_size
+    except FileNotFoundError:
+        raise ShaderError(f"shader file {display_path(path)} does not exist.") from None
+    except OSError as e:
+        raise ShaderError(f"shader file {display_path(path)} cannot be read: {e.strerror}.") from None
+    if size > MAX_FILE_BYTES:
+        raise ShaderError(f"shader file {display_path(path)} is {size / 1e6:.1f} MB; shader "
+                          f"files over {MAX_FILE_BYTES // (1024 * 1024)} MB are refused.")
+    try:
+        data = path.read_bytes()
+    except OSError as e:
+        raise ShaderError(f"shader file {display_path(path)} cannot be read: {e.strerror}.") from None
+    if b"\x00" in data:
+        raise ShaderError(f"shader file {display_path(path)} is binary, not GLSL text.")
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as e:
+        raise ShaderError(f"shader file {display_path(path)} is not UTF-8 text "
+                          f"(byte {e.start}).") from None
+    if not text.strip():
+        raise ShaderError(f"shader file {display_path(path)} is empty.")
+    return text
+
+
+def format_defines(defines: dict[str, Any] | None) -> list[str]:
+    """``#define`` lines; 0 and False are real values (emitted as 0)."""
+    lines = []
+    for name, value in (defines or {}).items():
+        if not _DEFINE_NAME_RE.match(name):
+            raise ValueError(f"invalid GLSL define name {name!r}")
+        if value is None:
+            lines.append(f"#define {name}")
+        elif isinstance(value, bool):
+            lines.append(f"#define {name} {int(value)}")
+        elif isinstance(value, float):
+            lines.append(f"#define {name} {value!r}")
+        else:
+            lines.append(f"#define {name} {value}")
+    return lines
+
+
+def preprocess(path: Path, defines: dict[str, Any] | None = None,
+               include_dirs: list[Path] | None = None) -> Preprocessed:
+    """Resolve includes and defines of one stage's main file."""
+    path = Path(path).resolve()
+    dirs = [Path(d).resolve() for d in (include_dirs or [])] + [GLSL_DIR]
+    files: list[Path] = []
+    done: set[Path] = set()
+    out: list[str] = []
+
+    def index_of(p: Path) -> int:
+        if p not in files:
+            files.append(p)
+        return files.index(p)
+
+    def emit(p: Path, chain: list[Path], first: bool) -> None:
+        done.add(p)
+        idx = index_of(p)
+        lines = read_source(p).splitlines()
+        start = 0
+        if first:
+            version = DEFAULT_VERSION
+            for i, ln in enumerate(lines):
+                if _VERSION_RE.match(ln):
+                    version, start = ln.strip(), i + 1
+                    break
+                if ln.strip() and not ln.strip().startswith("//"):
+                    break
+            out.append(version)
+            out.extend(format_defines(defines))
+        out.append(f"#line {idx * LINE_BASE + start + 1} {idx}")
+        for n, ln in enumerate(lines[start:], start=start + 1):
+            m = _INCLUDE_RE.match(ln)
+            if not m:
+                if _VERSION_RE.match(ln):
+                    raise ShaderError(f"{display_path(p)}:{n}: #version must be the first line of "
+                                      "the main shader file, not inside an included file.")
+                out.append(ln)
+                continue
+            target = _resolve_include(m.group(1), p, dirs, chain)
+            if target in chain or target == p:
+                cycle = " -> ".join(display_path(c) for c in [*chain, p, target])
+                raise ShaderError(f"{display_path(p)}:{n}: include cycle: {cycle}.")
+            if target not in done:
+                emit(target, [*chain, p], first=False)
+            out.append(f"#line {idx * LINE_BASE + n + 1} {idx}")
+
+    emit(path, [], first=True)
+    return Preprocessed("\n".join(out) + "\n", files)
+
+
+def _resolve_include(name: str, including: Path, dirs: list[Path], chain: list[Path]) -> Path:
+    for base in [including.parent, *dirs]:
+        cand = (base / name).resolve()
+        if cand.is_file():
+            return cand
+    where = " -> ".join(display_path(c) for c in [*chain, including])
+    searched = ", ".join(display_path(d) for d in [including.parent, *dirs])
+    raise ShaderError(f"{where}: #include \"{name}\" not found (searched {searched}).")
+
+
+@dataclass
+class ProgramBuild:
+    """A linked program and every file it was made from (what hot reload watches)."""
+
+    program: Any
+    files: list[Path]
+    sources: dict[str, Preprocessed]
+
+
+def build_program(ctx: Any, stages: dict[str, Path], defines: dict[str, Any] | None = None,
+                  include_dirs: list[Path] | None = None,
+                  varyings: tuple[str, ...] = ()) -> ProgramBuild:
+    """Preprocess, compile and link; raise :class:`ShaderCompileError` located at file:line."""
+    import moderngl
+
+    sources = {s: preprocess(p, defines, include_dirs) for s, p in stages.items() if p}
+    kwargs = {f"{s}_shader": src.text for s, src in sources.items()}
+    if varyings:
+        kwargs["varyings"] = varyings
+    try:
+        prog = ctx.program(**kwargs)
+    except moderngl.Error as e:
+        raise parse_error(str(e), sources) from None
+    files: list[Path] = []
+    for src in sources.values():
+        files.extend(f for f in src.files if f not in files)
+    return ProgramBuild(prog, files, sources)
+
+
+def parse_error(text: str, sources: dict[str, Preprocessed]) -> ShaderCompileError:
+    """Turn moderngl's compile/link message into a located error."""
+    stage = "link"
+    first: ShaderCompileError | None = None
+    errors: list[tuple[str | None, int | None, str]] = []
+    for raw in text.splitlines():
+        ln = raw.strip()
+        header = re.match(r"^(vertex|fragment|geometry|tess_control|tess_evaluation|compute)_shader$", ln)
+        if header:
+            stage = header.group(1)
+            continue
+        for fmt in _LOG_FORMATS:
+            m = fmt.match(ln)
+            if m:
+                src = sources.get(stage)
+                file, line = (src.locate(int(m.group("src")), int(m.group("line")))
+                              if src else (None, int(m.group("line"))))
+                msg = m.group("msg")
+                if "kind" in m.groupdict():
+                    msg = f"{m.group('kind').lower()}: {msg}"
+                errors.append((display_path(file) if file else None, line, msg))
+                if first is None and "warning" not in msg[:12].lower():
+                    first = ShaderCompileError(stage, display_path(file) if file else None, line,
+                                               msg, _source_line(file, line), text)
+                break
+    if first is None:
+        body = [ln.strip() for ln in text.splitlines()
+                if ln.strip() and not set(ln.strip()) <= {"="}
+                and not ln.startswith("GLSL") and ln.strip() != "Program"]
+        msg = body[-1] if body else text.strip()
+        files = [display_path(p) for s in sources.values() for p in s.files[:1]]
+        return ShaderCompileError("link", " + ".join(files) or None, None,
+                                  f"link error: {msg}", "", text, [(None, None, msg)])
+    first.errors = errors
+    return first
+
+
+def _source_line(file: Path | None, line: int | None) -> str:
+    if file is None or not line:
+        return ""
+    try:
+        lines = file.read_text(encoding="utf-8", errors="replace").splitlines()
+    except OSError:
+        return ""
+    return lines[line - 1] if 0 < line <= len(lines) else ""
