@@ -204,6 +204,8 @@ class ModernglImguiRenderer:
 
         ctx = self.ctx
         fbo = framebuffer if framebuffer is not None else ctx.fbo
+        if fbo is None:
+            raise RuntimeError("no framebuffer bound (standalone context): pass one to render()")
 
         # Upload every draw list into one vertex + one (uint32) index buffer.
         vtx_size = imgui.VERTEX_SIZE
@@ -305,8 +307,8 @@ class ModernglImguiRenderer:
                     fbo.scissor = (
                         int(cx1),
                         int(fb_h - cy2),
-                        int(cx2 - cx1 + 0.5),
-                        int(cy2 - cy1 + 0.5),
+                        int(cx2 - cx1),
+                        int(cy2 - cy1),
                     )
                     self._vao.render(moderngl.TRIANGLES, vertices=count, first=first)
         finally:
@@ -315,7 +317,8 @@ class ModernglImguiRenderer:
             ctx.wireframe = prev_wireframe
             ctx.blend_func = moderngl.DEFAULT_BLENDING
             scope.release()
-            prev_fbo.use()
+            if prev_fbo is not None:
+                prev_fbo.use()
 
     # ---- teardown --------------------------------------------------------------------------
 
