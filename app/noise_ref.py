@@ -28,8 +28,11 @@ F2, G2 = F32(0.366025403784), F32(0.211324865405)
 F3, G3 = F32(1.0 / 3.0), F32(1.0 / 6.0)
 F4, G4 = F32(0.309016994375), F32(0.138196601125)
 FBM_MAX_OCTAVES = 10
-FBM_SHIFT = {2: np.array([19.19, 7.31], F32), 3: np.array([19.19, 7.31, 13.73], F32),
-             4: np.array([19.19, 7.31, 13.73, 3.17], F32)}
+FBM_SHIFT = {
+    2: np.array([19.19, 7.31], F32),
+    3: np.array([19.19, 7.31, 13.73], F32),
+    4: np.array([19.19, 7.31, 13.73, 3.17], F32),
+}
 
 NOISE_TYPES = {0: "value", 1: "gradient cubic", 2: "gradient quintic", 3: "simplex"}
 
@@ -125,8 +128,15 @@ def catmull_rom_weights(t: np.ndarray) -> np.ndarray:
     t2 = t * t
     t3 = t2 * t
     h = F32(0.5)
-    return np.stack([h * (-t3 + F32(2) * t2 - t), h * (F32(3) * t3 - F32(5) * t2 + F32(2)),
-                     h * (F32(-3) * t3 + F32(4) * t2 + t), h * (t3 - t2)], axis=-1)
+    return np.stack(
+        [
+            h * (-t3 + F32(2) * t2 - t),
+            h * (F32(3) * t3 - F32(5) * t2 + F32(2)),
+            h * (F32(-3) * t3 + F32(4) * t2 + t),
+            h * (t3 - t2),
+        ],
+        axis=-1,
+    )
 
 
 def value_noise(p: np.ndarray, dim: int) -> np.ndarray:
@@ -228,29 +238,37 @@ def gradient_noise(p: np.ndarray, dim: int, blend: int = 1) -> np.ndarray:
 
 
 # --- simplex noise -------------------------------------------------------------------------
-def _simplex_corners(p: np.ndarray, dim: int) -> tuple[np.ndarray, list[np.ndarray], list[np.ndarray]]:
+def _simplex_corners(
+    p: np.ndarray, dim: int
+) -> tuple[np.ndarray, list[np.ndarray], list[np.ndarray]]:
     """Skewed cell (float), corner offsets (int lattice) and corner-relative positions."""
     p = np.asarray(p, F32)
     F, G = {2: (F2, G2), 3: (F3, G3), 4: (F4, G4)}[dim]
     s = np.floor(p + (_dot(p, np.ones(dim, F32)) * F)[..., None])
     x0 = p - s + (_dot(s, np.ones(dim, F32)) * G)[..., None]
     if dim == 2:
-        i1 = np.where((x0[..., 0] > x0[..., 1])[..., None], np.array([1, 0], F32),
-                      np.array([0, 1], F32)).astype(F32)
+        i1 = np.where(
+            (x0[..., 0] > x0[..., 1])[..., None], np.array([1, 0], F32), np.array([0, 1], F32)
+        ).astype(F32)
         offs = [np.zeros_like(x0), i1, np.ones_like(x0)]
     elif dim == 3:
-        g = (x0 >= x0[..., [1, 2, 0]]).astype(F32)          # step(x0.yzx, x0.xyz)
-        lz = (F32(1) - g)[..., [2, 0, 1]]                    # l.zxy
+        g = (x0 >= x0[..., [1, 2, 0]]).astype(F32)  # step(x0.yzx, x0.xyz)
+        lz = (F32(1) - g)[..., [2, 0, 1]]  # l.zxy
         offs = [np.zeros_like(x0), np.minimum(g, lz), np.maximum(g, lz), np.ones_like(x0)]
     else:
         # rank[k] = number of components that x0[k] beats (ties go to the lower index)
         x, y, z, w = (x0[..., k] for k in range(4))
         gxy, gxz, gxw = (x >= y), (x >= z), (x >= w)
         gyz, gyw, gzw = (y >= z), (y >= w), (z >= w)
-        rank = np.stack([gxy.astype(F32) + gxz + gxw,
-                         (~gxy).astype(F32) + gyz + gyw,
-                         (~gxz).astype(F32) + (~gyz) + gzw,
-                         (~gxw).astype(F32) + (~gyw) + (~gzw)], axis=-1).astype(F32)
+        rank = np.stack(
+            [
+                gxy.astype(F32) + gxz + gxw,
+                (~gxy).astype(F32) + gyz + gyw,
+                (~gxz).astype(F32) + (~gyz) + gzw,
+                (~gxw).astype(F32) + (~gyw) + (~gzw),
+            ],
+            axis=-1,
+        ).astype(F32)
         offs = [np.zeros_like(x0)]
         for k in (3, 2, 1):
             offs.append(np.clip(rank - F32(k - 1), F32(0), F32(1)))
@@ -302,8 +320,9 @@ def noise_by_type(p: np.ndarray, dim: int, type_: int) -> np.ndarray:
     return simplex_noise(p, dim)
 
 
-def _octaves(p: np.ndarray, dim: int, type_: int, octaves: int, gain: float,
-             lacunarity: float, turb: bool) -> np.ndarray:
+def _octaves(
+    p: np.ndarray, dim: int, type_: int, octaves: int, gain: float, lacunarity: float, turb: bool
+) -> np.ndarray:
     p = np.asarray(p, F32)
     total = np.zeros(p.shape[:-1], F32)
     amp, norm = F32(1), F32(0)
@@ -316,13 +335,25 @@ def _octaves(p: np.ndarray, dim: int, type_: int, octaves: int, gain: float,
     return (total / norm).astype(F32) if norm > 0 else total
 
 
-def fbm(p: np.ndarray, dim: int, type_: int, octaves: int = 6, gain: float = 0.5,
-        lacunarity: float = 2.0) -> np.ndarray:
+def fbm(
+    p: np.ndarray,
+    dim: int,
+    type_: int,
+    octaves: int = 6,
+    gain: float = 0.5,
+    lacunarity: float = 2.0,
+) -> np.ndarray:
     """Fractal Brownian motion: sum gain^k noise(lacunarity^k p + shift_k) / sum gain^k."""
     return _octaves(p, dim, type_, octaves, gain, lacunarity, False)
 
 
-def turbulence(p: np.ndarray, dim: int, type_: int, octaves: int = 6, gain: float = 0.5,
-               lacunarity: float = 2.0) -> np.ndarray:
+def turbulence(
+    p: np.ndarray,
+    dim: int,
+    type_: int,
+    octaves: int = 6,
+    gain: float = 0.5,
+    lacunarity: float = 2.0,
+) -> np.ndarray:
     """Like fbm but summing |noise|; in [0, 1]."""
     return _octaves(p, dim, type_, octaves, gain, lacunarity, True)
