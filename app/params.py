@@ -18,12 +18,31 @@ from app.color import srgb_to_linear
 from app.errors import ParamError
 
 #: number of float components of each vector-like type
-_COMPONENTS = {"float": 1, "int": 1, "bool": 1, "vec2": 2, "vec3": 3, "vec4": 4,
-               "color": 3, "color4": 4, "enum": 1, "texture": 1}
+_COMPONENTS = {
+    "float": 1,
+    "int": 1,
+    "bool": 1,
+    "vec2": 2,
+    "vec3": 3,
+    "vec4": 4,
+    "color": 3,
+    "color4": 4,
+    "enum": 1,
+    "texture": 1,
+}
 #: the GLSL type moderngl reports for the uniform of each parameter type (see Schema.check_program)
-GLSL_TYPES = {"float": ("float",), "int": ("int", "uint"), "bool": ("bool", "int"),
-              "vec2": ("vec2",), "vec3": ("vec3",), "vec4": ("vec4",), "color": ("vec3",),
-              "color4": ("vec4",), "enum": ("int", "uint"), "texture": ("sampler2D",)}
+GLSL_TYPES = {
+    "float": ("float",),
+    "int": ("int", "uint"),
+    "bool": ("bool", "int"),
+    "vec2": ("vec2",),
+    "vec3": ("vec3",),
+    "vec4": ("vec4",),
+    "color": ("vec3",),
+    "color4": ("vec4",),
+    "enum": ("int", "uint"),
+    "texture": ("sampler2D",),
+}
 _ID_RE = re.compile(r"^[a-z][a-z0-9_]*$")
 _HEX_RE = re.compile(r"^#?([0-9a-fA-F]{6}|[0-9a-fA-F]{8})$")
 
@@ -67,7 +86,9 @@ class Param:
         if not self.label:
             object.__setattr__(self, "label", self.id.replace("_", " ").capitalize())
         if not self.uniform:
-            object.__setattr__(self, "uniform", "u_" + self.id)
+            object.__setattr__(
+                self, "uniform", ("t_" if self.type == "texture" else "u_") + self.id
+            )
         if self.soft_min is None:
             object.__setattr__(self, "soft_min", self.min)
         if self.soft_max is None:
@@ -94,21 +115,30 @@ class Param:
             return "true or false"
         lo = "-inf" if self.min is None else _fmt(self.min)
         hi = "inf" if self.max is None else _fmt(self.max)
-        kind = "an integer" if self.type == "int" else (
-            f"{self.components} numbers" if self.is_vector else "a number")
+        kind = (
+            "an integer"
+            if self.type == "int"
+            else (f"{self.components} numbers" if self.is_vector else "a number")
+        )
         return f"{kind} in [{lo}, {hi}]"
 
     # --- validation ---------------------------------------------------------------------
     def validate(self, value: Value, _where: str = "value") -> Value:
         """Return ``value`` normalised (tuple for vectors), or raise :class:`ParamError`."""
+
         def fail(why: str) -> ParamError:
-            return ParamError(f"parameter '{self.id}': {_where} {value!r} {why}; "
-                              f"expected {self.range_text()}.")
+            return ParamError(
+                f"parameter '{self.id}': {_where} {value!r} {why}; expected {self.range_text()}."
+            )
 
         t = self.type
         if t in ("enum", "texture"):
-            if isinstance(value, int) and not isinstance(value, bool) and t == "enum" \
-                    and 0 <= value < len(self.choices):
+            if (
+                isinstance(value, int)
+                and not isinstance(value, bool)
+                and t == "enum"
+                and 0 <= value < len(self.choices)
+            ):
                 return self.choices[value]
             if not isinstance(value, str) or value not in self.choices:
                 raise fail("is not a known choice")
@@ -153,12 +183,14 @@ class Param:
 
     def clamp(self, value: Value) -> Value:
         """Clamp a numeric value into the hard range (for typed GUI input)."""
+
         def c(x: float) -> float:
             if self.min is not None:
                 x = max(self.min, x)
             if self.max is not None:
                 x = min(self.max, x)
             return x
+
         if self.is_vector:
             return tuple(c(float(x)) for x in value)
         if self.type == "int":
@@ -180,27 +212,35 @@ class Param:
                 return True
             if low in ("0", "false", "no", "off"):
                 return False
-            raise ParamError(f"parameter '{self.id}': {text!r} is not a boolean; "
-                             "expected true/false, on/off, yes/no or 1/0.")
+            raise ParamError(
+                f"parameter '{self.id}': {text!r} is not a boolean; "
+                "expected true/false, on/off, yes/no or 1/0."
+            )
         if t in ("color", "color4") and _HEX_RE.match(s):
             h = s.lstrip("#")
-            rgba = [int(h[i:i + 2], 16) / 255.0 for i in range(0, len(h), 2)]
+            rgba = [int(h[i : i + 2], 16) / 255.0 for i in range(0, len(h), 2)]
             if t == "color" and len(rgba) == 4:
-                raise ParamError(f"parameter '{self.id}': {text!r} has an alpha component "
-                                 "but this colour is RGB; use #rrggbb.")
+                raise ParamError(
+                    f"parameter '{self.id}': {text!r} has an alpha component "
+                    "but this colour is RGB; use #rrggbb."
+                )
             return self.validate(rgba)
         parts = [p for p in re.split(r"[,\s]+", s) if p]
         try:
             nums = [float(p) for p in parts]
         except ValueError:
-            raise ParamError(f"parameter '{self.id}': {text!r} is not "
-                             f"{'a colour (#rrggbb or r,g,b)' if t.startswith('color') else 'a number list' if self.is_vector else 'a number'}; "
-                             f"expected {self.range_text()}.") from None
+            raise ParamError(
+                f"parameter '{self.id}': {text!r} is not "
+                f"{'a colour (#rrggbb or r,g,b)' if t.startswith('color') else 'a number list' if self.is_vector else 'a number'}; "
+                f"expected {self.range_text()}."
+            ) from None
         if self.is_vector:
             return self.validate(nums)
         if len(nums) != 1:
-            raise ParamError(f"parameter '{self.id}': {text!r} is not a single number; "
-                             f"expected {self.range_text()}.")
+            raise ParamError(
+                f"parameter '{self.id}': {text!r} is not a single number; "
+                f"expected {self.range_text()}."
+            )
         v = nums[0]
         return self.validate(int(v) if t == "int" and v.is_integer() else v)
 
@@ -229,11 +269,21 @@ class Param:
 
     def to_json(self) -> dict[str, Any]:
         """The declaration as JSON (for ``shaderplay list --json``)."""
-        d = {"id": self.id, "type": self.type, "label": self.label,
-             "default": list(self.default) if isinstance(self.default, tuple) else self.default,
-             "min": self.min, "max": self.max, "soft_min": self.soft_min,
-             "soft_max": self.soft_max, "step": self.step, "log": self.log,
-             "group": self.group, "help": self.help, "uniform": self.uniform}
+        d = {
+            "id": self.id,
+            "type": self.type,
+            "label": self.label,
+            "default": list(self.default) if isinstance(self.default, tuple) else self.default,
+            "min": self.min,
+            "max": self.max,
+            "soft_min": self.soft_min,
+            "soft_max": self.soft_max,
+            "step": self.step,
+            "log": self.log,
+            "group": self.group,
+            "help": self.help,
+            "uniform": self.uniform,
+        }
         if self.choices:
             d["choices"] = list(self.choices)
         return d
@@ -245,14 +295,15 @@ def _fmt(x: float) -> str:
 
 # --- constructors: the one-line declarations effects use -------------------------------------
 
-def Float(id: str, default: float, min: float | None = None, max: float | None = None,
-          **kw: Any) -> Param:
+
+def Float(
+    id: str, default: float, min: float | None = None, max: float | None = None, **kw: Any
+) -> Param:
     """A float slider."""
     return Param(id, "float", default, min=min, max=max, **kw)
 
 
-def Int(id: str, default: int, min: int | None = None, max: int | None = None,
-        **kw: Any) -> Param:
+def Int(id: str, default: int, min: int | None = None, max: int | None = None, **kw: Any) -> Param:
     """An integer slider."""
     return Param(id, "int", default, min=min, max=max, **kw)
 
@@ -267,8 +318,9 @@ def Color(id: str, default: Sequence[float], alpha: bool = False, **kw: Any) -> 
     return Param(id, "color4" if alpha else "color", tuple(default), **kw)
 
 
-def Vec(id: str, default: Sequence[float], min: float | None = None,
-        max: float | None = None, **kw: Any) -> Param:
+def Vec(
+    id: str, default: Sequence[float], min: float | None = None, max: float | None = None, **kw: Any
+) -> Param:
     """A 2-4 component vector drag."""
     return Param(id, f"vec{len(default)}", tuple(default), min=min, max=max, **kw)
 
@@ -338,8 +390,9 @@ class Schema:
         for item in items:
             pid, sep, text = item.partition("=")
             if not sep:
-                raise ParamError(f"--param {item!r} is not of the form ID=VALUE "
-                                 f"(for example {self._example()}).")
+                raise ParamError(
+                    f"--param {item!r} is not of the form ID=VALUE (for example {self._example()})."
+                )
             out[pid.strip()] = self[pid.strip()].parse(text)
         return out
 
@@ -350,8 +403,11 @@ class Schema:
 
     def diff_from_defaults(self, values: Mapping[str, Value]) -> dict[str, Value]:
         """Only the values that differ from the defaults (what a preset stores)."""
-        return {pid: v for pid, v in values.items()
-                if pid in self.params and v != self.params[pid].default}
+        return {
+            pid: v
+            for pid, v in values.items()
+            if pid in self.params and v != self.params[pid].default
+        }
 
     def uniforms(self, values: Mapping[str, Value]) -> dict[str, Any]:
         """uniform name -> value ready for upload (textures excluded: the host binds them)."""
@@ -367,11 +423,15 @@ class Schema:
             if p.extra.get("host_only"):
                 continue
             if p.uniform not in active:
-                warnings.append(f"{self.owner}: parameter '{p.id}' has no active uniform "
-                                f"'{p.uniform}' in the linked program (unused or misspelt?)")
+                warnings.append(
+                    f"{self.owner}: parameter '{p.id}' has no active uniform "
+                    f"'{p.uniform}' in the linked program (unused or misspelt?)"
+                )
             elif active[p.uniform] not in GLSL_TYPES[p.type]:
-                warnings.append(f"{self.owner}: parameter '{p.id}' is {p.type} but uniform "
-                                f"'{p.uniform}' is {active[p.uniform]}")
+                warnings.append(
+                    f"{self.owner}: parameter '{p.id}' is {p.type} but uniform "
+                    f"'{p.uniform}' is {active[p.uniform]}"
+                )
         return warnings
 
     def to_json(self) -> list[dict[str, Any]]:
