@@ -132,6 +132,15 @@ def face_areas(positions: np.ndarray, faces: np.ndarray) -> np.ndarray:
 # --------------------------------------------------------------------------- welding
 
 
+def _mix64(x: np.ndarray) -> None:
+    """SplitMix64 finaliser, in place on a uint64 array (wrapping arithmetic)."""
+    x ^= x >> np.uint64(30)
+    x *= np.uint64(0xBF58476D1CE4E5B9)
+    x ^= x >> np.uint64(27)
+    x *= np.uint64(0x94D049BB133111EB)
+    x ^= x >> np.uint64(31)
+
+
 def _weld(positions: np.ndarray, tol: float) -> tuple[np.ndarray, np.ndarray]:
     """Return (compact welded id per vertex (N,), canonical original index per welded id (U,))."""
     p = _as_positions(positions)
@@ -151,12 +160,10 @@ def _weld(positions: np.ndarray, tol: float) -> tuple[np.ndarray, np.ndarray]:
     # Group equal rows by sorting a 64-bit hash (one fast sort instead of a
     # 3-pass lexsort).  Rows with equal hashes are then compared exactly; any
     # collision between different rows falls back to the lexsort.
-    u0, u1, u2 = (k.view(np.uint64) for k in (k0, k1, k2))
-    h = u0 * np.uint64(0x9E3779B97F4A7C15)
-    h ^= u1 * np.uint64(0xC2B2AE3D27D4EB4F)
-    h = (h ^ (h >> np.uint64(29))) * np.uint64(0x165667B19E3779F9)
-    h ^= u2 * np.uint64(0xD6E8FEB86659FD93)
-    h ^= h >> np.uint64(32)
+    h = np.full(n, 0x243F6A8885A308D3, dtype=np.uint64)
+    for k in (k0, k1, k2):
+        h ^= k.view(np.uint64)
+        _mix64(h)
     order = np.argsort(h)
     hs = h[order]
     same = hs[1:] == hs[:-1]
@@ -246,6 +253,8 @@ def _half_edges(faces: np.ndarray, positions: np.ndarray | None, tol: float) -> 
     if m and (f.min() < 0 or f.max() >= len(compact)):
         raise IndexError("face index out of range of positions")
     nw = max(len(canon), 1)
+    if nw > 2**31:
+        raise ValueError("more than 2**31 distinct vertices")
 
     # Half-edge h = 3*face + k runs from corner k to corner k+1.
     cf = compact[f]
@@ -386,7 +395,7 @@ _cache_lock = threading.Lock()
 def _digest(arr: np.ndarray) -> bytes:
     """Content hash of an array including shape and dtype."""
     a = np.ascontiguousarray(arr)
-    h = hashlib.blake2b(digest_size=16)
+    h = hashlib.sha256()  # hardware-accelerated on most CPUs: ~1.3 GB/s
     h.update(str((a.shape, a.dtype.str)).encode())
     h.update(memoryview(a).cast("B"))
     return h.digest()

@@ -248,6 +248,14 @@ def test_weld_map_tolerance_and_negative_zero() -> None:
     np.testing.assert_array_equal(topo.weld_map(pos.astype(np.float32)), [0, 0, 2, 2, 4])
 
 
+def test_weld_hash_collision_falls_back_to_lexsort(monkeypatch: pytest.MonkeyPatch) -> None:
+    pos, faces = torus(12, 6)
+    expected = topo.weld_map(pos)
+    monkeypatch.setattr(topo, "_mix64", lambda x: x.fill(0))  # every row collides
+    np.testing.assert_array_equal(topo.weld_map(pos), expected)
+    assert topo.build_adjacency(faces, pos).boundary_edges == 0
+
+
 def test_nonmanifold_edge_is_paired_deterministically() -> None:
     # Three fins sharing edge (0, 1).
     pos = np.array([[0, 0, 0], [1, 0, 0], [0.5, 1, 0], [0.5, -1, 0], [0.5, 0, 1]], dtype=float)
