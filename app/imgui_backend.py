@@ -684,7 +684,31 @@ class ImguiLayer:
         """Create a layer for a moderngl-window window (uses ``wnd.ctx``, ``wnd.keys``, ``wnd.mouse``)."""
         layer = cls(wnd.ctx, keys=wnd.keys, mouse=wnd.mouse, ini_filename=ini_filename)
         layer.events.resize(*wnd.size, *wnd.buffer_size)
+        layer._hook_focus_and_leave(wnd)
         return layer
+
+    def _hook_focus_and_leave(self, wnd: Any) -> None:
+        """Chain focus / cursor-leave callbacks that moderngl-window does not forward (glfw only)."""
+        native = getattr(wnd, "_window", None)
+        if getattr(wnd, "name", "") != "glfw" or native is None:
+            return
+        import glfw
+
+        events = self.events
+        mglw_focus = wnd.glfw_window_focus
+
+        def on_focus(window: Any, focused: int) -> None:
+            mglw_focus(window, focused)
+            if not self._destroyed:
+                events.focus_event(bool(focused))
+
+        def on_enter(window: Any, entered: int) -> None:
+            if not entered and not self._destroyed:
+                events.mouse_leave_event()
+
+        self._glfw_callbacks = (on_focus, on_enter)  # keep the closures alive
+        glfw.set_window_focus_callback(native, on_focus)
+        glfw.set_cursor_enter_callback(native, on_enter)
 
     @property
     def io(self) -> imgui.IO:

@@ -455,6 +455,41 @@ def test_user_texture_image(app):
     tex.release()
 
 
+def test_implot_frame_time_graph_and_big_meshes(app):
+    # implot context exists; a frame-time graph plus a >65k-vertex draw list render correctly
+    dts = (16.0 + 4.0 * np.sin(np.linspace(0, 12, 240))).astype(np.float32)
+
+    def build(a: GuiApp) -> None:
+        imgui.set_next_window_pos((10, 10))
+        imgui.set_next_window_size((460, 300))
+        imgui.begin("Frame time")
+        if implot.begin_plot("##dt", (440, 200)):
+            implot.plot_line("ms", dts)
+            implot.end_plot()
+        a.rects["plot"] = rect()
+        dl = imgui.get_window_draw_list()
+        for i in range(3000):  # ~3000 * 24 vertices, more than 16-bit indices can address
+            x = 20 + (i % 100) * 4.3
+            y = 250 + (i // 100) * 1.5
+            dl.add_circle_filled((x, y), 1.5, 0xFF00FF00, 12)
+        imgui.end()
+
+    app.build = build
+    vp = app.wnd.fbo.viewport
+    frames(app, 3)
+    assert app.wnd.fbo.viewport == vp and app.wnd.fbo.scissor == (0, 0, *app.wnd.fbo.size)
+    img = read_rgb(app.wnd.fbo)
+    from PIL import Image
+
+    Image.fromarray(img).save(SCREENSHOT.with_name("imgui_check_implot.png"))
+    x1, y1, x2, y2 = (int(v) for v in app.rects["plot"])
+    plot = img[y1:y2, x1:x2].astype(np.int16)
+    assert len(np.unique(plot.reshape(-1, 3), axis=0)) > 20  # frame, grid, labels, line
+    green = (img[..., 1] > 200) & (img[..., 0] < 60) & (img[..., 2] < 60)
+    assert green[245:300, 15:450].sum() > 2000
+    assert imgui.get_draw_data().total_vtx_count > 65536
+
+
 def test_texture_destroy_requests_release_gl_textures(app):
     r = app.gui.renderer
     created: list[moderngl.Texture] = []
@@ -564,6 +599,7 @@ def test_glfw_window_under_xvfb(xvfb, tmp_path):
         assert result["clicks"] == 1
         assert result["text"] == "hello"
         assert result["value"] == 42.5
+        assert result["captured_over"] and not result["captured_after_leave"]
 
 
 def _glfw_child(png: str) -> None:
@@ -630,6 +666,10 @@ def _glfw_child(png: str) -> None:
                 xdo("type", "--delay", "20", ch)
             xdo("key", "Return")
             run(4)
+            xdo("mousemove", "--window", w, "100", "100")
+            over = app.gui.want_capture_mouse
+            xdo("mousemove", "700", "550")  # leave the window: imgui must let go of the mouse
+            result.update(captured_over=over, captured_after_leave=app.gui.want_capture_mouse)
             result.update(
                 xdotool=True, clicks=state.clicks, text=state.text, value=float(state.value)
             )
