@@ -678,6 +678,50 @@ def _glfw_child(png: str) -> None:
     print(json.dumps(result))
 
 
+def test_pyglet_key_map_under_xvfb(xvfb):
+    env = {**os.environ, "DISPLAY": xvfb}
+    res = subprocess.run(
+        [sys.executable, __file__, "pyglet-keys"],
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
+    assert res.returncode == 0, res.stdout + res.stderr
+    assert json.loads(res.stdout.strip().splitlines()[-1]) == {"missing": []}
+
+
+def _pyglet_keys_child() -> None:
+    """Print which pyglet key codes do not map to the expected imgui keys (pyglet needs X)."""
+    from moderngl_window.context.pyglet.keys import Keys
+    from pyglet.window import key
+
+    from app.imgui_backend import ImguiEvents
+
+    ctx = imgui.create_context()
+    km = ImguiEvents(Keys, context=ctx).key_map
+    expected = {
+        "A": imgui.Key.a,
+        "_7": imgui.Key._7,
+        "F5": imgui.Key.f5,
+        "ENTER": imgui.Key.enter,
+        "NUM_ENTER": imgui.Key.keypad_enter,
+        "LCTRL": imgui.Key.left_ctrl,
+        "RCTRL": imgui.Key.right_ctrl,
+        "LALT": imgui.Key.left_alt,
+        "RSHIFT": imgui.Key.right_shift,
+        "BACKSPACE": imgui.Key.backspace,
+        "DELETE": imgui.Key.delete,
+        "PAGEUP": imgui.Key.page_up,
+        "HOME": imgui.Key.home,
+    }
+    missing = [n for n, k in expected.items() if km.get(getattr(key, n)) != k]
+    imgui.destroy_context(ctx)
+    print(json.dumps({"missing": missing}))
+
+
 if __name__ == "__main__":
     if len(sys.argv) == 3 and sys.argv[1] == "glfw-child":
         _glfw_child(sys.argv[2])
+    elif len(sys.argv) == 2 and sys.argv[1] == "pyglet-keys":
+        _pyglet_keys_child()
