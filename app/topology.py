@@ -334,7 +334,7 @@ class Adjacency:
     """GL_TRIANGLES_ADJACENCY buffer plus diagnostics (arrays are read-only)."""
 
     indices: np.ndarray  # (M, 6) uint32: [v0, a01, v1, a12, v2, a20]
-    boundary: np.ndarray  # (M, 3) bool: edge k = (v_k, v_{k+1}) has no neighbour
+    boundary: np.ndarray  # (M, 3) bool: edge k = (v_k, v_{k+1}) has no neighbour (or is degenerate)
     boundary_edges: int  # open half-edges (excluding degenerate ones)
     nonmanifold_edges: int  # welded edges shared by 3+ faces
     inconsistent_pairs: int  # neighbour pairs whose winding disagrees
@@ -397,7 +397,7 @@ def _digest(arr: np.ndarray) -> bytes:
     a = np.ascontiguousarray(arr)
     h = hashlib.sha256()  # hardware-accelerated on most CPUs: ~1.3 GB/s
     h.update(str((a.shape, a.dtype.str)).encode())
-    h.update(memoryview(a).cast("B"))
+    h.update(a.reshape(-1).view(np.uint8))  # raw bytes, no copy; fine when empty
     return h.digest()
 
 

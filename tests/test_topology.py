@@ -291,6 +291,17 @@ def test_empty_mesh() -> None:
     assert res.indices.shape == (0, 6)
     assert topo.edge_list(np.zeros((0, 3), np.int64))[0].shape == (0, 2)
     assert topo.silhouette_edges(np.zeros((0, 3)), np.zeros((0, 3), np.int64), np.ones(3)) == set()
+    cached = topo.cached_adjacency(
+        "empty", np.zeros((0, 3), np.uint32), np.zeros((0, 3), np.float32)
+    )
+    assert cached.indices.shape == (0, 6)
+
+
+def test_float32_uint32_mesh_like_app_meshes() -> None:
+    pos, faces = torus(20, 10)
+    res = topo.build_adjacency(faces.astype(np.uint32), pos.astype(np.float32))
+    assert res.boundary_edges == 0
+    np.testing.assert_array_equal(res.indices, topo.adjacency_indices(faces, pos))
 
 
 def test_cache_hits_and_is_read_only() -> None:
@@ -455,3 +466,102 @@ def test_models_silhouette_vs_brute_force(name: str) -> None:
     centre = (pos.min(0) + pos.max(0)) / 2
     eye = centre + np.array([0.3, 0.4, 1.0]) * 3 * np.ptp(pos, axis=0).max()
     assert topo.silhouette_edges(pos, faces, eye) == brute_silhouette(pos, faces, eye)
+
+
+# --------------------------------------------------------------------------- GL round trip (llvmpipe is enough)
+
+GS_VERT = """
+#version 330
+in vec3 in_pos;
+out vec3 v_pos;
+flat out int v_id;
+void main() { v_pos = in_pos; v_id = gl_VertexID; gl_Position = vec4(in_pos, 1.0); }
+"""
+
+GS_GEOM = """
+#version 330
+layout(triangles_adjacency) in;
+layout(points, max_vertices = 3) out;
+in vec3 v_pos[];
+flat in int v_id[];
+uniform vec3 eye;
+uniform int mode;  // 0: silhouette edges of front faces, 1: per-edge boundary test
+flat out ivec3 rec;
+void main() {
+    vec3 n = cross(v_pos[2] - v_pos[0], v_pos[4] - v_pos[0]);
+    bool front = dot(eye - v_pos[0], n) > 0.0;
+    for (int k = 0; k < 3; ++k) {
+        int c0 = 2 * k, ca = 2 * k + 1, c1 = (2 * k + 2) % 6, opp = (2 * k + 4) % 6;
+        bool open_edge = v_id[ca] == v_id[opp];  // the documented boundary test
+        if (mode == 1) { rec = ivec3(gl_PrimitiveIDIn, k, open_edge ? 1 : 0); EmitVertex(); continue; }
+        vec3 n_adj = cross(v_pos[c0] - v_pos[c1], v_pos[ca] - v_pos[c1]);  // neighbour (v1, v0, a)
+        if (front && dot(eye - v_pos[c0], n_adj) < 0.0) { rec = ivec3(v_id[c0], v_id[c1], 0); EmitVertex(); }
+    }
+}
+"""
+
+
+def gl_context():
+    """A headless GL 3.3+ context, or skip."""
+    moderngl = pytest.importorskip("moderngl")
+    for kw in ({"backend": "egl"}, {}):
+        try:
+            return moderngl, moderngl.create_standalone_context(require=330, **kw)
+        except Exception:  # noqa: BLE001, PERF203 - any backend failure means "no GL here"
+            continue
+    pytest.skip("no headless OpenGL 3.3 context (EGL/osmesa) available")
+
+
+def run_gs(pos: np.ndarray, faces: np.ndarray, eye: np.ndarray, mode: int) -> np.ndarray:
+    """Feed the adjacency buffer through a real geometry shader and read back its records."""
+    moderngl, ctx = gl_context()
+    adj = topo.adjacency_indices(faces, pos)
+    ctx.simple_framebuffer((4, 4)).use()  # surfaceless EGL has no default framebuffer
+    prog = ctx.program(vertex_shader=GS_VERT, geometry_shader=GS_GEOM, varyings=["rec"])
+    prog["eye"].value = tuple(float(x) for x in eye)
+    prog["mode"].value = mode
+    vbo = ctx.buffer(pos.astype("f4").tobytes())
+    ibo = ctx.buffer(np.ascontiguousarray(adj).tobytes())
+    vao = ctx.vertex_array(prog, [(vbo, "3f", "in_pos")], index_buffer=ibo, index_element_size=4)
+    out = ctx.buffer(reserve=len(faces) * 3 * 12)
+    query = ctx.query(primitives=True)
+    with query:
+        vao.transform(out, mode=moderngl.TRIANGLES_ADJACENCY, vertices=adj.size)
+    recs = np.frombuffer(out.read(), dtype=np.int32).reshape(-1, 3)[: query.primitives]
+    ctx.release()
+    return recs
+
+
+def open_torus() -> tuple[np.ndarray, np.ndarray]:
+    """Torus with a band of faces removed, so it has boundaries, seams and silhouettes."""
+    pos, faces = torus(32, 16)
+    keep = np.ones(len(faces), bool)
+    half = len(faces) // 2
+    for base in (0, half):  # both triangles of quads in rows i = 3..5
+        keep[base + 3 * 16 : base + 6 * 16] = False
+    return pos, faces[keep]
+
+
+def test_gs_boundary_test_matches_mask() -> None:
+    pos, faces = open_torus()
+    res = topo.build_adjacency(faces, pos)
+    assert res.boundary_edges > 0
+    recs = run_gs(pos, faces, np.zeros(3), mode=1)
+    assert len(recs) == 3 * len(faces)
+    got = np.zeros((len(faces), 3), bool)
+    got[recs[:, 0], recs[:, 1]] = recs[:, 2] == 1
+    np.testing.assert_array_equal(got, res.boundary)
+
+
+@pytest.mark.parametrize("eye", [[6.0, 1.0, 2.0], [0.5, -5.0, 3.0]])
+def test_gs_silhouette_matches_cpu_reference(eye: list[float]) -> None:
+    pos, faces = open_torus()
+    e = np.array(eye)
+    recs = run_gs(pos, faces, e, mode=0)
+    weld = topo.weld_map(pos)
+    gpu = topo.as_edge_set(weld[recs[:, :2]])
+    assert len(gpu) == len(recs)  # each silhouette edge emitted once (by its front face)
+    strict = topo.silhouette_edges(pos, faces, e, 1e-4, include_boundary=True)
+    loose = topo.silhouette_edges(pos, faces, e, -1e-4, include_boundary=True)
+    assert strict <= gpu <= loose  # float32 GPU vs float64 CPU, up to near-tangent faces
+    assert any(b in gpu for b in topo.as_edge_set(topo.boundary_edges(faces, pos)))
