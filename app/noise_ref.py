@@ -252,7 +252,8 @@ def _simplex_corners(
         ).astype(F32)
         offs = [np.zeros_like(x0), i1, np.ones_like(x0)]
     elif dim == 3:
-        g = (x0 >= x0[..., [1, 2, 0]]).astype(F32)  # step(x0.yzx, x0.xyz)
+        g = (x0 >= x0[..., [1, 2, 0]]).astype(F32)  # (x>=y, y>=z, z>x): the strict z>x
+        g[..., 2] = x0[..., 2] > x0[..., 0]  # breaks the x=y=z tie (else i1 = 0, degenerate)
         lz = (F32(1) - g)[..., [2, 0, 1]]  # l.zxy
         offs = [np.zeros_like(x0), np.minimum(g, lz), np.maximum(g, lz), np.ones_like(x0)]
     else:

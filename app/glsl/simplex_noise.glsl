@@ -81,7 +81,9 @@ vec3 simplex_noise_grad(vec2 p) {
 float simplex_noise(vec3 p) {
     vec3 s = floor(p + (p.x + p.y + p.z) * SP_SIMPLEX_F3);
     vec3 x0 = p - s + (s.x + s.y + s.z) * SP_SIMPLEX_G3;
-    vec3 g = step(x0.yzx, x0.xyz);
+    // g = (x>=y, y>=z, z>x): the strict last test breaks the x=y=z tie, where three
+    // cyclic >= tests would all pass and give a degenerate corner (i1 = 0)
+    vec3 g = vec3(step(x0.yz, x0.xy), x0.z > x0.x ? 1.0 : 0.0);
     vec3 l = 1.0 - g;
     vec3 i1 = min(g, l.zxy);
     vec3 i2 = max(g, l.zxy);
@@ -102,7 +104,9 @@ float simplex_noise(vec3 p) {
 vec4 simplex_noise_grad(vec3 p) {
     vec3 s = floor(p + (p.x + p.y + p.z) * SP_SIMPLEX_F3);
     vec3 x0 = p - s + (s.x + s.y + s.z) * SP_SIMPLEX_G3;
-    vec3 g = step(x0.yzx, x0.xyz);
+    // g = (x>=y, y>=z, z>x): the strict last test breaks the x=y=z tie, where three
+    // cyclic >= tests would all pass and give a degenerate corner (i1 = 0)
+    vec3 g = vec3(step(x0.yz, x0.xy), x0.z > x0.x ? 1.0 : 0.0);
     vec3 l = 1.0 - g;
     vec3 i1 = min(g, l.zxy);
     vec3 i2 = max(g, l.zxy);
