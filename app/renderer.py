@@ -139,14 +139,16 @@ class EffectRuntime:
     # --- programs --------------------------------------------------------------------------
     def shader_path(self, name: str) -> Path:
         p = self.folder / name
-        return p if p.exists() else GLSL_DIR / name
+        # a deleted effect file stays the effect's (not a same-named app/glsl file)
+        return p if p.exists() or not (GLSL_DIR / name).exists() else GLSL_DIR / name
 
     def build(self, only: set[Path] | None = None) -> BuildResult:
         """Compile every program (or those using a file in ``only``); keep the last good ones."""
         errors: dict[str, ShaderError] = {}
         attempted: set[str] = set()
         for pname, spec in self.effect.programs.items():
-            if only is not None and pname in self.builds and \
+            # a program in error is retried on any change: its new file set is unknown
+            if only is not None and pname in self.builds and pname not in self.errors and \
                     not (set(self.builds[pname].files) & only):
                 continue
             attempted.add(pname)
