@@ -226,15 +226,16 @@ def load_mesh(path: Path) -> Mesh:
             raise MeshError(f"mesh file {path} holds no triangle meshes.")
         loaded = trimesh.util.concatenate(geoms) if len(geoms) > 1 else geoms[0]
     if not isinstance(loaded, trimesh.Trimesh):
-        raise MeshError(f"mesh file {path} holds a {type(loaded).__name__}, not triangles "
-                        "(a point cloud or lines cannot be shaded).")
+        raise MeshError(f"mesh file {path} has no faces (it holds a {type(loaded).__name__}: "
+                        "points or lines cannot be shaded).")
     v = np.asarray(loaded.vertices, dtype=np.float64)
     f = np.asarray(loaded.faces, dtype=np.int64)
     if len(f) == 0 or len(v) == 0:
         raise MeshError(f"mesh file {path} has no faces.")
     if not np.isfinite(v).all():
         bad = int((~np.isfinite(v)).any(1).sum())
-        raise MeshError(f"mesh file {path} has {bad} vertices with NaN or infinite coordinates.")
+        raise MeshError(f"mesh file {path} has {bad} vert{'ex' if bad == 1 else 'ices'} with NaN "
+                        "or infinite coordinates.")
     if f.min() < 0 or f.max() >= len(v):
         raise MeshError(f"mesh file {path} has faces referring to vertices that do not exist.")
     uvs = None

@@ -143,11 +143,8 @@ def load_effect_class(name: str, folder: Path, class_name: str | None = None) ->
         spec.loader.exec_module(module)
     except Exception as err:  # a plugin's bug must not take the host down
         sys.modules.pop(mod_name, None)
-        tb = traceback.format_exception(err)
-        # keep the frames inside the plugin; the importlib frames are noise
-        lines = [ln for ln in tb if "importlib" not in ln and "<frozen" not in ln]
         raise EffectError(f"effect '{name}' failed to import from {path}: "
-                          f"{type(err).__name__}: {err}\n" + "".join(lines[-6:]).rstrip()) from None
+                          + plugin_traceback(err, folder)) from None
     candidates = [v for k, v in vars(module).items()
                   if isinstance(v, type) and issubclass(v, Effect) and v is not Effect
                   and v.__module__ == mod_name and (class_name is None or k == class_name)]
@@ -160,6 +157,17 @@ def load_effect_class(name: str, folder: Path, class_name: str | None = None) ->
     cls.folder = folder
     _check_class(cls, path)
     return cls
+
+
+def plugin_traceback(err: BaseException, folder: Path) -> str:
+    """The exception and the traceback frames that lie inside the plugin's folder."""
+    frames = [f for f in traceback.extract_tb(err.__traceback__)
+              if Path(f.filename).resolve().is_relative_to(folder.resolve())]
+    if isinstance(err, SyntaxError) and err.filename:
+        where = f"\n  File \"{err.filename}\", line {err.lineno}\n    {(err.text or '').rstrip()}"
+        return f"SyntaxError: {err.msg}{where}"
+    text = "".join(traceback.format_list(frames)).rstrip()
+    return f"{type(err).__name__}: {err}" + (f"\n{text}" if text else "")
 
 
 def _check_class(cls: type[Effect], path: Path) -> None:

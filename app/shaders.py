@@ -175,7 +175,7 @@ def preprocess(path: Path, defines: dict[str, Any] | None = None,
                                       "the main shader file, not inside an included file.")
                 out.append(ln)
                 continue
-            target = _resolve_include(m.group(1), p, dirs, chain)
+            target = _resolve_include(m.group(1), p, n, dirs, chain)
             if target in chain or target == p:
                 cycle = " -> ".join(display_path(c) for c in [*chain, p, target])
                 raise ShaderError(f"{display_path(p)}:{n}: include cycle: {cycle}.")
@@ -187,14 +187,17 @@ def preprocess(path: Path, defines: dict[str, Any] | None = None,
     return Preprocessed("\n".join(out) + "\n", files)
 
 
-def _resolve_include(name: str, including: Path, dirs: list[Path], chain: list[Path]) -> Path:
-    for base in [including.parent, *dirs]:
+def _resolve_include(name: str, including: Path, line: int, dirs: list[Path],
+                     chain: list[Path]) -> Path:
+    bases = list(dict.fromkeys([including.parent, *dirs]))
+    for base in bases:
         cand = (base / name).resolve()
         if cand.is_file():
             return cand
-    where = " -> ".join(display_path(c) for c in [*chain, including])
-    searched = ", ".join(display_path(d) for d in [including.parent, *dirs])
-    raise ShaderError(f"{where}: #include \"{name}\" not found (searched {searched}).")
+    via = "".join(f" (included from {display_path(c)})" for c in reversed(chain))
+    searched = ", ".join(display_path(d) for d in bases)
+    raise ShaderError(f"{display_path(including)}:{line}: #include \"{name}\" not found"
+                      f"{via}; searched {searched}.")
 
 
 @dataclass

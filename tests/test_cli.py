@@ -1,0 +1,139 @@
+"""The `shaderplay` command as a user runs it: exit codes, messages, files."""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+from PIL import Image
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def sp(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "app.cli", *args], capture_output=True,
+                          text=True, cwd=cwd or ROOT, timeout=120,
+                          env={**os.environ, "PYTHONPATH": str(ROOT)})
+
+
+def test_list_prints_names_and_descriptions():
+    r = sp("list")
+    assert r.returncode == 0
+    assert any(line.startswith("brick") and "brick" in line.lower() for line in r.stdout.splitlines())
+
+
+def test_list_json_has_full_schemas():
+    r = sp("list", "--json")
+    data = json.loads(r.stdout)
+    brick = next(e for e in data["effects"] if e["name"] == "brick")
+    p = next(p for p in brick["params"] if p["id"] == "brick_pct")
+    assert p["default"] == [0.9, 0.85] and p["min"] == 0.0 and p["type"] == "vec2"
+
+
+def test_render_writes_png_with_metadata(tmp_path):
+    out = tmp_path / "brick.png"
+    r = sp("render", "brick", "--out", str(out), "--size", "96x64", "--param",
+           "brick_color=#336699", "--camera", "10,5,3", "--time", "1.5")
+    assert r.returncode == 0, r.stderr
+    im = Image.open(out)
+    assert im.size == (96, 64)
+    assert im.text["shaderplay:effect"] == "brick"
+    assert json.loads(im.text["shaderplay:params"])["brick_color"] == "0.2,0.4,0.6"
+
+
+def test_render_default_output_name(tmp_path):
+    r = sp("render", "gloss", "--size", "32x32", cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    assert (tmp_path / "gloss.png").is_file()
+
+
+def test_render_is_deterministic(tmp_path):
+    a, b = tmp_path / "a.png", tmp_path / "b.png"
+    for out in (a, b):
+        assert sp("render", "brick", "--out", str(out), "--size", "128x128").returncode == 0
+    assert np.array_equal(np.asarray(Image.open(a)), np.asarray(Image.open(b)))
+
+
+def test_preset_then_param_override(tmp_path):
+    a, b = tmp_path / "a.png", tmp_path / "b.png"
+    assert sp("render", "brick", "--preset", "fine-grey", "--out", str(a), "--size", "64x64").returncode == 0
+    assert sp("render", "brick", "--preset", "fine-grey", "--param", "brick_size=0.3,0.15",
+              "--out", str(b), "--size", "64x64").returncode == 0
+    assert not np.array_equal(np.asarray(Image.open(a)), np.asarray(Image.open(b)))
+
+
+@pytest.mark.parametrize("args,needle", [
+    (["render", "nope"], "unknown effect 'nope'; the known effects are"),
+    (["render", "brick", "--param", "foo=1"], "has no parameter 'foo'; its parameters are"),
+    (["render", "brick", "--param", "brick_size=abc"], "'brick_size': 'abc' is not a number list"),
+    (["render", "brick", "--param", "brick_pct=2,0.5"], "out of range; expected 2 numbers in [0, 1]"),
+    (["render", "brick", "--param", "specular=nan"], "is not finite"),
+    (["render", "brick", "--param", "specular=inf"], "is not finite"),
+    (["render", "brick", "--mesh", "/nonexistent/x.obj"], "does not exist"),
+    (["render", "brick", "--mesh", "blob"], "unknown mesh 'blob'"),
+    (["render", "brick", "--preset", "nope"], "has no preset 'nope'; its presets are"),
+    (["render", "brick", "--out", "/nonexistent/x.png"], "folder /nonexistent does not exist"),
+    (["render", "brick", "--out", "x.jpg"], "must end in .png"),
+    (["render", "brick", "--size", "big"], "is not WxH"),
+    (["render", "brick", "--camera", "1,2"], "is not YAW,PITCH,DIST"),
+])
+def test_bad_input_gets_one_message_and_exit_2(args, needle):
+    r = sp(*args)
+    assert r.returncode == 2
+    assert needle in r.stderr
+    assert "Traceback" not in r.stderr
+
+
+def test_bad_files(tmp_path):
+    empty = tmp_path / "empty.obj"
+    empty.write_text("")
+    bad_preset = tmp_path / "p.json"
+    bad_preset.write_text("{bad")
+    range_preset = tmp_path / "r.json"
+    range_preset.write_text('{"effect": "brick", "values": {"brick_pct": [3, 3], "zap": 1}}')
+    unwritable = tmp_path / "ro"
+    unwritable.mkdir()
+    unwritable.chmod(0o500)
+    cases = [(["--mesh", str(empty)], "is empty"),
+             (["--preset", str(bad_preset)], "is not valid JSON"),
+             (["--preset", str(range_preset)], "unknown parameter 'zap'"),
+             (["--preset", str(range_preset)], "'brick_pct'")]
+    if os.geteuid() != 0:  # root can write anywhere
+        cases.append((["--out", str(unwritable / "x.png")], "cannot write"))
+    for extra, needle in cases:
+        r = sp("render", "brick", "--size", "16x16", "--out", str(tmp_path / "o.png"), *extra)
+        assert r.returncode == 2 and needle in r.stderr and "Traceback" not in r.stderr, r.stderr
+
+
+def test_shader_error_is_file_line_and_exit_2(tmp_path):
+    import shutil
+
+    d = tmp_path / "fx" / "mybrick"
+    shutil.copytree(ROOT / "effects" / "brick", d)
+    frag = d / "brick.frag"
+    frag.write_text(frag.read_text().replace("f_color = vec4(color * v_light_intensity, 1.0);",
+                                             "f_color = vec3(color);"))
+    r = sp("render", "mybrick", "--effects-dir", str(tmp_path / "fx"), "--out",
+           str(tmp_path / "x.png"))
+    assert r.returncode == 2 and "Traceback" not in r.stderr
+    line = next(i for i, t in enumerate(frag.read_text().splitlines(), 1) if "vec3(color)" in t)
+    assert f"brick.frag:{line}: error:" in r.stderr and "f_color = vec3(color);" in r.stderr
+
+
+def test_info_reports_gl_and_backends():
+    r = sp("info")
+    assert r.returncode == 0
+    assert "EGL standalone context:  yes" in r.stdout and "headless" in r.stdout
+
+
+def test_render_path_does_not_import_the_gui_stack():
+    code = ("import sys; from app.cli import main; main(['render','brick','--size','16x16',"
+            "'--out','/tmp/_sp_lazy.png']); bad=[m for m in ('imgui_bundle','moderngl_window',"
+            "'trimesh','glfw') if m in sys.modules]; print(bad); sys.exit(1 if bad else 0)")
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT)
+    assert r.returncode == 0, r.stdout + r.stderr

@@ -1,0 +1,92 @@
+"""Meshes: built-ins, real files normalised to unit size, bad files reported clearly."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from app.errors import MeshError
+from app.meshes import BUILTIN_MESHES, get_mesh, load_mesh
+from tests.conftest import shared_model
+
+
+@pytest.mark.parametrize("name", sorted(BUILTIN_MESHES))
+def test_builtin_meshes_are_unit_sized_with_normals_and_uvs(name):
+    m = get_mesh(name)
+    extent = m.positions.max(0) - m.positions.min(0)
+    assert extent.max() == pytest.approx(2.0, abs=1e-5)
+    assert np.abs((m.positions.max(0) + m.positions.min(0)) / 2).max() < 1e-5
+    assert np.allclose(np.linalg.norm(m.normals, axis=1), 1.0, atol=1e-4)
+    assert m.has_uvs and m.uvs.min() >= 0 and m.uvs.max() <= 1
+    assert m.faces.max() < m.vertex_count
+
+
+@pytest.mark.parametrize("name", sorted(BUILTIN_MESHES))
+def test_builtin_winding_is_counter_clockwise_outwards(name):
+    m = get_mesh(name)
+    tri = m.positions[m.faces].astype(np.float64)
+    fn = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
+    vn = m.normals[m.faces].mean(1)
+    assert ((fn * vn).sum(1) > 0).mean() > 0.999
+
+
+@pytest.mark.parametrize("model,uvs", [("spot.obj", True), ("stanford-bunny.obj", False),
+                                       ("teapot.obj", False), ("suzanne.obj", None),
+                                       ("fandisk.obj", None), ("cow.obj", None)])
+def test_real_models_are_centred_and_unit_sized(model, uvs):
+    m = load_mesh(shared_model(model))
+    lo, hi = m.positions.min(0), m.positions.max(0)
+    assert (hi - lo).max() == pytest.approx(2.0, abs=1e-4)
+    assert np.abs((hi + lo) / 2).max() < 1e-4
+    assert np.isfinite(m.normals).all()
+    assert np.allclose(np.linalg.norm(m.normals, axis=1), 1.0, atol=1e-3)
+    if uvs is not None:
+        assert m.has_uvs == uvs
+
+
+def test_other_formats_and_scenes(tmp_path):
+    import trimesh
+
+    box = trimesh.creation.box((10.0, 20.0, 30.0))
+    box.apply_translation((100, 0, 0))
+    for ext in ("ply", "stl", "off", "glb"):
+        p = tmp_path / f"box.{ext}"
+        box.export(p)
+        m = load_mesh(p)
+        assert m.face_count == 12 and (m.positions.max(0) - m.positions.min(0)).max() == \
+            pytest.approx(2.0)
+    scene = trimesh.Scene([trimesh.creation.box(), trimesh.creation.icosphere()])
+    p = tmp_path / "scene.glb"
+    scene.export(p)
+    assert load_mesh(p).face_count == 12 + 1280
+
+
+@pytest.mark.parametrize("content,needle", [
+    (None, "does not exist"), (b"", "is empty"),
+    (b"v 0 0 0\nv 1 0 0\n", "has no faces"),
+    (b"v nan 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "1 vertex with NaN"),
+    (b"v 0 0 0\nv 0 0 0\nv 0 0 0\nf 1 2 3\n", "zero size"),
+])
+def test_bad_mesh_files(tmp_path, content, needle):
+    p = tmp_path / "bad.obj"
+    if content is not None:
+        p.write_bytes(content)
+    with pytest.raises(MeshError, match=needle):
+        load_mesh(p)
+
+
+def test_corrupt_binary_and_unknown_names(tmp_path):
+    p = tmp_path / "bad.glb"
+    p.write_bytes(b"glTF\x02\x00\x00\x00garbage" * 10)
+    with pytest.raises(MeshError, match="bad.glb"):
+        load_mesh(p)
+    with pytest.raises(MeshError, match="unknown mesh 'blob': built-in meshes are sphere"):
+        get_mesh("blob")
+    with pytest.raises(MeshError, match="is a directory"):
+        load_mesh(tmp_path)
+
+
+def test_adjacency_is_cached_per_mesh():
+    m = get_mesh("torus")
+    a = m.adjacency()
+    assert a.shape == (m.face_count, 6) and m.adjacency() is a

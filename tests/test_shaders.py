@@ -1,0 +1,153 @@
+"""The preprocessor and compile errors located at the real file:line (also in includes)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from app.shaders import (
+    LINE_BASE,
+    ShaderCompileError,
+    ShaderError,
+    build_program,
+    format_defines,
+    parse_error,
+    preprocess,
+)
+
+VERT = """#version 410 core
+in vec3 in_position;
+void main() { gl_Position = vec4(in_position, 1.0); }
+"""
+
+
+def write(d: Path, name: str, text: str) -> Path:
+    p = d / name
+    p.parent.mkdir(parents=True, exist_ok=True)
+    p.write_text(text)
+    return p
+
+
+def test_includes_resolve_once_and_keep_version_first(tmp_path):
+    write(tmp_path, "a.glsl", "#ifndef A\n#define A\nfloat a() { return 1.0; }\n#endif\n")
+    write(tmp_path, "b.glsl", '#include "a.glsl"\nfloat b() { return a(); }\n')
+    main = write(tmp_path, "m.frag", '#version 410 core\n#include "a.glsl"\n#include "b.glsl"\n'
+                 "out vec4 f;\nvoid main() { f = vec4(b()); }\n")
+    pp = preprocess(main, {"FOO": 0, "BAR": False, "BAZ": 1.5})
+    lines = pp.text.splitlines()
+    assert lines[0] == "#version 410 core"
+    assert "#define FOO 0" in lines and "#define BAR 0" in lines and "#define BAZ 1.5" in lines
+    assert pp.text.count("float a()") == 1
+    assert [p.name for p in pp.files] == ["m.frag", "a.glsl", "b.glsl"]
+
+
+def test_shared_library_is_on_the_include_path(tmp_path):
+    main = write(tmp_path, "m.frag", '#include "color.glsl"\nout vec4 f;\n'
+                 "void main() { f = vec4(linear_to_srgb(vec3(0.5)), 1.0); }\n")
+    pp = preprocess(main)
+    assert pp.text.startswith("#version 410 core")
+    assert pp.files[1].name == "color.glsl"
+
+
+def test_missing_include_names_file_line_and_chain(tmp_path):
+    write(tmp_path, "b.glsl", '\n#include "gone.glsl"\n')
+    main = write(tmp_path, "m.frag", '#version 410 core\n#include "b.glsl"\n')
+    with pytest.raises(ShaderError) as e:
+        preprocess(main)
+    msg = str(e.value)
+    assert 'b.glsl:2: #include "gone.glsl" not found (included from' in msg and "m.frag" in msg
+
+
+def test_include_cycle_is_reported_with_the_chain(tmp_path):
+    write(tmp_path, "a.glsl", '#include "b.glsl"\n')
+    write(tmp_path, "b.glsl", '#include "a.glsl"\n')
+    main = write(tmp_path, "m.frag", '#include "a.glsl"\n')
+    with pytest.raises(ShaderError, match=r"include cycle: .*a\.glsl -> .*b\.glsl -> .*a\.glsl"):
+        preprocess(main)
+
+
+@pytest.mark.parametrize("content,needle", [
+    (b"", "is empty"), (b"   \n\n", "is empty"), (b"\x00\x01\x02binary", "is binary"),
+    (b"\xff\xfe\xfa bad utf8", "not UTF-8"),
+])
+def test_unreadable_sources(tmp_path, content, needle):
+    p = tmp_path / "x.frag"
+    p.write_bytes(content)
+    with pytest.raises(ShaderError, match=needle):
+        preprocess(p)
+
+
+def test_huge_and_missing_files(tmp_path):
+    p = tmp_path / "big.frag"
+    p.write_bytes(b"// x\n" * (3 * 1024 * 1024 // 5))
+    with pytest.raises(ShaderError, match="MB; shader files over 2 MB are refused"):
+        preprocess(p)
+    with pytest.raises(ShaderError, match="does not exist"):
+        preprocess(tmp_path / "nope.frag")
+
+
+def test_defines_zero_and_false_are_values():
+    assert format_defines({"A": 0, "B": False, "C": None}) == ["#define A 0", "#define B 0",
+                                                               "#define C"]
+
+
+def _ctx():
+    from app.headless import get_context
+    return get_context()
+
+
+def test_semantic_error_in_main_file_is_located(tmp_path):
+    v = write(tmp_path, "v.vert", VERT)
+    f = write(tmp_path, "f.frag", "#version 410 core\nout vec4 f;\n\nvoid main() {\n"
+              "    f = vec3(1.0);\n}\n")
+    with pytest.raises(ShaderCompileError) as e:
+        build_program(_ctx(), {"vertex": v, "fragment": f})
+    err = e.value
+    assert (err.stage, Path(err.file).name, err.line) == ("fragment", "f.frag", 5)
+    assert "vec3" in err.message and err.source_line.strip() == "f = vec3(1.0);"
+    assert str(err).startswith(f"{err.file}:5: ")
+
+
+@pytest.mark.parametrize("bad,line", [("    return x * 2.0\n}\n", 5),   # syntax: next token
+                                      ("    return undefined_thing;\n}\n", 4)])
+def test_error_inside_included_file_points_at_that_file(tmp_path, bad, line):
+    write(tmp_path, "lib.glsl", "// helper\n\nfloat twice(float x) {\n" + bad)
+    v = write(tmp_path, "v.vert", VERT)
+    f = write(tmp_path, "f.frag", '#version 410 core\n#include "lib.glsl"\nout vec4 f;\n'
+              "void main() { f = vec4(twice(1.0)); }\n")
+    with pytest.raises(ShaderCompileError) as e:
+        build_program(_ctx(), {"vertex": v, "fragment": f})
+    assert Path(e.value.file).name == "lib.glsl" and e.value.line == line
+
+
+def test_line_after_include_maps_back_to_main_file(tmp_path):
+    write(tmp_path, "lib.glsl", "// a\n// b\nfloat one() { return 1.0; }\n")
+    v = write(tmp_path, "v.vert", VERT)
+    f = write(tmp_path, "f.frag", '#version 410 core\n#include "lib.glsl"\nout vec4 f;\n'
+              "void main() {\n  f = one();\n}\n")
+    with pytest.raises(ShaderCompileError) as e:
+        build_program(_ctx(), {"vertex": v, "fragment": f})
+    assert Path(e.value.file).name == "f.frag" and e.value.line == 5
+
+
+def test_link_error_is_reported_without_traceback_noise(tmp_path):
+    v = write(tmp_path, "v.vert", VERT)
+    f = write(tmp_path, "f.frag", "#version 410 core\nout vec4 f;\nvoid g();\n"
+              "void main() { g(); f = vec4(1); }\n")
+    with pytest.raises(ShaderCompileError) as e:
+        build_program(_ctx(), {"vertex": v, "fragment": f})
+    assert e.value.stage == "link" and "g" in e.value.message
+
+
+@pytest.mark.parametrize("log,src,line", [
+    ("fragment_shader\n===\n1:12(5): error: oops", 1, 12),                       # Mesa
+    ("fragment_shader\n===\n0(%d) : error C1008: undefined variable" % (LINE_BASE + 7), 1, 7),  # NVIDIA
+    ("fragment_shader\n===\nERROR: 0:%d: 'x' : undeclared identifier" % (LINE_BASE + 3), 1, 3),  # AMD/Intel
+])
+def test_driver_log_formats(tmp_path, log, src, line):
+    a = write(tmp_path, "a.frag", "x\n" * 20)
+    b = write(tmp_path, "b.glsl", "y\n" * 20)
+    from app.shaders import Preprocessed
+    err = parse_error("GLSL Compiler failed\n\n" + log, {"fragment": Preprocessed("", [a, b])})
+    assert Path(err.file).name == "b.glsl" and err.line == line and err.source_line == "y"
