@@ -219,9 +219,13 @@ def build_program(ctx: Any, stages: dict[str, Path], defines: dict[str, Any] | N
     kwargs = {f"{s}_shader": src.text for s, src in sources.items()}
     if varyings:
         kwargs["varyings"] = varyings
+    from app.reload import gl_name_mark, release_failed_program
+
+    mark = gl_name_mark()
     try:
         prog = ctx.program(**kwargs)
     except moderngl.Error as e:
+        release_failed_program(mark)  # moderngl leaks the program and shaders of a failure
         raise parse_error(str(e), sources) from None
     files: list[Path] = []
     for src in sources.values():

@@ -1,0 +1,155 @@
+"""``shaderplay watch``: re-render a PNG (atomically replaced) every time an effect's files change.
+
+stdout gets exactly one line per reload — ``reloaded brick in 23 ms`` or
+``error: effects/brick/brick.frag:42: <message>`` — so a test loop can follow it; the offending
+source line and Python tracebacks go to stderr. A failed reload keeps the last good image.
+"""
+
+from __future__ import annotations
+
+import json
+import signal
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+from app.errors import UserError
+
+
+def _say(text: str, err: bool = False) -> None:
+    stream = sys.stderr if err else sys.stdout
+    print(text, file=stream, flush=True)
+
+
+def run_watch(args: Any) -> int:
+    """Watch ``args.effect`` and rewrite ``args.out`` after every change; 0 on Ctrl+C."""
+    from app.cli import parse_size, resolve_values
+    from app.headless import get_renderer
+    from app.meshes import get_mesh
+    from app.presets import find_preset, read_preset
+    from app.registry import discover
+    from app.reload import LiveEffect
+    from app.scene import Camera, Scene
+
+    size = parse_size(args.size)
+    scene = Scene(camera=Camera.parse(args.camera) if args.camera else Camera())
+    reg = discover(args.effects_dir)
+    for prob in reg.problems:
+        _say(f"warning: {prob}", err=True)
+    values = resolve_values(reg, args.effect, args.param, args.preset)
+    entry = reg.entry(args.effect)
+    out = Path(args.out or f"{args.effect}.png")
+    if out.suffix.lower() != ".png":
+        raise UserError(f"--out {out} must end in .png.")
+    if not (out.parent if str(out.parent) else Path(".")).is_dir():
+        raise UserError(f"cannot write {out}: folder {out.parent} does not exist.")
+    preset_path = find_preset(args.effect, entry.folder, args.preset) if args.preset else None
+
+    live = LiveEffect(get_renderer(), args.effect, entry.folder, values, entry.class_name,
+                      poll=args.poll, cls=reg.load(args.effect))
+    mesh = get_mesh(args.mesh or live.effect.default_mesh)
+    writer = _Writer(live, mesh, scene, size, args, out)
+    stop = _install_sigterm()
+    try:
+        if writer.write():
+            _say(f"wrote {out} ({size[0]}x{size[1]}); watching {len(live.watcher.paths)} files "
+                 f"of {args.effect} ({live.watcher.mode})")
+        else:
+            _report(args.effect, live.errors, prefix="error: ")
+            _say(f"watching {len(live.watcher.paths)} files of {args.effect} "
+                 f"({live.watcher.mode}); {out} is written once the effect builds")
+        reloads = 0
+        while not stop:
+            ev = live.wait(timeout=0.5)
+            if ev is None:
+                continue
+            if preset_path is not None and preset_path.resolve() in ev.changed:
+                try:
+                    fresh = read_preset(preset_path, args.effect, live.schema)
+                    live.values.update(fresh)
+                    live.values.update(live.schema.parse_assignments(args.param))
+                except UserError as e:
+                    _say(f"preset {preset_path}: {e}", err=True)
+            reloads += 1
+            ok = not ev.errors and writer.write()
+            if ok:
+                started = ev.detected_at or writer.t_start
+                ms = (time.perf_counter() - started) * 1e3
+                _say(f"reloaded {args.effect} in {ms:.0f} ms")
+                for note in ev.notes:
+                    _say(f"  note: {note}", err=True)
+            else:
+                _report(args.effect, live.errors, prefix="error: ")
+            if args.max_reloads and reloads >= args.max_reloads:
+                break
+    except KeyboardInterrupt:
+        pass
+    finally:
+        writer.release()
+        live.close()
+    return 0
+
+
+def _report(effect: str, errors: list[Any], prefix: str) -> None:
+    """One stdout line (the first error, located); source lines and tracebacks on stderr."""
+    if not errors:
+        _say(f"{prefix}{effect}: the effect did not render")
+        return
+    more = f" (+{len(errors) - 1} more)" if len(errors) > 1 else ""
+    _say(f"{prefix}{errors[0].headline()}{more}")
+    for i, e in enumerate(errors):
+        text = str(e)
+        detail = text.split("\n", 1)[1] if i == 0 and "\n" in text else (text if i else "")
+        if detail:
+            _say(detail, err=True)
+
+
+class _Writer:
+    """Renders the live effect and replaces the PNG atomically (with render metadata)."""
+
+    def __init__(self, live: Any, mesh: Any, scene: Any, size: tuple[int, int], args: Any,
+                 out: Path) -> None:
+        from app.reload import Snapshot
+
+        self.live, self.args, self.out = live, args, out
+        self.snap = Snapshot(live, mesh, scene, size)
+        self.t_start = time.perf_counter()
+
+    def write(self) -> bool:
+        """Render and save; False when the effect could not render (PNG left as it was)."""
+        from PIL import Image
+
+        from app.headless import save_png
+
+        self.t_start = time.perf_counter()
+        a = self.snap.render(self.args.time)
+        if a is None:
+            return False
+        schema = self.live.schema
+        meta = {"shaderplay:effect": self.args.effect,
+                "shaderplay:preset": self.args.preset or "",
+                "shaderplay:mesh": self.args.mesh or self.live.effect.default_mesh,
+                "shaderplay:time": repr(self.args.time),
+                "shaderplay:params": json.dumps({p.id: p.format(self.live.values[p.id])
+                                                 for p in schema})}
+        save_png(Image.fromarray(a, "RGB"), self.out, meta)
+        return True
+
+    def release(self) -> None:
+        self.snap.release()
+
+
+def _install_sigterm() -> list[bool]:
+    """SIGTERM ends the loop like Ctrl+C (the returned list becomes truthy)."""
+    flag: list[bool] = []
+
+    def handler(signum: int, frame: Any) -> None:
+        flag.append(True)
+        raise KeyboardInterrupt
+
+    try:
+        signal.signal(signal.SIGTERM, handler)
+    except ValueError:  # not the main thread (tests calling run_watch from a thread)
+        pass
+    return flag
