@@ -103,6 +103,9 @@ def sphere(rows: int = 48, cols: int = 96) -> Mesh:
     v, u = np.meshgrid(np.linspace(0, 1, rows + 1), np.linspace(0, 1, cols + 1), indexing="ij")
     theta, phi = u * 2 * np.pi, v * np.pi
     p = np.stack([np.sin(phi) * np.cos(theta), -np.cos(phi), -np.sin(phi) * np.sin(theta)], -1)
+    # seam copies and poles bit-identical, so topology welds them (closed for silhouettes)
+    p[:, -1] = p[:, 0]
+    p[0], p[-1] = (0.0, -1.0, 0.0), (0.0, 1.0, 0.0)
     p = p.reshape(-1, 3)
     uv = np.stack([u, v], -1).reshape(-1, 2)
     f = _grid_faces(rows, cols)
@@ -117,6 +120,9 @@ def torus(rows: int = 48, cols: int = 96, minor: float = 0.4) -> Mesh:
     n = np.stack([np.cos(phi) * np.cos(theta), np.sin(phi), -np.cos(phi) * np.sin(theta)], -1)
     centre = np.stack([np.cos(theta), np.zeros_like(theta), -np.sin(theta)], -1)
     p = centre + minor * n
+    for a in (p, n):  # seam copies bit-identical, so topology welds them
+        a[:, -1] = a[:, 0]
+        a[-1] = a[0]
     f = _grid_faces(rows, cols)
     return _finish("torus", p.reshape(-1, 3), f, normals=n.reshape(-1, 3),
                    uvs=np.stack([u, v], -1).reshape(-1, 2))

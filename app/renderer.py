@@ -354,6 +354,59 @@ class Frame:
         vao.render(gl_mode, instances=instances)
         self._state(True, False, False)
 
+    def capture_mesh(self, program: str, mode: str = "adjacency", record_bytes: int = 16,
+                     max_records: int | None = None,
+                     uniforms: dict[str, Any] | None = None) -> tuple[bytes, int]:
+        """Run the mesh through a program with transform-feedback ``varyings`` (no rasterising).
+
+        Returns the captured bytes (``record_bytes`` per output vertex) and the number of
+        primitives the geometry/vertex stage emitted. ``max_records`` defaults to 4 per input
+        primitive (a points-out GS emitting up to 4 records each).
+        """
+        import moderngl
+
+        if mode not in _MODES:
+            raise ValueError(f"draw mode {mode!r} is not one of {sorted(_MODES)}")
+        prog = self.program(program, uniforms)
+        self.use()
+        vao = self.mesh.vao(prog, mode)
+        m = self.mesh.mesh
+        count = {"triangles": 3 * m.face_count, "adjacency": 6 * m.face_count,
+                 "points": m.vertex_count, "lines": m.vertex_count}[mode]
+        prims = {"triangles": m.face_count, "adjacency": m.face_count}.get(mode, m.vertex_count)
+        records = max_records if max_records is not None else 4 * prims
+        gl_mode = {"triangles": moderngl.TRIANGLES, "adjacency": moderngl.TRIANGLES_ADJACENCY,
+                   "points": moderngl.POINTS, "lines": moderngl.LINES}[mode]
+        buf = self.ctx.buffer(reserve=max(1, records * record_bytes))
+        query = self.ctx.query(primitives=True)
+        try:
+            with query:
+                vao.transform(buf, mode=gl_mode, vertices=count)
+            data = buf.read()
+        finally:
+            buf.release()
+        return data, int(query.primitives)
+
+    def copy(self, dst: RenderTarget, src: RenderTarget | None = None) -> None:
+        """Copy colour and depth of ``src`` (default: the output) into ``dst`` (same sizes)."""
+        self.ctx.copy_framebuffer((dst or self.output).fbo, (src or self.output).fbo)
+
+    def draw_effect(self, name: str, values: dict[str, Any] | None = None) -> None:
+        """Render another effect's look into this frame's output (a base pass to draw over).
+
+        ``values`` override that effect's defaults; its programs are built once per renderer.
+        """
+        if name == self.effect.name:
+            raise ValueError(f"effect {name!r} cannot compose itself")
+        rt = self.renderer.effect_runtime(name)
+        vals = rt.schema.defaults()
+        vals.update(values or {})
+        sub = Frame(self.renderer, rt, vals, self.mesh, self.scene, self.size, self.time,
+                    self.output)
+        rt.effect.render(sub)
+        self.use()
+        self._state(True, False, False)
+
     def draw_fullscreen(self, program: str, target: RenderTarget | None = None,
                         uniforms: dict[str, Any] | None = None,
                         textures: dict[str, Any] | None = None, blend: bool = False) -> None:
@@ -403,6 +456,9 @@ class Renderer:
         self._meshes: dict[int, GpuMesh] = {}
         self._empty: dict[int, Any] = {}
         self._output: RenderTarget | None = None
+        #: where composed effects (:meth:`Frame.draw_effect`) come from; discovered when unset
+        self.registry: Any = None
+        self._composed: dict[str, EffectRuntime] = {}
         self.present = build_program(ctx, {"vertex": GLSL_DIR / "fullscreen.vert",
                                            "fragment": GLSL_DIR / "present.frag"}).program
 
@@ -412,6 +468,23 @@ class Renderer:
         vao = self._empty.pop(program.glo, None)
         if vao is not None:
             vao.release()
+
+    def effect_runtime(self, name: str) -> EffectRuntime:
+        """Another effect's runtime for composing (built once; a build error raises)."""
+        rt = self._composed.get(name)
+        if rt is None:
+            if self.registry is None:
+                from app.registry import discover
+                self.registry = discover()
+            cls = self.registry.load(name)
+            rt = EffectRuntime(self, cls(), self.registry.entry(name).folder)
+            result = rt.build()
+            if not result.ok:
+                rt.release()
+                raise next(iter(result.errors.values()))
+            rt.effect.on_load()
+            self._composed[name] = rt
+        return rt
 
     def gpu_mesh(self, mesh: Mesh) -> GpuMesh:
         key = id(mesh)
