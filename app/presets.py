@@ -127,3 +127,46 @@ def check_name(name: str) -> str:
         raise PresetError(f"preset name {name!r} must be 1-64 letters, digits, spaces, '.', "
                           "'_' or '-', starting with a letter or digit.")
     return name
+
+
+def is_user_preset(effect: str, path: Path) -> bool:
+    """True if ``path`` lives in the user's preset folder of ``effect`` (editable)."""
+    try:
+        return Path(path).resolve().parent == user_preset_dir(effect).resolve()
+    except OSError:
+        return False
+
+
+def save_user_preset(effect: str, name: str, schema: Schema, values: dict[str, Any]) -> Path:
+    """Write ``name`` into the user's preset folder (atomic); returns the file."""
+    check_name(name)
+    return write_preset(user_preset_dir(effect) / f"{name}.json", effect, schema, values)
+
+
+def rename_preset(effect: str, old: str, new: str) -> Path:
+    """Rename a user preset (atomic rename); built-in presets cannot be renamed."""
+    check_name(new)
+    src = user_preset_dir(effect) / f"{old}.json"
+    dst = user_preset_dir(effect) / f"{new}.json"
+    if not src.is_file():
+        raise PresetError(f"'{old}' is not a user preset of '{effect}' (built-in presets are "
+                          "read-only: save a copy under a new name instead).")
+    if dst.exists() and dst != src:
+        raise PresetError(f"a user preset named '{new}' already exists.")
+    try:
+        os.replace(src, dst)
+    except OSError as e:
+        raise PresetError(f"cannot rename preset '{old}': {e.strerror or e}.") from None
+    return dst
+
+
+def delete_preset(effect: str, name: str) -> None:
+    """Delete a user preset; built-in presets cannot be deleted."""
+    p = user_preset_dir(effect) / f"{name}.json"
+    if not p.is_file():
+        raise PresetError(f"'{name}' is not a user preset of '{effect}' (built-in presets are "
+                          "read-only).")
+    try:
+        p.unlink()
+    except OSError as e:
+        raise PresetError(f"cannot delete preset '{name}': {e.strerror or e}.") from None

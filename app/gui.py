@@ -1,0 +1,885 @@
+"""The app's panels, generated from the parameter schema: nothing here is written per effect.
+
+* :func:`param_widget` — one generic widget per :class:`~app.params.Param` type (sliders over
+  the soft range with typed input clamped to the hard range, log sliders, sRGB colour pickers,
+  checkboxes, combos, vector drags, texture pickers with thumbnails).
+* :class:`Panels` — the effect browser, presets, parameters, errors (left); scene, time,
+  captures and performance (right); menu bar and viewport overlay. Item rectangles of every
+  parameter widget are recorded in :attr:`Panels.rects` (keyed by param id) for tests.
+
+Widget ids are ``##<effect>.<param id>``: stable whatever the label says, so imgui keeps a
+slider's state across label or layout changes and tests can find it.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from imgui_bundle import imgui, implot
+
+from app.params import Param
+
+_FLT_MAX = 3.402823466e38
+ACCENT = imgui.ImVec4(1.0, 0.62, 0.25, 1.0)
+ERROR = imgui.ImVec4(1.0, 0.42, 0.38, 1.0)
+DIM = imgui.ImVec4(0.62, 0.64, 0.68, 1.0)
+OK = imgui.ImVec4(0.45, 0.85, 0.5, 1.0)
+
+# Font Awesome 6 (solid) code points, merged into the UI font when it is available.
+ICONS = {
+    "reset": "\uf2ea", "play": "\uf04b", "pause": "\uf04c", "camera": "\uf030",
+    "save": "\uf0c7", "trash": "\uf2ed", "pen": "\uf304", "reload": "\uf021",
+    "frame": "\uf065", "rewind": "\uf049", "image": "\uf03e", "window": "\uf2d0",
+    "film": "\uf008", "warn": "\uf071", "copy": "\uf0c5", "dot": "\uf111",
+}
+_icons_loaded = False
+
+
+def icon(name: str, fallback: str = "") -> str:
+    """An icon glyph (with a text fallback when the icon font is missing)."""
+    return ICONS[name] if _icons_loaded else fallback
+
+
+def setup_style(io: Any, font_size: float = 15.0) -> None:
+    """Load Roboto + Font Awesome from imgui-bundle's assets and set a dark artist theme."""
+    global _icons_loaded
+    import imgui_bundle
+
+    fonts = Path(imgui_bundle.__file__).resolve().parent / "assets" / "fonts"
+    roboto = fonts / "Roboto" / "Roboto-Regular.ttf"
+    awesome = fonts / "Font_Awesome_6_Free-Solid-900.otf"
+    try:
+        if roboto.is_file():
+            io.fonts.add_font_from_file_ttf(str(roboto), font_size)
+            if awesome.is_file():
+                cfg = imgui.ImFontConfig()
+                cfg.merge_mode = True
+                cfg.glyph_min_advance_x = font_size * 1.1
+                io.fonts.add_font_from_file_ttf(str(awesome), font_size * 0.85, cfg)
+                _icons_loaded = True
+    except Exception:  # pragma: no cover - a broken font file: keep imgui's default font
+        _icons_loaded = False
+    imgui.style_colors_dark()
+    s = imgui.get_style()
+    s.window_rounding = 0.0
+    s.frame_rounding = 3.0
+    s.grab_rounding = 3.0
+    s.popup_rounding = 4.0
+    s.scrollbar_rounding = 4.0
+    s.tab_rounding = 3.0
+    s.window_border_size = 1.0
+    s.frame_padding = imgui.ImVec2(6, 4)
+    s.item_spacing = imgui.ImVec2(8, 5)
+    s.item_inner_spacing = imgui.ImVec2(5, 4)
+    s.window_padding = imgui.ImVec2(10, 8)
+    s.indent_spacing = 14
+    s.grab_min_size = 10
+    s.scrollbar_size = 12
+    c = s.set_color_
+    bg = imgui.ImVec4(0.105, 0.11, 0.125, 1.0)
+    c(imgui.Col_.window_bg, bg)
+    c(imgui.Col_.child_bg, imgui.ImVec4(0.085, 0.09, 0.1, 1.0))
+    c(imgui.Col_.popup_bg, imgui.ImVec4(0.12, 0.125, 0.14, 0.98))
+    c(imgui.Col_.menu_bar_bg, imgui.ImVec4(0.085, 0.09, 0.1, 1.0))
+    c(imgui.Col_.title_bg, imgui.ImVec4(0.085, 0.09, 0.1, 1.0))
+    c(imgui.Col_.title_bg_active, imgui.ImVec4(0.085, 0.09, 0.1, 1.0))
+    c(imgui.Col_.border, imgui.ImVec4(0.2, 0.21, 0.24, 1.0))
+    c(imgui.Col_.frame_bg, imgui.ImVec4(0.17, 0.18, 0.205, 1.0))
+    c(imgui.Col_.frame_bg_hovered, imgui.ImVec4(0.22, 0.23, 0.27, 1.0))
+    c(imgui.Col_.frame_bg_active, imgui.ImVec4(0.25, 0.27, 0.32, 1.0))
+    c(imgui.Col_.header, imgui.ImVec4(0.18, 0.19, 0.22, 1.0))
+    c(imgui.Col_.header_hovered, imgui.ImVec4(0.24, 0.26, 0.3, 1.0))
+    c(imgui.Col_.header_active, imgui.ImVec4(0.28, 0.3, 0.35, 1.0))
+    c(imgui.Col_.button, imgui.ImVec4(0.2, 0.21, 0.245, 1.0))
+    c(imgui.Col_.button_hovered, imgui.ImVec4(0.27, 0.29, 0.34, 1.0))
+    c(imgui.Col_.button_active, imgui.ImVec4(0.32, 0.34, 0.4, 1.0))
+    c(imgui.Col_.slider_grab, imgui.ImVec4(0.95, 0.58, 0.22, 0.9))
+    c(imgui.Col_.slider_grab_active, imgui.ImVec4(1.0, 0.68, 0.3, 1.0))
+    c(imgui.Col_.check_mark, imgui.ImVec4(1.0, 0.65, 0.28, 1.0))
+    c(imgui.Col_.separator, imgui.ImVec4(0.2, 0.21, 0.24, 1.0))
+    c(imgui.Col_.text, imgui.ImVec4(0.9, 0.91, 0.93, 1.0))
+    c(imgui.Col_.text_disabled, imgui.ImVec4(0.5, 0.52, 0.56, 1.0))
+    c(imgui.Col_.plot_lines, imgui.ImVec4(1.0, 0.62, 0.25, 1.0))
+
+
+# --- generic parameter widgets ---------------------------------------------------------------
+
+
+def _decimals(p: Param) -> int:
+    """Decimals to show for a float parameter (from its step, else from its range)."""
+    if p.step:
+        return max(0, min(6, -math.floor(math.log10(p.step) + 1e-9)))
+    lo, hi = p.soft_min, p.soft_max
+    if lo is not None and hi is not None and hi > lo:
+        return max(2, min(5, 3 - math.floor(math.log10(hi - lo))))
+    return 3
+
+
+def _speed(p: Param) -> float:
+    """Drag speed: the step, or 1/400 of the soft range."""
+    if p.step:
+        return float(p.step)
+    lo, hi = p.soft_min, p.soft_max
+    if lo is not None and hi is not None and hi > lo:
+        return (hi - lo) / 400.0
+    return 0.01
+
+
+def _slider_flags(p: Param) -> int:
+    """Log where declared; always_clamp only when the slider's range *is* the hard range.
+
+    imgui clamps typed (Ctrl+click) values to the slider's range. When the soft range is
+    narrower than the hard range we let the typed value through and clamp it ourselves to the
+    hard range with :meth:`Param.clamp`.
+    """
+    flags = imgui.SliderFlags_.logarithmic if p.log else 0
+    if (p.soft_min, p.soft_max) == (p.min, p.max):
+        flags |= imgui.SliderFlags_.always_clamp
+    return int(flags)
+
+
+def param_widget(p: Param, value: Any, wid: str,
+                 thumbnail: Callable[[str], Any] | None = None) -> tuple[bool, Any]:
+    """Draw the widget of one parameter; returns (changed, new value clamped to the hard range)."""
+    t = p.type
+    if t == "float":
+        if p.soft_min is None or p.soft_max is None:
+            ch, v = imgui.drag_float(wid, float(value), _speed(p),
+                                     p.min if p.min is not None else -_FLT_MAX,
+                                     p.max if p.max is not None else _FLT_MAX,
+                                     f"%.{_decimals(p)}f")
+        else:
+            fmt = "%.4g" if p.log else f"%.{_decimals(p)}f"
+            ch, v = imgui.slider_float(wid, float(value), float(p.soft_min), float(p.soft_max),
+                                       fmt, _slider_flags(p))
+        return ch, p.clamp(v) if ch else value
+    if t == "int":
+        if p.soft_min is None or p.soft_max is None:
+            ch, v = imgui.drag_int(wid, int(value), max(_speed(p), 0.05),
+                                   int(p.min) if p.min is not None else -(2**31),
+                                   int(p.max) if p.max is not None else 2**31 - 1)
+        else:
+            ch, v = imgui.slider_int(wid, int(value), int(p.soft_min), int(p.soft_max), "%d",
+                                     _slider_flags(p))
+        return ch, p.clamp(v) if ch else value
+    if t == "bool":
+        return imgui.checkbox(wid, bool(value))
+    if t == "enum":
+        idx = p.choices.index(value)
+        ch, idx = imgui.combo(wid, idx, list(p.choices))
+        return ch, p.choices[idx]
+    if t in ("color", "color4"):
+        # values are sRGB in [0, 1]: exactly what the picker shows and edits
+        flags = int(imgui.ColorEditFlags_.float | imgui.ColorEditFlags_.picker_hue_wheel)
+        if t == "color":
+            ch, v = imgui.color_edit3(wid, list(value), flags)
+            return ch, p.clamp(tuple(v)) if ch else value
+        ch, v4 = imgui.color_edit4(wid, imgui.ImVec4(*value),
+                                   flags | int(imgui.ColorEditFlags_.alpha_preview_half))
+        return ch, p.clamp((v4.x, v4.y, v4.z, v4.w)) if ch else value
+    if p.is_vector:
+        drag = {2: imgui.drag_float2, 3: imgui.drag_float3, 4: imgui.drag_float4}[p.components]
+        lo = p.min if p.min is not None else -_FLT_MAX
+        hi = p.max if p.max is not None else _FLT_MAX
+        ch, v = drag(wid, list(value), _speed(p), lo, hi, f"%.{_decimals(p)}f",
+                     int(imgui.SliderFlags_.always_clamp))
+        return ch, p.clamp(tuple(v)) if ch else value
+    if t == "texture":
+        return _texture_picker(p, value, wid, thumbnail)
+    imgui.text_disabled(f"({t})")  # pragma: no cover - every type is handled above
+    return False, value
+
+
+def _texture_picker(p: Param, value: str, wid: str,
+                    thumbnail: Callable[[str], Any] | None) -> tuple[bool, str]:
+    """A combo whose entries show each texture's thumbnail."""
+    h = imgui.get_frame_height()
+    ref = thumbnail(value) if thumbnail else None
+    if ref is not None:
+        imgui.image(ref, imgui.ImVec2(h, h), imgui.ImVec2(0, 1), imgui.ImVec2(1, 0))
+        imgui.same_line()
+    imgui.set_next_item_width(-_FLT_MIN_WIDTH)
+    changed, out = False, value
+    if imgui.begin_combo(wid, Path(value).stem):
+        size = imgui.ImVec2(2.2 * h, 2.2 * h)
+        for choice in p.choices:
+            imgui.push_id(choice)
+            r = thumbnail(choice) if thumbnail else None
+            if r is not None:
+                imgui.image(r, size, imgui.ImVec2(0, 1), imgui.ImVec2(1, 0))
+                imgui.same_line()
+            sel, _ = imgui.selectable(Path(choice).stem, choice == value, 0,
+                                      imgui.ImVec2(0, size.y))
+            if sel and choice != value:
+                changed, out = True, choice
+            imgui.pop_id()
+        imgui.end_combo()
+    return changed, out
+
+
+_FLT_MIN_WIDTH = 1.17549435e-38  # -FLT_MIN item width: right-align to the column's edge
+
+
+def _tooltip(p: Param) -> str:
+    """Help text, the accepted range and the default of a parameter."""
+    lines = [p.help] if p.help else []
+    lines.append(f"range: {p.range_text()}")
+    if p.soft_min is not None and (p.soft_min, p.soft_max) != (p.min, p.max):
+        lines.append(f"slider: {p.format(p.soft_min)} .. {p.format(p.soft_max)} "
+                     "(Ctrl+click to type beyond it)")
+    elif p.type in ("float", "int"):
+        lines.append("Ctrl+click to type a value")
+    lines.append(f"default: {p.format(p.default)}    uniform: {p.uniform}")
+    return "\n".join(lines)
+
+
+# --- panels ---------------------------------------------------------------------------------
+
+
+class Panels:
+    """Every panel of the app; reads and changes ``host.state`` and calls the host's actions."""
+
+    MENU_FALLBACK = 22.0
+
+    def __init__(self, host: Any) -> None:
+        self.host = host
+        self.rects: dict[str, tuple[float, float, float, float]] = {}
+        self.show_left = True
+        self.show_right = True
+        self.show_hud = True
+        self.show_help = False
+        self.left_w = 370.0
+        self.right_w = 330.0
+        self.menu_h = self.MENU_FALLBACK
+        self.preset_name = ""
+        self.rename_to = ""
+        self.mesh_path = ""
+        self.custom_size = [1920, 1080]
+        self.capture_size_mode = 0  # 0 viewport, 1 custom
+        self.viewport: tuple[float, float, float, float] = (0.0, 0.0, 1.0, 1.0)
+        self._left = self._right = 0.0
+        #: widget ids seen this frame (for tests: every param got a widget)
+        self.drawn: list[str] = []
+        #: set the open state of every collapsing section (tests / benchmarks: "all open")
+        self.force_open: bool | None = None
+
+    # --- frame ---------------------------------------------------------------------------
+    def layout(self, dw: float, dh: float) -> tuple[float, float, float, float]:
+        """Where the panels go for a display of dw x dh; returns the free viewport (x, y, w, h)."""
+        top = self.menu_h
+        left = self.left_w if self.show_left else 0.0
+        right = self.right_w if self.show_right else 0.0
+        if left + right > dw - 160:  # a small window: the panels give way to the viewport
+            scale = max(0.0, dw - 160) / max(left + right, 1.0)
+            left, right = left * scale, right * scale
+        self._left, self._right = (left if left > 40 else 0.0), (right if right > 40 else 0.0)
+        self.viewport = (self._left, top, max(1.0, dw - self._left - self._right),
+                         max(1.0, dh - top))
+        return self.viewport
+
+    def draw(self) -> tuple[float, float, float, float]:
+        """Draw every panel; returns the viewport rectangle (x, y, w, h) in window units."""
+        self.drawn = []
+        io = imgui.get_io()
+        dw, dh = io.display_size.x, io.display_size.y
+        self._menu_bar()
+        self.layout(dw, dh)
+        top = self.menu_h
+        if self._left:
+            self._left_panel(0.0, top, self._left, dh - top)
+        if self._right:
+            self._right_panel(dw - self._right, top, self._right, dh - top)
+        self._overlay()
+        if self.show_help:
+            self._help_window()
+        self.force_open = None
+        return self.viewport
+
+    def _section(self, label: str, default_open: bool = True) -> bool:
+        """A collapsing section (honours :attr:`force_open`)."""
+        if self.force_open is not None:
+            imgui.set_next_item_open(self.force_open)
+        flags = imgui.TreeNodeFlags_.default_open if default_open else 0
+        return imgui.collapsing_header(label, int(flags))
+
+    # --- menu --------------------------------------------------------------------------------
+    def _menu_bar(self) -> None:
+        h = self.host
+        if not imgui.begin_main_menu_bar():
+            return
+        if imgui.begin_menu("File"):
+            if imgui.menu_item(f"{icon('image')}  Capture render", "F12", False)[0]:
+                h.capture_render()
+            if imgui.menu_item(f"{icon('window')}  Capture window (with GUI)", "Shift+F12",
+                               False)[0]:
+                h.request_window_capture()
+            if imgui.menu_item(f"{icon('film')}  Image sequence", "", False)[0]:
+                h.start_sequence()
+            imgui.separator()
+            if imgui.menu_item("Quit", "Ctrl+Q", False)[0]:
+                h.quit()
+            imgui.end_menu()
+        if imgui.begin_menu("View"):
+            self.show_left = imgui.menu_item("Effect panel", "F1", self.show_left)[1]
+            self.show_right = imgui.menu_item("Scene panel", "F2", self.show_right)[1]
+            self.show_hud = imgui.menu_item("HUD", "F3", self.show_hud)[1]
+            st = h.state
+            st.wireframe = imgui.menu_item("Wireframe", "W", st.wireframe)[1]
+            imgui.separator()
+            if imgui.menu_item("Frame mesh", "F", False)[0]:
+                st.frame_mesh()
+            if imgui.menu_item("Reset camera", "Home", False)[0]:
+                st.reset_camera()
+            imgui.end_menu()
+        if imgui.begin_menu("Help"):
+            self.show_help = imgui.menu_item("Keys and mouse", "", self.show_help)[1]
+            imgui.end_menu()
+        # centre: effect and preset
+        st = h.state
+        title = f"{h.effect_title()}"
+        preset = st.preset or "defaults"
+        text = f"{title}  -  {preset}{' *' if st.dirty else ''}"
+        w = imgui.calc_text_size(text).x
+        imgui.set_cursor_pos_x(max(imgui.get_cursor_pos_x() + 20,
+                                   (imgui.get_io().display_size.x - w) / 2))
+        imgui.text(title)
+        imgui.same_line(0, 0)
+        imgui.text_colored(DIM, f"  -  {preset}")
+        if st.dirty:
+            imgui.same_line(0, 0)
+            imgui.text_colored(ACCENT, " *")
+            imgui.set_item_tooltip("changed since the preset was loaded or saved")
+        self.menu_h = imgui.get_window_size().y
+        imgui.end_main_menu_bar()
+
+    # --- left: effect, presets, parameters ---------------------------------------------------
+    def _panel_window(self, name: str, x: float, y: float, w: float, hgt: float,
+                      resize_right: bool) -> bool:
+        imgui.set_next_window_pos(imgui.ImVec2(x, y))
+        imgui.set_next_window_size(imgui.ImVec2(w, hgt))
+        flags = (imgui.WindowFlags_.no_move | imgui.WindowFlags_.no_collapse
+                 | imgui.WindowFlags_.no_title_bar | imgui.WindowFlags_.no_bring_to_front_on_focus
+                 | imgui.WindowFlags_.no_resize)
+        return imgui.begin(name, None, int(flags))[0]
+
+    def _splitter(self, which: str, x: float, y: float, hgt: float) -> None:
+        """A thin draggable strip on a panel's inner edge that resizes it."""
+        imgui.set_cursor_screen_pos(imgui.ImVec2(x - 3, y))
+        imgui.invisible_button(f"##split.{which}", imgui.ImVec2(6, hgt))
+        if imgui.is_item_hovered() or imgui.is_item_active():
+            imgui.set_mouse_cursor(imgui.MouseCursor_.resize_ew)
+        if imgui.is_item_active():
+            dx = imgui.get_io().mouse_delta.x
+            if which == "left":
+                self.left_w = float(np.clip(self.left_w + dx, 260, 700))
+            else:
+                self.right_w = float(np.clip(self.right_w - dx, 260, 700))
+
+    def _left_panel(self, x: float, y: float, w: float, hgt: float) -> None:
+        if self._panel_window("Effect##panel", x, y, w, hgt, True):
+            self._effect_section()
+            self._reload_section()
+            self._presets_section()
+            self._params_section()
+            self._splitter("left", x + w, y, hgt)
+        imgui.end()
+
+    def _effect_section(self) -> None:
+        h, st = self.host, self.host.state
+        imgui.separator_text("Effect")
+        imgui.set_next_item_width(-_FLT_MIN_WIDTH)
+        entries = h.effect_entries()
+        current = st.effect_name
+        if imgui.begin_combo("##effect", f"{h.effect_title()}  ({current})",
+                             int(imgui.ComboFlags_.height_large)):
+            for e in entries:
+                imgui.push_id(e["name"])
+                if e["error"]:
+                    imgui.push_style_color(imgui.Col_.text, ERROR)
+                    imgui.selectable(f"{icon('warn', '!')}  {e['name']}  (failed to load)",
+                                     False, int(imgui.SelectableFlags_.disabled))
+                    imgui.pop_style_color()
+                    if imgui.begin_item_tooltip():
+                        imgui.push_text_wrap_pos(520)
+                        imgui.text_unformatted(e["error"])
+                        imgui.pop_text_wrap_pos()
+                        imgui.end_tooltip()
+                else:
+                    sel, _ = imgui.selectable(f"{e['title']}##{e['name']}", e["name"] == current)
+                    imgui.same_line()
+                    imgui.text_disabled(e["name"])
+                    if e["description"]:
+                        imgui.set_item_tooltip(e["description"])
+                    if sel and e["name"] != current:
+                        h.open_effect(e["name"])
+                imgui.pop_id()
+            imgui.end_combo()
+        desc = h.effect_description()
+        if desc:
+            imgui.push_text_wrap_pos(0.0)
+            imgui.text_colored(DIM, desc)
+            imgui.pop_text_wrap_pos()
+        broken = [e for e in entries if e["error"]]
+        problems = h.registry_problems()
+        if broken or problems:
+            imgui.push_style_color(imgui.Col_.text, ERROR)
+            opened = imgui.tree_node_ex(f"{icon('warn', '!')} {len(broken) + len(problems)} "
+                                        "plugin problem(s)##plugins")
+            imgui.pop_style_color()
+            if opened:
+                imgui.push_text_wrap_pos(0.0)
+                for e in broken:
+                    imgui.text_colored(ERROR, e["name"])
+                    imgui.text_unformatted(e["error"])
+                for p in problems:
+                    imgui.text_unformatted(p)
+                imgui.pop_text_wrap_pos()
+                imgui.tree_pop()
+
+    def _reload_section(self) -> None:
+        h = self.host
+        if imgui.button(f"{icon('reload')} Reload##reload"):
+            h.reload_now()
+        imgui.set_item_tooltip("Rebuild the shaders and re-import effect.py now (F5)")
+        imgui.same_line()
+        ch, watching = imgui.checkbox("Watch files", h.watching)
+        if ch:
+            h.set_watching(watching)
+        imgui.set_item_tooltip("Rebuild automatically when a shader, include or effect.py "
+                               "changes on disk")
+        info = h.reload_info()
+        if info:
+            imgui.same_line()
+            imgui.text_disabled(info)
+        errors = h.effect_errors()
+        if errors:
+            imgui.push_style_color(imgui.Col_.child_bg, imgui.ImVec4(0.22, 0.08, 0.08, 1.0))
+            n_lines = sum(2 + str(e).count("\n") for e in errors)
+            height = min(260.0, imgui.get_text_line_height_with_spacing() * (n_lines + 1) + 12)
+            imgui.begin_child("##errors", imgui.ImVec2(0, height),
+                              int(imgui.ChildFlags_.borders))
+            imgui.text_colored(ERROR, f"{icon('warn', '!')}  {len(errors)} error(s) - the last "
+                                      "good version keeps running")
+            for e in errors:
+                imgui.push_text_wrap_pos(0.0)
+                imgui.text_colored(ACCENT, getattr(e, "location", lambda: "")() or "")
+                imgui.text_unformatted(getattr(e, "message", str(e)))
+                imgui.pop_text_wrap_pos()
+                src = getattr(e, "source_line", "")
+                if src:
+                    imgui.text_colored(DIM, f"{e.line:>5} | {src.strip()}")
+            imgui.end_child()
+            imgui.pop_style_color()
+
+    def _presets_section(self) -> None:
+        st = self.host.state
+        if not self._section("Presets"):
+            return
+        presets = st.presets()
+        names = [p.name for p in presets]
+        label = (st.preset or "(defaults)") + ("  *" if st.dirty else "")
+        imgui.set_next_item_width(-_FLT_MIN_WIDTH)
+        if imgui.begin_combo("##preset", label):
+            for p in presets:
+                sel, _ = imgui.selectable(f"{p.name}##{p.name}", p.name == st.preset)
+                imgui.same_line()
+                imgui.text_disabled("user" if p.user else "built-in")
+                if imgui.is_item_hovered():
+                    imgui.set_tooltip(str(p.path))
+                if sel:
+                    st.load_preset(p.name)
+            imgui.end_combo()
+        self.rects["preset.combo"] = _rect()
+        current = next((p for p in presets if p.name == st.preset), None)
+        can_edit = current is not None and current.user
+        if imgui.button(f"{icon('save')} Save##preset.save"):
+            if can_edit:
+                st.save_preset(current.name)
+            else:
+                self.preset_name = _suggest_name(st.preset, names)
+                imgui.open_popup("Save preset as")
+        self.rects["preset.save"] = _rect()
+        imgui.set_item_tooltip("Overwrite the current user preset (built-ins: save a copy)")
+        imgui.same_line()
+        if imgui.button("Save as...##preset.saveas"):
+            self.preset_name = _suggest_name(st.preset, names)
+            imgui.open_popup("Save preset as")
+        self.rects["preset.saveas"] = _rect()
+        imgui.same_line()
+        imgui.begin_disabled(not can_edit)
+        if imgui.button(f"{icon('pen')}##preset.rename"):
+            self.rename_to = st.preset or ""
+            imgui.open_popup("Rename preset")
+        imgui.set_item_tooltip("Rename this user preset")
+        imgui.same_line()
+        if imgui.button(f"{icon('trash', 'Del')}##preset.delete"):
+            imgui.open_popup("Delete preset?")
+        imgui.set_item_tooltip("Delete this user preset")
+        imgui.end_disabled()
+        imgui.same_line()
+        if imgui.button(f"{icon('reset')} All##reset_all"):
+            st.reset_all()
+        self.rects["reset_all"] = _rect()
+        imgui.set_item_tooltip("Reset every parameter of the effect to its default")
+        if st.preset_error:
+            imgui.push_text_wrap_pos(0.0)
+            imgui.text_colored(ERROR, st.preset_error)
+            imgui.pop_text_wrap_pos()
+            if imgui.small_button("dismiss##preset_error"):
+                st.preset_error = ""
+        self._preset_popups(st, current)
+
+    def _preset_popups(self, st: Any, current: Any) -> None:
+        flags = int(imgui.WindowFlags_.always_auto_resize)
+        if imgui.begin_popup_modal("Save preset as", None, flags)[0]:
+            imgui.text("Name of the new preset:")
+            if imgui.is_window_appearing():
+                imgui.set_keyboard_focus_here()
+            imgui.set_next_item_width(280)
+            enter, self.preset_name = imgui.input_text(
+                "##preset.name", self.preset_name,
+                int(imgui.InputTextFlags_.enter_returns_true))
+            self.rects["preset.name"] = _rect()
+            exists = any(p.name == self.preset_name.strip() and p.user for p in st.presets())
+            if exists:
+                imgui.text_colored(ACCENT, "a user preset of that name will be overwritten")
+            ok = imgui.button("Save##preset.ok", imgui.ImVec2(120, 0))
+            self.rects["preset.ok"] = _rect()
+            imgui.same_line()
+            if imgui.button("Cancel", imgui.ImVec2(120, 0)):
+                imgui.close_current_popup()
+            if (ok or enter) and st.save_preset(self.preset_name):
+                imgui.close_current_popup()
+            imgui.end_popup()
+        if imgui.begin_popup_modal("Rename preset", None, flags)[0]:
+            if imgui.is_window_appearing():
+                imgui.set_keyboard_focus_here()
+            imgui.set_next_item_width(280)
+            enter, self.rename_to = imgui.input_text(
+                "##preset.rename_to", self.rename_to,
+                int(imgui.InputTextFlags_.enter_returns_true))
+            ok = imgui.button("Rename", imgui.ImVec2(120, 0))
+            imgui.same_line()
+            if imgui.button("Cancel", imgui.ImVec2(120, 0)):
+                imgui.close_current_popup()
+            if (ok or enter) and current is not None and st.rename_preset(current.name,
+                                                                          self.rename_to):
+                imgui.close_current_popup()
+            imgui.end_popup()
+        if imgui.begin_popup_modal("Delete preset?", None, flags)[0]:
+            imgui.text(f"Delete the user preset '{st.preset}'? This cannot be undone.")
+            if imgui.button("Delete", imgui.ImVec2(120, 0)):
+                if current is not None:
+                    st.delete_preset(current.name)
+                imgui.close_current_popup()
+            imgui.same_line()
+            if imgui.button("Cancel", imgui.ImVec2(120, 0)):
+                imgui.close_current_popup()
+            imgui.end_popup()
+
+    def _params_section(self) -> None:
+        st, h = self.host.state, self.host
+        schema = st.schema
+        eff = st.effect_name
+        if len(schema) == 0:
+            imgui.text_disabled("this effect has no parameters")
+            return
+        for group, params in schema.groups().items():
+            if not self._section(f"{group}##group.{group}"):
+                continue
+            tflags = int(imgui.TableFlags_.sizing_stretch_prop | imgui.TableFlags_.pad_outer_x)
+            if not imgui.begin_table(f"##params.{group}", 3, tflags):
+                continue
+            imgui.table_setup_column("label", int(imgui.TableColumnFlags_.width_stretch), 0.36)
+            imgui.table_setup_column("widget", int(imgui.TableColumnFlags_.width_stretch), 0.64)
+            imgui.table_setup_column("reset", int(imgui.TableColumnFlags_.width_fixed),
+                                     imgui.get_frame_height())
+            for p in params:
+                self._param_row(p, eff, st, h)
+            imgui.end_table()
+
+    def _param_row(self, p: Param, eff: str, st: Any, h: Any) -> None:
+        imgui.table_next_row()
+        imgui.table_next_column()
+        changed_default = st.is_changed(p.id)
+        imgui.align_text_to_frame_padding()
+        if changed_default:
+            imgui.text_colored(ACCENT, p.label)
+        else:
+            imgui.text_unformatted(p.label)
+        if imgui.is_item_hovered():
+            imgui.set_tooltip(_tooltip(p))
+        imgui.table_next_column()
+        imgui.set_next_item_width(-_FLT_MIN_WIDTH)
+        wid = f"##{eff}.{p.id}"
+        ch, v = param_widget(p, st.values[p.id], wid, h.thumbnail)
+        self.rects[p.id] = _rect()
+        self.drawn.append(p.id)
+        if imgui.is_item_hovered(int(imgui.HoveredFlags_.delay_normal)) and p.help:
+            imgui.set_tooltip(_tooltip(p))
+        if ch:
+            st.set_value(p.id, v)
+        imgui.table_next_column()
+        imgui.begin_disabled(not changed_default)
+        if imgui.button(f"{icon('reset', 'R')}##reset.{p.id}",
+                        imgui.ImVec2(imgui.get_frame_height(), 0)):
+            st.reset(p.id)
+        self.rects[f"reset.{p.id}"] = _rect()
+        imgui.end_disabled()
+        if changed_default:
+            imgui.set_item_tooltip(f"Reset to {p.format(p.default)}")
+
+    # --- right: scene, time, capture, performance ----------------------------------------------
+    def _right_panel(self, x: float, y: float, w: float, hgt: float) -> None:
+        if self._panel_window("Scene##panel", x, y, w, hgt, False):
+            self._mesh_section()
+            self._camera_section()
+            self._light_section()
+            self._time_section()
+            self._capture_section()
+            self._perf_section()
+            self._splitter("right", x, y, hgt)
+        imgui.end()
+
+    def _mesh_section(self) -> None:
+        st, h = self.host.state, self.host
+        if not self._section("Mesh"):
+            return
+        names = h.mesh_names()
+        imgui.set_next_item_width(-_FLT_MIN_WIDTH)
+        shown = st.mesh_name if st.mesh_name in names else Path(st.mesh_name).name
+        if imgui.begin_combo("##mesh", shown):
+            for n in names:
+                if imgui.selectable(n, n == st.mesh_name)[0] and n != st.mesh_name:
+                    h.set_mesh(n)
+            imgui.end_combo()
+        self.rects["mesh.combo"] = _rect()
+        avail = imgui.get_content_region_avail().x
+        imgui.set_next_item_width(avail - 60)
+        enter, self.mesh_path = imgui.input_text_with_hint(
+            "##mesh.path", "path to .obj .ply .stl .glb ...", self.mesh_path,
+            int(imgui.InputTextFlags_.enter_returns_true))
+        self.rects["mesh.path"] = _rect()
+        imgui.same_line()
+        if (imgui.button("Load##mesh.load", imgui.ImVec2(-_FLT_MIN_WIDTH, 0)) or enter) \
+                and self.mesh_path.strip():
+            h.set_mesh(self.mesh_path.strip())
+        self.rects["mesh.load"] = _rect()
+        if st.mesh_error:
+            imgui.push_text_wrap_pos(0.0)
+            imgui.text_colored(ERROR, st.mesh_error)
+            imgui.pop_text_wrap_pos()
+        m = st.mesh
+        if m is not None:
+            imgui.text_disabled(f"{m.vertex_count:,} vertices  {m.face_count:,} triangles  "
+                                f"{'UVs' if m.has_uvs else 'no UVs'}")
+        ch, st.wireframe = imgui.checkbox("Wireframe overlay (W)", st.wireframe)
+        if st.wireframe:
+            imgui.same_line()
+            _, c = imgui.color_edit3("##wire.color", list(st.wire_color),
+                                     int(imgui.ColorEditFlags_.no_inputs))
+            st.wire_color = tuple(c)
+
+    def _camera_section(self) -> None:
+        st = self.host.state
+        if not self._section("Camera"):
+            return
+        cam = st.scene.camera
+        imgui.push_item_width(-_FLT_MIN_WIDTH)
+        _, v = imgui.drag_float3("##camera", [cam.yaw, cam.pitch, cam.distance], 0.25,
+                                 0.0, 0.0, "%.1f")
+        cam.yaw, cam.pitch = v[0] % 360.0, float(np.clip(v[1], -89, 89))
+        cam.distance = float(np.clip(v[2], 0.2, 100))
+        imgui.set_item_tooltip("yaw, pitch (degrees), distance")
+        _, cam.fov = imgui.slider_float("##fov", cam.fov, 10, 100, "FOV %.0f deg")
+        imgui.pop_item_width()
+        if imgui.button(f"{icon('frame')} Frame (F)"):
+            st.frame_mesh()
+        imgui.same_line()
+        if imgui.button(f"{icon('reset')} Reset (Home)"):
+            st.reset_camera()
+        imgui.text_disabled("drag: orbit   right/middle drag: pan   wheel: zoom")
+
+    def _light_section(self) -> None:
+        st = self.host.state
+        if not self._section("Light & background"):
+            return
+        light = st.scene.light
+        imgui.push_item_width(-_FLT_MIN_WIDTH)
+        _, d = imgui.slider_float3("##light.dir", list(light.direction), -1.0, 1.0, "%.2f")
+        if np.linalg.norm(d) > 1e-6:
+            light.direction = tuple(d)
+        imgui.set_item_tooltip("direction towards the light (world space x, y, z)")
+        _, light.ambient = imgui.slider_float("##ambient", light.ambient, 0.0, 1.0,
+                                              "ambient %.2f")
+        imgui.pop_item_width()
+        _, c = imgui.color_edit3("Light colour", list(light.color),
+                                 int(imgui.ColorEditFlags_.float))
+        light.color = tuple(c)
+        _, bg = imgui.color_edit3("Background", list(st.scene.background),
+                                  int(imgui.ColorEditFlags_.float))
+        st.scene.background = tuple(bg)
+        _, st.scene.headlight = imgui.checkbox("Headlight (light follows camera)",
+                                               st.scene.headlight)
+        if imgui.button(f"{icon('reset')} Reset light"):
+            st.reset_light()
+
+    def _time_section(self) -> None:
+        clock = self.host.state.clock
+        if not self._section("Time"):
+            return
+        if imgui.button(f"{icon('pause', '||') if clock.playing else icon('play', '>')}"
+                        f"##play", imgui.ImVec2(imgui.get_frame_height() * 1.6, 0)):
+            clock.toggle()
+        imgui.set_item_tooltip("Play / pause (Space)")
+        imgui.same_line()
+        if imgui.button(f"{icon('rewind', '|<')}##rewind",
+                        imgui.ImVec2(imgui.get_frame_height() * 1.6, 0)):
+            clock.reset()
+        imgui.set_item_tooltip("Back to t = 0")
+        imgui.same_line()
+        imgui.set_next_item_width(-_FLT_MIN_WIDTH)
+        top = max(10.0, math.ceil(clock.time / 10.0) * 10.0)
+        ch, t = imgui.slider_float("##time", clock.time, 0.0, top, "t = %.3f s")
+        if ch:
+            clock.time = max(0.0, t)
+        imgui.set_item_tooltip("Scrub (Ctrl+click to type an exact time)")
+        imgui.set_next_item_width(-_FLT_MIN_WIDTH)
+        _, clock.speed = imgui.slider_float("##speed", clock.speed, 0.0, 4.0, "speed %.2fx")
+        if not self.host.effect_animated():
+            imgui.text_disabled("this effect does not animate")
+
+    def _capture_section(self) -> None:
+        st, h = self.host.state, self.host
+        if not self._section("Capture", default_open=False):
+            return
+        if imgui.button(f"{icon('image')} Render (F12)"):
+            h.capture_render()
+        imgui.set_item_tooltip("Save the effect's frame without GUI as PNG, with the effect, "
+                               "preset and every parameter value in its metadata")
+        imgui.same_line()
+        if imgui.button(f"{icon('window')} Window"):
+            h.request_window_capture()
+        imgui.set_item_tooltip("Save the whole window, GUI included (Shift+F12)")
+        _, self.capture_size_mode = imgui.combo("Size", self.capture_size_mode,
+                                                ["viewport", "custom"])
+        if self.capture_size_mode == 1:
+            _, self.custom_size = imgui.input_int2("WxH", self.custom_size)
+            self.custom_size = [int(np.clip(v, 16, 8192)) for v in self.custom_size]
+        imgui.set_next_item_width(120)
+        _, st.sequence_frames = imgui.input_int("frames", st.sequence_frames)
+        st.sequence_frames = int(np.clip(st.sequence_frames, 1, 100000))
+        imgui.set_next_item_width(120)
+        _, st.sequence_fps = imgui.input_float("fps", st.sequence_fps, 1.0, 10.0, "%.2f")
+        st.sequence_fps = float(np.clip(st.sequence_fps, 0.1, 1000.0))
+        job = h.sequence
+        if job is not None and not job.finished:
+            imgui.progress_bar(job.done / job.frames, imgui.ImVec2(-_FLT_MIN_WIDTH, 0),
+                               f"{job.done}/{job.frames}")
+        elif imgui.button(f"{icon('film')} Image sequence"):
+            h.start_sequence()
+        imgui.set_item_tooltip("N frames from the current time at a fixed time step "
+                               "(1/fps), written as PNGs")
+        imgui.text_disabled(f"folder: {st.capture_dir}")
+
+    def _perf_section(self) -> None:
+        h, st = self.host, self.host.state
+        if not self._section("Performance"):
+            return
+        s = h.stats
+        imgui.text(f"{s.fps():6.1f} fps   {s.mean('frame'):6.2f} ms/frame")
+        imgui.text_colored(DIM, f"CPU (Python) {s.mean('cpu'):5.2f} ms   GUI {s.mean('gui'):5.2f} ms")
+        gl = s.mean("gl")
+        q = s.mean("query")
+        imgui.text_colored(DIM, (f"GL {gl:5.2f} ms (finish)" if st.accurate_timing else
+                                 "GL  - (turn on accurate timing)")
+                           + (f"   GPU query {q:5.2f} ms" if q > 0 else ""))
+        _, st.accurate_timing = imgui.checkbox("Accurate timing (ctx.finish)",
+                                               st.accurate_timing)
+        imgui.set_item_tooltip(
+            "Waits for the GL to finish after the effect and after the GUI each frame, so the GL "
+            "time is real wall time (and the frame rate drops a little).\nGPU timer queries "
+            "under-report 10-70x on software renderers such as llvmpipe: trust the finish time.")
+        if implot.begin_plot("##frametimes", imgui.ImVec2(-1, 130),
+                             int(implot.Flags_.no_menus | implot.Flags_.no_box_select
+                                 | implot.Flags_.no_mouse_text)):
+            xs, series = s.series()
+            implot.setup_axes("", "ms", int(implot.AxisFlags_.no_tick_labels),
+                              int(implot.AxisFlags_.auto_fit))
+            implot.setup_axis_limits(implot.ImAxis_.x1, float(xs[0]) if len(xs) else 0.0,
+                                     float(xs[-1]) if len(xs) else 1.0, implot.Cond_.always)
+            implot.setup_legend(implot.Location_.north_west, int(implot.LegendFlags_.horizontal))
+            if len(xs):
+                implot.plot_line("frame", xs, series["frame"])
+                implot.plot_line("cpu", xs, series["cpu"])
+                if st.accurate_timing:
+                    implot.plot_line("gl", xs, series["gl"])
+            implot.end_plot()
+
+    # --- overlay -------------------------------------------------------------------------------
+    def _overlay(self) -> None:
+        st, h = self.host.state, self.host
+        x, y, w, hgt = self.viewport
+        flags = int(imgui.WindowFlags_.no_decoration | imgui.WindowFlags_.no_inputs
+                    | imgui.WindowFlags_.always_auto_resize | imgui.WindowFlags_.no_nav
+                    | imgui.WindowFlags_.no_focus_on_appearing | imgui.WindowFlags_.no_saved_settings)
+        if self.show_hud:
+            imgui.set_next_window_pos(imgui.ImVec2(x + 10, y + 10))
+            imgui.set_next_window_bg_alpha(0.55)
+            if imgui.begin("##hud", None, flags):
+                s = h.stats
+                imgui.text(f"{s.fps():5.1f} fps  {s.mean('frame'):5.2f} ms")
+                imgui.text_colored(DIM, f"t = {st.clock.time:7.3f} s"
+                                        f"{'' if st.clock.playing else '  (paused)'}")
+                imgui.text_colored(DIM, f"{st.mesh_name}  {h.viewport_px[2]}x{h.viewport_px[3]}")
+            imgui.end()
+        msg = st.last_message
+        if msg is not None and time.monotonic() - msg.at < (8.0 if msg.level == "error" else 4.0):
+            imgui.set_next_window_pos(imgui.ImVec2(x + 10, y + hgt - 10), 0,
+                                      imgui.ImVec2(0.0, 1.0))
+            imgui.set_next_window_bg_alpha(0.75)
+            imgui.set_next_window_size_constraints(imgui.ImVec2(0, 0),
+                                                   imgui.ImVec2(max(w - 20, 50), 400))
+            if imgui.begin("##toast", None, flags):
+                imgui.push_text_wrap_pos(max(w - 40, 50))
+                imgui.text_colored(ERROR if msg.level == "error" else OK, msg.text)
+                imgui.pop_text_wrap_pos()
+            imgui.end()
+
+    def _help_window(self) -> None:
+        imgui.set_next_window_size(imgui.ImVec2(420, 0), imgui.Cond_.appearing)
+        opened, self.show_help = imgui.begin("Keys and mouse", self.show_help)
+        if opened:
+            for k, what in [
+                ("Left drag", "orbit the camera"), ("Right / middle drag", "pan"),
+                ("Wheel", "zoom"), ("F", "frame the mesh"), ("Home", "reset the camera"),
+                ("Space", "play / pause time"), ("W", "wireframe overlay"),
+                ("F5", "reload shaders and effect.py"), ("F12", "capture the render (no GUI)"),
+                ("Shift+F12", "capture the window"), ("F1 / F2 / F3", "effect / scene panel, HUD"),
+                ("Ctrl+click a slider", "type an exact value"), ("Ctrl+Q", "quit"),
+            ]:
+                imgui.text_colored(ACCENT, f"{k:<22}")
+                imgui.same_line(170)
+                imgui.text(what)
+        imgui.end()
+
+
+def _rect() -> tuple[float, float, float, float]:
+    """The last item's rectangle (x1, y1, x2, y2) in window units."""
+    a, b = imgui.get_item_rect_min(), imgui.get_item_rect_max()
+    return (a.x, a.y, b.x, b.y)
+
+
+def _suggest_name(current: str | None, names: list[str]) -> str:
+    """A free preset name based on the current one."""
+    base = (current or "my-preset").rstrip("0123456789-") or "my-preset"
+    for i in range(1, 1000):
+        cand = f"{base}-{i}"
+        if cand not in names:
+            return cand
+    return base

@@ -1,0 +1,660 @@
+"""The interactive window: a moderngl-window ``WindowConfig`` with panels, camera and captures.
+
+``run_app(args)`` (``shaderplay run``) opens it with the glfw backend by default; ``--window``
+picks any moderngl-window backend, ``headless`` included. The effect is drawn by the very same
+:meth:`app.renderer.Renderer.render` as ``shaderplay render`` — through the hot-reload
+``LiveEffect`` (``app/reload.py``), which is the one object owning the running
+``EffectRuntime`` — into the window's framebuffer, inside the viewport the panels leave free.
+
+Input goes to imgui first (``app/imgui_backend.py``); the camera and the app's shortcuts only get
+what imgui does not want, so typing into a field or dragging a slider never moves the camera.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import moderngl
+import moderngl_window as mglw
+import numpy as np
+
+from app.app_state import AppState
+from app.captures import Capturer, SequenceJob, start_sequence
+from app.errors import EffectError, UserError
+from app.imgui_backend import ImguiLayer
+from app.renderer import Renderer
+from app.scene import gl_bytes
+from app.shaders import GLSL_DIR, build_program
+
+#: set to a file path (or "-" for stderr) to record the wall-clock time of the first presented
+#: frame, for benchmarks/bench_app.py
+FIRST_FRAME_ENV = "SHADERPLAY_FIRST_FRAME"
+_DISPLAY_BACKENDS_WITHOUT_X = {"headless"}
+_PANEL_BG = (0.105, 0.11, 0.125)
+
+
+@dataclass
+class AppOptions:
+    """What ``shaderplay run`` was asked for (validated before any window opens)."""
+
+    effect: str
+    values: dict[str, Any] = field(default_factory=dict)
+    preset: str | None = None
+    mesh: str | None = None
+    effects_dirs: list[Path] = field(default_factory=list)
+    frames: int = 0
+    screenshot: Path | None = None
+    size: tuple[int, int] = (1280, 800)
+    backend: str = "glfw"
+    watch: bool = True
+    #: fixed time step (seconds) instead of the real frame time (scripted runs, tests)
+    fixed_dt: float | None = None
+
+
+class FrameStats:
+    """Ring buffers of per-frame timings in milliseconds (the HUD and the benchmark read them)."""
+
+    KEYS = ("frame", "cpu", "effect", "gui", "overhead", "gl", "query")
+
+    def __init__(self, n: int = 300) -> None:
+        self.n = n
+        self.data = {k: np.zeros(n, np.float64) for k in self.KEYS}
+        self.count = 0
+
+    def push(self, **ms: float) -> None:
+        """Record one frame."""
+        i = self.count % self.n
+        for k in self.KEYS:
+            self.data[k][i] = ms.get(k, 0.0)
+        self.count += 1
+
+    def _recent(self, key: str, k: int) -> np.ndarray:
+        m = min(self.count, self.n, k)
+        if m == 0:
+            return np.zeros(0)
+        idx = (np.arange(self.count - m, self.count)) % self.n
+        return self.data[key][idx]
+
+    def mean(self, key: str, k: int = 60) -> float:
+        """Mean of the last ``k`` frames."""
+        a = self._recent(key, k)
+        return float(a.mean()) if len(a) else 0.0
+
+    def median(self, key: str, k: int = 300) -> float:
+        """Median of the last ``k`` frames."""
+        a = self._recent(key, k)
+        return float(np.median(a)) if len(a) else 0.0
+
+    def fps(self) -> float:
+        """Frames per second over the last second or so."""
+        f = self.mean("frame", 60)
+        return 1000.0 / f if f > 0 else 0.0
+
+    def series(self) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+        """(frame numbers, {key: ms}) of the frames in the buffer, oldest first."""
+        m = min(self.count, self.n)
+        xs = np.arange(self.count - m, self.count, dtype=np.float64)
+        return xs, {k: np.ascontiguousarray(self._recent(k, m)) for k in self.KEYS}
+
+
+class WireOverlay:
+    """The host's wireframe pass: the mesh again, flat colour, over the effect's depth."""
+
+    def __init__(self, ctx: Any) -> None:
+        self.ctx = ctx
+        self.prog = build_program(ctx, {"vertex": GLSL_DIR / "wire.vert",
+                                        "fragment": GLSL_DIR / "wire.frag"}).program
+
+    def draw(self, renderer: Renderer, mesh: Any, scene: Any, size: tuple[int, int],
+             color: tuple[float, float, float]) -> None:
+        """Draw edges into the renderer's linear output target (depth-tested against it)."""
+        from app.color import srgb_to_linear
+
+        out = renderer.output_target(size)
+        mvp = scene.camera.projection(size[0] / size[1]) @ scene.camera.view() @ scene.model
+        self.prog["u_mvp"].write(gl_bytes(mvp))
+        self.prog["u_depth_bias"].value = 2e-4
+        self.prog["u_color"].value = (*(srgb_to_linear(c) for c in color), 1.0)
+        out.fbo.use()
+        ctx = self.ctx
+        ctx.viewport = (0, 0, *out.size)
+        ctx.enable_only(moderngl.DEPTH_TEST)
+        ctx.depth_func = "<="
+        ctx.wireframe = True
+        try:
+            renderer.gpu_mesh(mesh).vao(self.prog, "triangles").render(moderngl.TRIANGLES)
+        finally:
+            ctx.wireframe = False
+            ctx.depth_func = "<"
+            ctx.enable_only(0)
+
+    def release(self) -> None:
+        """Release the program."""
+        self.prog.release()
+
+
+class ShaderplayApp(mglw.WindowConfig):
+    """The app: effect, panels, camera, captures; event handlers feed imgui first."""
+
+    gl_version = (4, 1)
+    title = "shaderplay"
+    resizable = True
+    vsync = True
+    samples = 0
+
+    def __init__(self, ctx: Any = None, wnd: Any = None, timer: Any = None,
+                 options: AppOptions | None = None, **kwargs: Any) -> None:
+        super().__init__(ctx=ctx, wnd=wnd, timer=timer, **kwargs)
+        from app.gui import Panels, setup_style
+        from app.registry import discover
+
+        self.opts = options or AppOptions(effect="brick")
+        self.renderer = Renderer(ctx)
+        self.registry = discover(self.opts.effects_dirs)
+        self.state = AppState()
+        self.live: Any = None
+        self.watching = bool(self.opts.watch)
+        self.capturer = Capturer(ctx)
+        self.sequence: SequenceJob | None = None
+        self.stats = FrameStats()
+        self.wire = WireOverlay(ctx)
+        self._thumbs: dict[int, tuple[Any, Any]] = {}
+        self._entries: list[dict[str, Any]] | None = None
+        self._cam_buttons: set[Any] = set()
+        self._window_capture: Path | None | bool = None
+        self._query: Any = None
+        self.frame_index = 0
+        self.effect_ok = False
+        self.viewport_px = (0, 0, 1, 1)
+        self.last_frame_pixels: np.ndarray | None = None
+        self.open_effect(self.opts.effect, self.opts.values, self.opts.preset, initial=True)
+        self.state.set_mesh(self.opts.mesh or self.live.effect.default_mesh)
+        self.gui = ImguiLayer.from_window(wnd, ini_filename=None)
+        setup_style(self.gui.io)
+        self.panels = Panels(self)
+
+    # --- effect (the seam: self.live is the one object owning the EffectRuntime) -------------
+    def open_effect(self, name: str, values: dict[str, Any] | None = None,
+                    preset: str | None = None, initial: bool = False) -> bool:
+        """Switch to effect ``name`` (the old runtime's GL objects are released)."""
+        from app.reload import LiveEffect
+
+        try:
+            entry = self.registry.entry(name)
+            live = LiveEffect(self.renderer, name, entry.folder, values=values,
+                              class_name=entry.class_name, watch=self.watching)
+        except (EffectError, UserError) as e:
+            if initial:
+                raise
+            self.state.error(str(e))
+            return False
+        old, self.live = self.live, live
+        if old is not None:
+            self._forget_thumbnails()
+            old.close()
+        self.state.bind(live, preset)
+        if old is not None:
+            self.state.info(f"opened effect '{name}'")
+        return True
+
+    def reload_now(self) -> None:
+        """F5: rebuild every program and re-import effect.py."""
+        ev = self.live.reload_now()
+        self._forget_thumbnails()
+        if ev.ok:
+            self.state.info(f"reloaded '{self.live.name}' in {ev.build_ms:.0f} ms")
+        else:
+            self.state.error(f"reload of '{self.live.name}' failed: {ev.errors[0].headline()}")
+
+    def set_watching(self, on: bool) -> None:
+        """Turn file watching on or off."""
+        self.watching = bool(on)
+        if on and self.live.watcher is None:
+            from app.reload import Watcher
+
+            self.live.watcher = Watcher(self.live.watch_files())
+        self.live.enabled = self.watching
+
+    def reload_info(self) -> str:
+        """'reloaded N x, M ms' for the GUI."""
+        n = self.live.reload_count
+        return f"{n} reload{'s' if n != 1 else ''}, last {self.live.last_reload_ms:.0f} ms" \
+            if n else ""
+
+    def effect_errors(self) -> list[Any]:
+        """Located errors of the running effect (file:line + source line)."""
+        return list(self.live.errors)
+
+    def effect_entries(self) -> list[dict[str, Any]]:
+        """Every discovered effect with its title and description, or its load error."""
+        if self._entries is None:
+            out = []
+            for name, cls in self.registry.load_all().items():
+                if isinstance(cls, str):
+                    out.append({"name": name, "title": name, "description": "", "error": cls})
+                else:
+                    out.append({"name": name, "title": cls.title or name,
+                                "description": cls.description, "error": ""})
+            self._entries = out
+        return self._entries
+
+    def registry_problems(self) -> list[str]:
+        """Discovery problems (duplicates, missing folders, bad entry points)."""
+        return list(self.registry.problems)
+
+    def effect_title(self) -> str:
+        """Title of the running effect."""
+        return self.live.effect.title or self.live.name
+
+    def effect_description(self) -> str:
+        """Description of the running effect."""
+        return self.live.effect.description
+
+    def effect_animated(self) -> bool:
+        """Whether the running effect uses time."""
+        return bool(self.live.effect.animated)
+
+    def thumbnail(self, name: str) -> Any:
+        """An imgui texture ref for texture asset ``name`` of the effect (None if unreadable)."""
+        try:
+            tex = self.live.runtime.texture(name)
+        except (UserError, OSError):
+            return None
+        hit = self._thumbs.get(tex.glo)
+        if hit is None or hit[0] is not tex:
+            hit = self._thumbs[tex.glo] = (tex, self.gui.register_texture(tex))
+        return hit[1]
+
+    def _forget_thumbnails(self) -> None:
+        for tex, _ in self._thumbs.values():
+            self.gui.unregister_texture(tex)
+        self._thumbs.clear()
+
+    # --- scene -------------------------------------------------------------------------------
+    def mesh_names(self) -> list[str]:
+        """Built-in and asset meshes."""
+        from app.meshes import mesh_names
+
+        return mesh_names()
+
+    def set_mesh(self, name_or_path: str) -> bool:
+        """Load a mesh; a bad file keeps the current one (the state shows why)."""
+        old = self.state.mesh
+        if not self.state.set_mesh(name_or_path):
+            return False
+        if old is not None and old is not self.state.mesh:
+            self.renderer.drop_mesh(old)
+        return True
+
+    # --- captures ------------------------------------------------------------------------------
+    def capture_size(self) -> tuple[int, int]:
+        """Size of a render capture: the viewport's, or the custom size."""
+        if self.panels.capture_size_mode == 1:
+            return tuple(self.panels.custom_size)
+        return self.viewport_px[2], self.viewport_px[3]
+
+    def capture_render(self, path: Path | None = None,
+                       size: tuple[int, int] | None = None) -> Path | None:
+        """F12: the effect's frame without GUI, as PNG with metadata."""
+        return self.capturer.save_render(self.state, self.live, size or self.capture_size(),
+                                         path)
+
+    def request_window_capture(self, path: Path | None = None) -> None:
+        """Shift+F12: save the window, GUI included, at the end of this frame."""
+        self._window_capture = path if path is not None else True
+
+    def start_sequence(self) -> None:
+        """Start writing an image sequence (one frame per app frame)."""
+        try:
+            self.sequence = start_sequence(self.state, self.capture_size())
+        except OSError as e:
+            self.state.error(f"cannot create the sequence folder: {e.strerror or e}.")
+            return
+        self.state.info(f"writing {self.sequence.frames} frames to {self.sequence.folder}")
+
+    def quit(self) -> None:
+        """Close the window."""
+        self.wnd.close()
+
+    # --- frame ---------------------------------------------------------------------------------
+    def _viewport_pixels(self) -> tuple[int, int, int, int]:
+        """The panels' free rectangle in framebuffer pixels, GL convention (origin bottom-left)."""
+        x, y, w, h = self.panels.layout(*self.wnd.size)
+        ww, wh = self.wnd.size
+        bw, bh = self.wnd.buffer_size
+        sx, sy = bw / max(ww, 1), bh / max(wh, 1)
+        px, pw = int(round(x * sx)), max(1, int(round(w * sx)))
+        ph = max(1, int(round(h * sy)))
+        py = max(0, bh - int(round(y * sy)) - ph)
+        return px, py, pw, ph
+
+    def _draw_effect(self, fbo: Any, vp: tuple[int, int, int, int]) -> bool:
+        """The effect through the shared Renderer (via LiveEffect), then the wireframe overlay."""
+        st = self.state
+        ok = self.live.render(fbo, st.mesh, st.scene, (vp[2], vp[3]), st.clock.time, vp)
+        if ok and st.wireframe:
+            self.wire.draw(self.renderer, st.mesh, st.scene, (vp[2], vp[3]), st.wire_color)
+            self.renderer.present_to(fbo, vp)
+        if not ok:
+            fbo.use()
+        return ok
+
+    def on_render(self, time_s: float, frame_time: float) -> None:
+        """One frame: reload check, effect into the viewport, overlay, GUI, captures, timing."""
+        t0 = time.perf_counter()
+        st, ctx = self.state, self.ctx
+        dt = self.opts.fixed_dt if self.opts.fixed_dt is not None else frame_time
+        if self.frame_index > 0:
+            st.clock.advance(dt)
+        if self.watching:
+            ev = self.live.update()
+            if ev is not None:
+                self._forget_thumbnails()
+                if ev.ok:
+                    st.info(f"reloaded {', '.join(sorted(p.name for p in ev.changed))} "
+                            f"in {ev.build_ms:.0f} ms")
+        if self.sequence is not None:
+            self.sequence.step(self.capturer, st, self.live)
+            if self.sequence.finished:
+                self.sequence = None
+        fbo = self.wnd.fbo
+        vp = self.viewport_px = self._viewport_pixels()
+        fbo.use()
+        fbo.scissor = None
+        fbo.viewport = (0, 0, *self.wnd.buffer_size)
+        fbo.clear(*_PANEL_BG, 1.0)
+        accurate = st.accurate_timing
+        t_eff = time.perf_counter()
+        query = None
+        if accurate:
+            query = self._query = self._query or ctx.query(time=True)
+            with query:
+                self.effect_ok = self._draw_effect(fbo, vp)
+        else:
+            self.effect_ok = self._draw_effect(fbo, vp)
+        t_eff_cpu = time.perf_counter()
+        gl_ms = query_ms = 0.0
+        if accurate:
+            ctx.finish()
+            query_ms = query.elapsed / 1e6
+        t_eff_done = time.perf_counter()
+        gl_ms = (t_eff_done - t_eff) * 1e3
+        fbo.viewport = (0, 0, *self.wnd.buffer_size)
+        t_gui = time.perf_counter()
+        self.gui.new_frame(self.wnd.size, self.wnd.buffer_size, dt if dt > 0 else 1 / 60)
+        self.panels.draw()
+        self.gui.end_frame_and_render(fbo)
+        t_gui_cpu = time.perf_counter()
+        if accurate:
+            ctx.finish()
+        t_end = time.perf_counter()
+        if self._window_capture is not None:
+            path = self._window_capture if isinstance(self._window_capture, Path) else None
+            self._window_capture = None
+            self.capturer.save_window(st, fbo, path)
+        cpu = (t_end - t0) - (t_eff_done - t_eff_cpu) - (t_end - t_gui_cpu)
+        effect_cpu = t_eff_cpu - t_eff
+        self.stats.push(frame=(frame_time if self.opts.fixed_dt is None else
+                               (t_end - t0)) * 1e3,
+                        cpu=cpu * 1e3, effect=effect_cpu * 1e3,
+                        gui=(t_gui_cpu - t_gui) * 1e3, overhead=(cpu - effect_cpu) * 1e3,
+                        gl=gl_ms, query=query_ms)
+        self.frame_index += 1
+
+    # --- events: imgui first; the camera and shortcuts get what imgui does not want ----------
+    def on_resize(self, width: int, height: int) -> None:
+        """Window resized (HiDPI aware: window units and framebuffer pixels)."""
+        self.gui.events.resize(*self.wnd.size, *self.wnd.buffer_size)
+
+    def on_key_event(self, key: Any, action: Any, modifiers: Any) -> None:
+        """Keys: to imgui; F-keys always work; letters/space/arrows only when imgui lets go."""
+        wants = self.gui.events.key_event(key, action, modifiers)
+        k = self.gui.events.keys
+        if action != k.ACTION_PRESS:
+            return
+        shift = bool(getattr(modifiers, "shift", False))
+        ctrl = bool(getattr(modifiers, "ctrl", False))
+        st = self.state
+        if key == k.F5:
+            self.reload_now()
+        elif key == k.F12:
+            if shift:
+                self.request_window_capture()
+            else:
+                self.capture_render()
+        elif key == k.F1:
+            self.panels.show_left = not self.panels.show_left
+        elif key == k.F2:
+            self.panels.show_right = not self.panels.show_right
+        elif key == k.F3:
+            self.panels.show_hud = not self.panels.show_hud
+        elif ctrl and key == k.Q:
+            self.quit()
+        if wants or ctrl:
+            return
+        cam = st.scene.camera
+        if key == k.SPACE:
+            st.clock.toggle()
+        elif key == k.F:
+            st.frame_mesh()
+        elif key == k.HOME:
+            st.reset_camera()
+        elif key == k.W:
+            st.wireframe = not st.wireframe
+        elif key == k.LEFT:
+            cam.orbit(-5.0, 0.0)
+        elif key == k.RIGHT:
+            cam.orbit(5.0, 0.0)
+        elif key == k.UP:
+            cam.orbit(0.0, 5.0)
+        elif key == k.DOWN:
+            cam.orbit(0.0, -5.0)
+        elif key == k.PAGE_UP:
+            cam.zoom(0.9)
+        elif key == k.PAGE_DOWN:
+            cam.zoom(1 / 0.9)
+
+    def on_unicode_char_entered(self, char: str) -> None:
+        """Typed text goes to imgui only."""
+        self.gui.events.unicode_char_entered(char)
+
+    def _in_viewport(self, x: float, y: float) -> bool:
+        vx, vy, vw, vh = self.panels.viewport
+        return vx <= x < vx + vw and vy <= y < vy + vh
+
+    def on_mouse_position_event(self, x: int, y: int, dx: int, dy: int) -> None:
+        """Cursor motion."""
+        self.gui.events.mouse_position_event(x, y, dx, dy)
+
+    def on_mouse_press_event(self, x: int, y: int, button: int) -> None:
+        """A press starts a camera drag only over the viewport and when imgui does not want it."""
+        wants = self.gui.events.mouse_press_event(x, y, button)
+        if not wants and self._in_viewport(x, y):
+            self._cam_buttons.add(button)
+
+    def on_mouse_release_event(self, x: int, y: int, button: int) -> None:
+        """Ends a camera drag (imgui always sees the release)."""
+        self.gui.events.mouse_release_event(x, y, button)
+        self._cam_buttons.discard(button)
+
+    def on_mouse_drag_event(self, x: int, y: int, dx: int, dy: int) -> None:
+        """Left drag orbits, right/middle drag pans (only drags that started on the viewport)."""
+        self.gui.events.mouse_drag_event(x, y, dx, dy)
+        if not self._cam_buttons:
+            return
+        cam = self.state.scene.camera
+        h = max(self.panels.viewport[3], 1.0)
+        if self.wnd.mouse.left in self._cam_buttons:
+            cam.orbit(-dx * 0.4, dy * 0.4)
+        else:
+            cam.pan(dx * 2.0 / h, dy * 2.0 / h)
+
+    def on_mouse_scroll_event(self, x_offset: float, y_offset: float) -> None:
+        """Wheel zooms over the viewport."""
+        wants = self.gui.events.mouse_scroll_event(x_offset, y_offset)
+        if not wants:
+            self.state.scene.camera.zoom(0.9 ** float(y_offset))
+
+    def on_files_dropped_event(self, x: int, y: int, paths: list[str]) -> None:
+        """Drop a mesh file on the window to load it."""
+        if paths:
+            self.set_mesh(str(paths[0]))
+
+    def on_close(self) -> None:
+        """Release everything (called by the window on close)."""
+        self.shutdown()
+
+    def shutdown(self) -> None:
+        """Release GL objects, imgui contexts and file watchers (idempotent)."""
+        if getattr(self, "_shut", False):
+            return
+        self._shut = True
+        self._forget_thumbnails()
+        if self.live is not None:
+            self.live.close()
+        self.capturer.release()
+        self.wire.release()
+        if self._query is not None:
+            self._query.release()
+        self.gui.shutdown()
+
+
+# --- entry point -------------------------------------------------------------------------------
+
+
+def has_display() -> bool:
+    """Whether a window can be opened here (always true off Linux)."""
+    if not sys.platform.startswith("linux"):
+        return True
+    return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
+
+
+def resolve_options(args: Any) -> AppOptions:
+    """Validate ``shaderplay run`` arguments (effect, preset, params, mesh, size) up front."""
+    from app.cli import DEFAULT_EFFECT, parse_size, resolve_values
+    from app.meshes import get_mesh
+    from app.registry import discover
+
+    effect = args.effect or DEFAULT_EFFECT
+    dirs = list(getattr(args, "effects_dir", []) or [])
+    reg = discover(dirs)
+    values = resolve_values(reg, effect, list(getattr(args, "param", []) or []),
+                            getattr(args, "preset", None))
+    mesh = getattr(args, "mesh", None)
+    if mesh:
+        get_mesh(mesh)  # MeshError now, not later in the window
+    backend = (getattr(args, "window", None) or os.environ.get("MODERNGL_WINDOW") or "glfw")
+    frames = int(getattr(args, "frames", 0) or 0)
+    if frames < 0:
+        raise UserError("--frames must be 0 (run until closed) or a positive number.")
+    shot = getattr(args, "screenshot", None)
+    if shot is not None:
+        shot = Path(shot)
+        if shot.suffix.lower() != ".png":
+            raise UserError(f"--screenshot {shot} must end in .png.")
+        if not (shot.parent if str(shot.parent) else Path(".")).is_dir():
+            raise UserError(f"cannot write {shot}: folder {shot.parent} does not exist.")
+        frames = frames or 5
+    if backend == "headless" and frames == 0:
+        frames = 1
+    return AppOptions(effect=effect, values=values, preset=getattr(args, "preset", None),
+                      mesh=mesh, effects_dirs=dirs, frames=frames, screenshot=shot,
+                      size=parse_size(getattr(args, "size", "1280x800") or "1280x800"),
+                      backend=backend, watch=frames == 0,
+                      fixed_dt=1 / 60 if frames else None)
+
+
+def create_window(opts: AppOptions) -> Any:
+    """Open a moderngl-window window of the requested backend (UserError when it can't)."""
+    try:
+        cls = mglw.get_local_window_cls(opts.backend)
+    except Exception:
+        known = ", ".join(sorted(mglw.find_window_classes()))
+        raise UserError(f"--window {opts.backend!r} is not a moderngl-window backend; "
+                        f"choose one of: {known}.") from None
+    kwargs: dict[str, Any] = dict(title="shaderplay", gl_version=ShaderplayApp.gl_version,
+                                  size=opts.size, resizable=True,
+                                  vsync=opts.frames == 0, samples=0)
+    if opts.backend == "headless":
+        kwargs["backend"] = "egl"
+    try:
+        wnd = cls(**kwargs)
+    except Exception as e:
+        raise UserError(f"could not open a {opts.backend} window with OpenGL "
+                        f"{'.'.join(map(str, ShaderplayApp.gl_version))}: "
+                        f"{str(e).strip().splitlines()[0] if str(e).strip() else type(e).__name__}"
+                        ". 'shaderplay info' shows what works here.") from None
+    mglw.activate_context(window=wnd)
+    return wnd
+
+
+def _record_first_frame() -> None:
+    target = os.environ.get(FIRST_FRAME_ENV)
+    if not target:
+        return
+    line = f"shaderplay first-frame {time.time():.6f}\n"
+    if target == "-":
+        sys.stderr.write(line)
+        sys.stderr.flush()
+    else:
+        with open(target, "a", encoding="utf-8") as f:
+            f.write(line)
+
+
+def run_app(args: Any) -> int:
+    """``shaderplay run``: open the window (or render N frames and exit); returns the exit code."""
+    opts = resolve_options(args)
+    if opts.backend not in _DISPLAY_BACKENDS_WITHOUT_X and not has_display():
+        print("shaderplay run: error: no display (DISPLAY and WAYLAND_DISPLAY are unset); use "
+              f"'shaderplay render {opts.effect}' for an image, or 'shaderplay run "
+              f"{opts.effect} --window headless --frames N --screenshot out.png'.",
+              file=sys.stderr)
+        return 2
+    wnd = create_window(opts)
+    app = None
+    try:
+        app = ShaderplayApp(ctx=wnd.ctx, wnd=wnd, options=opts)
+        wnd.config = app
+        wnd.swap_buffers()
+        wnd.set_default_viewport()
+        return run_loop(app, opts)
+    finally:
+        if app is not None:
+            app.shutdown()
+        wnd.destroy()
+
+
+def run_loop(app: ShaderplayApp, opts: AppOptions) -> int:
+    """The main loop: N frames (with a screenshot of the last one) or until the window closes."""
+    wnd = app.wnd
+    t_prev = time.perf_counter()
+    t_start = t_prev
+    n = 0
+    while not wnd.is_closing:
+        now = time.perf_counter()
+        dt, t_prev = now - t_prev, now
+        last = opts.frames and n == opts.frames - 1
+        if last and opts.screenshot is not None:
+            app.request_window_capture(opts.screenshot)
+        wnd.use()
+        wnd.render(now - t_start, dt)
+        if wnd.is_closing:
+            break
+        wnd.swap_buffers()
+        if n == 0:
+            _record_first_frame()
+        n += 1
+        if opts.frames and n >= opts.frames:
+            break
+    if opts.screenshot is not None:
+        if not opts.screenshot.is_file():
+            print(f"shaderplay run: error: the screenshot {opts.screenshot} was not written.",
+                  file=sys.stderr)
+            return 1
+        print(f"wrote {opts.screenshot}")
+    return 0
