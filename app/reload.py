@@ -77,6 +77,10 @@ class Watcher:
         self._polled: dict[str, Signature] = {}  # signature at the last poll
         self._pending: dict[str, dict[str, Any]] = {}
         self._closed = False
+        self._wake = threading.Event()  # the poll thread's sleep (not woken by file events)
+        #: called on the watcher's thread when a change arrives (e.g. glfw.post_empty_event,
+        #: so a window that sleeps in wait_events wakes up and calls update() at once)
+        self.on_change: Callable[[], None] | None = None
         self._observer: Any = None
         self._watches: dict[str, Any] = {}
         self.mode = "polling" if poll else "events"
@@ -151,14 +155,18 @@ class Watcher:
             entry["last"] = now
             entry["kinds"].add(kind)
             self._cond.notify_all()
+        cb = self.on_change
+        if cb is not None:
+            try:
+                cb()
+            except Exception:
+                log.exception("watcher on_change callback failed")
 
     def _poll_loop(self) -> None:
         while True:
             interval = self.poll_interval if self.mode == "polling" else self.safety_interval
+            self._wake.wait(interval)
             with self._cond:
-                if self._closed:
-                    return
-                self._cond.wait(interval)
                 if self._closed:
                     return
                 paths = list(self._paths)
@@ -232,6 +240,7 @@ class Watcher:
         with self._cond:
             self._closed = True
             self._cond.notify_all()
+        self._wake.set()
         if self._observer is not None:
             try:
                 self._observer.stop()
