@@ -45,23 +45,26 @@ class GpuMesh:
         self._vaos: dict[tuple[int, str], Any] = {}
 
     def vao(self, program: Any, mode: str) -> Any:
-        key = (program.glo, mode)
+        # keyed by the Python object, which the cache keeps alive: a GL name (glo) is reused
+        # after a release, and a stale VAO would silently bind the wrong program
+        key = (id(program), mode)
         if key not in self._vaos:
             if mode == "adjacency" and self.ibo_adj is None:
                 self.ibo_adj = self.ctx.buffer(self.mesh.adjacency().astype(np.uint32).tobytes())
             fmt = {"in_position": "3f", "in_normal": "3f", "in_uv": "2f"}
             content = [(self.vbos[n], fmt[n], n) for n in fmt if n in program]
             index = {"triangles": self.ibo, "adjacency": self.ibo_adj}.get(mode)
-            self._vaos[key] = self.ctx.vertex_array(program, content, index_buffer=index,
-                                                    index_element_size=4)
-        return self._vaos[key]
+            self._vaos[key] = (program, self.ctx.vertex_array(program, content,
+                                                              index_buffer=index,
+                                                              index_element_size=4))
+        return self._vaos[key][1]
 
     def forget_program(self, program: Any) -> None:
-        for key in [k for k in self._vaos if k[0] == program.glo]:
-            self._vaos.pop(key).release()
+        for key in [k for k in self._vaos if k[0] == id(program)]:
+            self._vaos.pop(key)[1].release()
 
     def release(self) -> None:
-        for v in self._vaos.values():
+        for _, v in self._vaos.values():
             v.release()
         self._vaos.clear()
         for b in [*self.vbos.values(), self.ibo, self.ibo_adj]:
@@ -465,9 +468,9 @@ class Renderer:
     def forget_program(self, program: Any) -> None:
         for gm in self._meshes.values():
             gm.forget_program(program)
-        vao = self._empty.pop(program.glo, None)
-        if vao is not None:
-            vao.release()
+        entry = self._empty.pop(id(program), None)
+        if entry is not None:
+            entry[1].release()
 
     def effect_runtime(self, name: str) -> EffectRuntime:
         """Another effect's runtime for composing (built once; a build error raises)."""
@@ -499,9 +502,9 @@ class Renderer:
             gm.release()
 
     def empty_vao(self, program: Any) -> Any:
-        if program.glo not in self._empty:
-            self._empty[program.glo] = self.ctx.vertex_array(program, [])
-        return self._empty[program.glo]
+        if id(program) not in self._empty:
+            self._empty[id(program)] = (program, self.ctx.vertex_array(program, []))
+        return self._empty[id(program)][1]
 
     @staticmethod
     def background_linear(scene: Scene) -> tuple[float, float, float]:
