@@ -151,7 +151,7 @@ def save_png(image: Any, path: Path, text: dict[str, str] | None = None) -> None
         info.add_text(k, v)
     tmp = parent / f".{path.name}.{os.getpid()}.tmp"
     try:
-        image.save(tmp, format="PNG", pnginfo=info)
+        image.save(tmp, format="PNG", pnginfo=info, compress_level=1)  # speed over size
         os.replace(tmp, path)
     except OSError as e:
         tmp.unlink(missing_ok=True)
