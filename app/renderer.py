@@ -18,7 +18,7 @@ from typing import Any
 
 import numpy as np
 
-from app.effect import Effect, Program, Target
+from app.effect import Effect, Target
 from app.meshes import Mesh
 from app.params import Schema
 from app.scene import Scene, gl_bytes

@@ -142,8 +142,9 @@ def test_link_error_is_reported_without_traceback_noise(tmp_path):
 
 @pytest.mark.parametrize("log,src,line", [
     ("fragment_shader\n===\n1:12(5): error: oops", 1, 12),                       # Mesa
-    ("fragment_shader\n===\n0(%d) : error C1008: undefined variable" % (LINE_BASE + 7), 1, 7),  # NVIDIA
-    ("fragment_shader\n===\nERROR: 0:%d: 'x' : undeclared identifier" % (LINE_BASE + 3), 1, 3),  # AMD/Intel
+    (f"fragment_shader\n===\n0({LINE_BASE + 7}) : error C1008: undefined variable", 1, 7),  # NVIDIA
+    (f"fragment_shader\n===\nERROR: 0:{LINE_BASE + 3}: 'x' : undeclared identifier", 1, 3),  # AMD
+
 ])
 def test_driver_log_formats(tmp_path, log, src, line):
     a = write(tmp_path, "a.frag", "x\n" * 20)
