@@ -26,8 +26,10 @@ vec3 sp_toward_eye(vec3 p, vec3 eye, float d) {
     return len > 0.0 ? p + e * (min(d, 0.5 * len) / len) : p;
 }
 
-// Emit one quad for the clip-space segment a-b, width_px wide (+1 px for anti-aliasing).
+// Emit one quad for the clip-space segment a-b, width_px wide (+1 px for anti-aliasing);
+// nothing for a width <= 0.
 void sp_emit_line(vec4 a, vec4 b, float width_px, vec2 resolution) {
+    if (!(width_px > 0.0)) return;
     // clip against the near plane z = -w (points behind the eye would flip sides)
     float da = a.z + a.w, db = b.z + b.w;
     if (da < 0.0 && db < 0.0) return;
@@ -41,8 +43,8 @@ void sp_emit_line(vec4 a, vec4 b, float width_px, vec2 resolution) {
     float len = length(d);
     d = len > 1e-6 ? d / len : vec2(1.0, 0.0);
     vec2 side = vec2(-d.y, d.x);
-    float h = 0.5 * max(width_px, 0.0) + 0.5;  // half width with the AA fringe
-    float hw = 0.5 * max(width_px, 0.0);
+    float h = 0.5 * width_px + 0.5;  // half width with the AA fringe
+    float hw = 0.5 * width_px;
     vec2 px_to_ndc = 2.0 / resolution;
     for (int i = 0; i < 4; ++i) {
         bool at_b = i >= 2;
