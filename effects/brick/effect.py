@@ -1,4 +1,4 @@
-"""The lecture's procedural brick (Orange Book ch. 6): brick or mortar from object-space x/y."""
+"""The lecture's procedural brick (Orange Book ch. 6), with the noisy steps 4-7 as parameters."""
 
 from app.effect import Effect, Program
 from app.params import Bool, Color, Enum, Float, Vec
@@ -25,5 +25,19 @@ class Brick(Effect):
              help="lit: diffuse + specular per vertex; unlit: the bare pattern."),
         Float("specular", 0.3, min=0.0, max=1.0, group="Lighting",
               help="SpecularContribution: the specular share of the vertex lighting."),
+        Float("color_noise", 0.0, min=0.0, max=1.0, group="Noise",
+              help="Step 4: brick brightness modulated by fBm (0: off)."),
+        Float("color_noise_frequency", 12.0, min=0.1, max=200.0, soft_max=60.0, log=True,
+              group="Noise", help="Colour noise lattice cells per object unit."),
+        Float("brick_variation", 0.0, min=0.0, max=1.0, group="Noise",
+              help="Step 5: a random darkening and tint per brick (0: off)."),
+        Float("dirt_density", 0.0, min=0.0, max=1.0, group="Noise",
+              help="Step 6: roughly the share of the wall under black spots (0: off)."),
+        Float("dirt_size", 0.15, min=0.005, max=2.0, soft_max=0.6, log=True, group="Noise",
+              help="Scale of the dirt spots in object units."),
+        Float("edge_amplitude", 0.0, min=0.0, max=0.5, group="Noise",
+              help="Step 7: curvy brick edges, mortar lines displaced by noise (in bricks)."),
+        Float("edge_frequency", 6.0, min=0.1, max=100.0, soft_max=40.0, log=True,
+              group="Noise", help="Edge displacement noise cells per object unit."),
     ]
     programs = {"main": Program("brick.vert", "brick.frag")}
