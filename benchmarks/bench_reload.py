@@ -2,7 +2,7 @@
 
     python benchmarks/bench_reload.py [--edits 60] [--size 512x512]
 
-Edits a temporary copy of the brick effect (atomic rename, like vim/VS Code), each edit a new
+Edits a temporary copy of the plain brick effect (tests/reload_fixture) (atomic rename, like vim/VS Code), each edit a new
 constant so every reload is a real, cold compile (private Mesa shader cache). In-process: a
 LiveEffect driven by a simulated 60 Hz frame loop (update + render + glFinish per frame) and by
 a tight loop (update every 1 ms: the mechanism's own floor). External: ``shaderplay watch`` in a
@@ -42,7 +42,7 @@ def save_atomic(path: Path, text: str) -> float:
 
 def copy_effect(base: Path, name: str) -> Path:
     d = base / "fx" / name
-    shutil.copytree(ROOT / "effects" / "brick", d)
+    shutil.copytree(ROOT / "tests" / "reload_fixture" / "brickcopy", d)
     return d
 
 

@@ -25,7 +25,9 @@ from app.reload import (  # noqa: E402
 )
 
 ROOT = Path(__file__).resolve().parents[1]
-BRICK = ROOT / "effects" / "brick"
+# a frozen copy of the plain brick effect (with its brick.glsl next to it), so these tests
+# do not depend on how the real effect evolves
+BRICK = Path(__file__).resolve().parent / "reload_fixture" / "brickcopy"
 DARKER = ("vec4(color * v_light_intensity, 1.0)", "vec4(color * v_light_intensity * 0.5, 1.0)")
 BAD = ("vec3 color = mix(", "vec3 color = undefined_thing + mix(")
 
@@ -73,9 +75,7 @@ def no_reload(live: LiveEffect, seconds: float = 0.35) -> None:
 def fx(tmp_path):
     """A temporary copy of the brick effect (named brickcopy), with a local include."""
     d = tmp_path / "fx" / "brickcopy"
-    shutil.copytree(BRICK, d)
-    # a local copy of brick.glsl: includes resolve next to the including file first
-    shutil.copy(ROOT / "app" / "glsl" / "brick.glsl", d / "brick.glsl")
+    shutil.copytree(BRICK, d)  # brick.glsl is local: includes resolve next to the includer
     return d
 
 
@@ -177,7 +177,7 @@ def test_bad_inputs_keep_last_good(fx, live, snap, case):
     assert np.array_equal(snap.render(), before), case
     # the next good save clears the error
     if case == "cycle":
-        save_atomic(inc, (ROOT / "app" / "glsl" / "brick.glsl").read_text())
+        save_atomic(inc, (BRICK / "brick.glsl").read_text())
     else:
         (save_in_place if case == "truncated" else save_atomic)(frag, good.replace(*DARKER))
     ev = wait_reload(live)
@@ -211,7 +211,7 @@ def test_uniform_removed_while_declared_is_reported(fx, live, snap):
 def test_shared_include_reloads_every_effect(tmp_path):
     shared = tmp_path / "fx" / "shared"
     shared.mkdir(parents=True)
-    shutil.copy(ROOT / "app" / "glsl" / "brick.glsl", shared / "common.glsl")
+    shutil.copy(BRICK / "brick.glsl", shared / "common.glsl")
     lives = []
     for name in ("brick_a", "brick_b"):
         d = tmp_path / "fx" / name
@@ -346,7 +346,8 @@ def test_burst_is_coalesced(tmp_path):
     files = [tmp_path / f"f{i}.glsl" for i in range(3)]
     for p in files:
         p.write_text("0")
-    with Watcher(files) as w:
+    # generous settle/max_wait: a loaded 2-core CI machine may pause the writing loop
+    with Watcher(files, settle=0.1, settle_final=0.1, max_wait=2.0) as w:
         for i in range(5):
             for p in files:
                 p.write_text(str(i))

@@ -54,7 +54,7 @@ class Watch:
 @pytest.fixture
 def fx(tmp_path):
     d = tmp_path / "fx" / "brickcopy"
-    shutil.copytree(ROOT / "effects" / "brick", d)
+    shutil.copytree(ROOT / "tests" / "reload_fixture" / "brickcopy", d)
     return d
 
 
