@@ -1,0 +1,64 @@
+"""Noise with spatially varying frequency: domain warping and contraction towards a polyline."""
+
+from __future__ import annotations
+
+from app.effect import Effect, Program
+from app.params import Bool, Color, Enum, Float, Int, Vec
+from app.renderer import Frame
+
+NOISE_TYPES = ("value", "gradient-cubic", "gradient-quintic", "simplex")
+
+
+def _point(i: int, xy: tuple[float, float]) -> Vec:
+    return Vec(f"p{i}", xy, min=-2.0, max=2.0, step=0.01, label=f"Point {i}", group="Polyline",
+               help=f"Control point {i} of the polyline (object x, y).")
+
+
+class WarpedNoise(Effect):
+    title = "Warped noise"
+    description = "fBm with domain warping and contraction towards a user polyline."
+    default_mesh = "sphere"
+    animated = True
+    params = [
+        Enum("view", "plane", ("plane", "mesh"), group="View", extra={"host_only": True},
+             help="plane: full-screen 2D slice (y in [-1, 1]); mesh: solid texture."),
+        Enum("display", "color", ("color", "grey"), group="View",
+             help="color: the colour ramp; grey: 0.5 + 0.5 n in linear light."),
+        Bool("show_curve", True, group="View", help="Plane view: draw the polyline."),
+        Float("frequency", 3.0, min=0.05, max=64.0, soft_max=16.0, log=True, group="Noise",
+              help="Lattice cells per object unit."),
+        Int("octaves", 4, min=1, max=10, group="Noise", help="fBm octaves."),
+        Enum("noise_type", "simplex", NOISE_TYPES, group="Noise", help="The fBm's noise."),
+        Float("warp_strength", 0.5, min=0.0, max=4.0, group="Domain warp",
+              help="k: how far the fBm moves the domain (noise cells); 0 turns warping off."),
+        Int("warp_iterations", 1, min=0, max=4, group="Domain warp",
+            help="How many times noise feeds the domain of the next noise."),
+        Float("curve_strength", 4.0, min=0.0, max=20.0, soft_max=10.0, group="Polyline",
+              help="s: frequency across the curve rises by up to 1 + s near it; 0 turns it off."),
+        Float("falloff", 0.15, min=0.01, max=2.0, soft_max=1.0, group="Polyline",
+              help="w: distance (object units) over which the contraction fades."),
+        _point(0, (-0.9, -0.6)),
+        _point(1, (-0.3, 0.5)),
+        _point(2, (0.35, -0.4)),
+        _point(3, (0.9, 0.6)),
+        Float("speed", 0.1, min=0.0, max=5.0, soft_max=1.0, group="Noise",
+              help="Animation: noise cells per second along the third coordinate."),
+        Color("color_low", (0.05, 0.1, 0.25), label="Low colour", group="Colours",
+              help="Ramp at n = -1 (sRGB)."),
+        Color("color_mid", (0.2, 0.55, 0.6), label="Middle colour", group="Colours",
+              help="Ramp middle (sRGB)."),
+        Color("color_high", (0.98, 0.92, 0.7), label="High colour", group="Colours",
+              help="Ramp at n = 1 (sRGB)."),
+    ]
+    programs = {
+        "plane": Program("fullscreen.vert", "plane.frag"),
+        "solid": Program("mesh.vert", "solid.frag"),
+    }
+
+    def render(self, frame: Frame) -> None:
+        """The 2D view is a full-screen pass, the mesh view a solid texture."""
+        frame.clear()
+        if frame.values["view"] == "mesh":
+            frame.draw_mesh("solid")
+        else:
+            frame.draw_fullscreen("plane")
