@@ -221,16 +221,27 @@ def build_program(ctx: Any, stages: dict[str, Path], defines: dict[str, Any] | N
         kwargs["varyings"] = varyings
     from app.reload import gl_name_mark, release_failed_program
 
-    mark = gl_name_mark()
+    # moderngl 5.13 leaks the program and shaders of a failed link; they are found by GL-name
+    # watermarks, which is only safe where names are never reused: Mesa's allocator.
+    mark = gl_name_mark() if _names_monotonic(ctx) else None
     try:
         prog = ctx.program(**kwargs)
     except moderngl.Error as e:
-        release_failed_program(mark)  # moderngl leaks the program and shaders of a failure
+        release_failed_program(mark)
         raise parse_error(str(e), sources) from None
     files: list[Path] = []
     for src in sources.values():
         files.extend(f for f in src.files if f not in files)
     return ProgramBuild(prog, files, sources)
+
+
+_MONOTONIC: dict[int, bool] = {}
+
+
+def _names_monotonic(ctx: Any) -> bool:
+    if id(ctx) not in _MONOTONIC:
+        _MONOTONIC[id(ctx)] = "Mesa" in str(ctx.info.get("GL_VERSION", ""))
+    return _MONOTONIC[id(ctx)]
 
 
 def parse_error(text: str, sources: dict[str, Preprocessed]) -> ShaderCompileError:
