@@ -244,7 +244,7 @@ def shrink_triangles(frame: Frame) -> tuple[np.ndarray, np.ndarray]:
     return pos, prim
 
 
-@pytest.mark.parametrize("s", [0.0, 0.35, 0.8, 1.0])
+@pytest.mark.parametrize("s", [0.05, 0.35, 0.8, 1.0])
 def test_shrink_centroid_and_area(session, s: float) -> None:
     mesh = session.mesh("torus")
     tri, prim = shrink_triangles(frame_for(session, "shrink", mesh, {"shrink": s}))

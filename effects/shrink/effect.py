@@ -9,11 +9,11 @@ from app.params import Bool, Color, Enum, Float
 class Shrink(Effect):
     title = "Shrinking triangles"
     description = "Each triangle shrunk towards its centroid (optionally animated): shows the tessellation."
-    default_mesh = "sphere"
+    default_mesh = "plane"
     animated = True
     params = [
-        Float("shrink", 0.7, min=0.0, max=1.0, step=0.01, group="Shrink",
-              help="Scale s about the centroid: 1 = the mesh, 0 = points; areas scale by s^2."),
+        Float("shrink", 0.7, min=0.05, max=1.0, step=0.01, group="Shrink",
+              help="Scale s about the centroid: 1 = the mesh as is; areas scale by s^2."),
         Bool("animate", False, group="Shrink",
              help="Swing s between min shrink and shrink over time."),
         Float("min_shrink", 0.2, min=0.0, max=1.0, step=0.01, group="Shrink",

@@ -28,7 +28,9 @@ void main() {
     vec3 base = u_color;
     if (u_color_mode == 0) {
         vec3 r = hash_to_float(pcg3d(uvec3(uint(g_face), 7u, 11u)));
-        base = mix(u_color, r * r, u_color_variation);  // r^2: roughly linear-light spread
+        // a random hue at full saturation (cosine palette), squared: roughly linear light
+        vec3 hue = 0.5 + 0.5 * cos(6.28318530718 * (r.x + vec3(0.0, 0.333, 0.667)));
+        base = mix(u_color, hue * hue * (0.6 + 0.4 * r.y), u_color_variation);
     } else if (u_color_mode == 2) {
         base = pow(0.5 * normalize(g_normal) + 0.5, vec3(2.2));
     }
