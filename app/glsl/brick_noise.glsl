@@ -30,12 +30,14 @@ vec3 brick_noisy_color(vec3 color, vec2 mc_position, vec2 position, float amount
     return c;
 }
 
-// dirt: 1 on clean surface, down to 0.08 in the black spots; density ~ covered share, size =
-// spot scale in object units
+// dirt: 1 on clean surface, down to 0.08 in the black spots; density = the covered share, size =
+// spot scale in object units. The threshold is the (1 - density) quantile of this fBm (std 0.2,
+// close to normal), by the logistic approximation of the normal quantile.
 float brick_dirt(vec2 mc_position, float density, float size) {
     float n = fbm(mc_position / max(size, 1e-4) + vec2(5.3, 1.7), 2, 3, 0.5, 2.0);
-    float threshold = 0.6 - 1.1 * density;
-    float spot = smoothstep(threshold - 0.06, threshold + 0.06, n);
+    float d = clamp(density, 1e-3, 1.0 - 1e-3);
+    float threshold = 0.2 * 0.6266 * log((1.0 - d) / d);
+    float spot = smoothstep(threshold - 0.03, threshold + 0.03, n);
     return 1.0 - 0.92 * spot;
 }
 

@@ -32,7 +32,7 @@ class Brick(Effect):
         Float("brick_variation", 0.0, min=0.0, max=1.0, group="Noise",
               help="Step 5: a random darkening and tint per brick (0: off)."),
         Float("dirt_density", 0.0, min=0.0, max=1.0, group="Noise",
-              help="Step 6: roughly the share of the wall under black spots (0: off)."),
+              help="Step 6: the share of the wall under black spots (0: off)."),
         Float("dirt_size", 0.15, min=0.005, max=2.0, soft_max=0.6, log=True, group="Noise",
               help="Scale of the dirt spots in object units."),
         Float("edge_amplitude", 0.0, min=0.0, max=0.5, group="Noise",
