@@ -126,7 +126,7 @@ def cmd_render(args) -> int:
     from app.scene import Camera, Scene
 
     size = parse_size(args.size)
-    scene = Scene(camera=Camera.parse(args.camera) if args.camera else Camera())
+    scene = Scene(camera=Camera.parse(args.camera)) if args.camera else None
     reg = discover(args.effects_dir)
     for prob in reg.problems:
         print(f"warning: {prob}", file=sys.stderr)

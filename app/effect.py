@@ -75,6 +75,8 @@ class Effect:
     needs_adjacency: ClassVar[bool] = False
     #: the mesh and camera shown when the effect is opened without --mesh/--camera
     default_mesh: ClassVar[str] = "sphere"
+    #: orbit camera (yaw, pitch, distance) used when none is given (--camera, the GUI's reset)
+    default_camera: ClassVar[tuple[float, float, float]] = (30.0, 20.0, 3.2)
     #: the effect changes with time (fur, animated noise): the window keeps redrawing
     animated: ClassVar[bool] = False
 

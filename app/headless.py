@@ -50,7 +50,7 @@ class RenderRequest:
     effect: str
     values: dict[str, Any] = field(default_factory=dict)
     mesh: str | None = None
-    scene: Scene = field(default_factory=Scene)
+    scene: Scene | None = None  # None: the effect's default camera
     size: tuple[int, int] = (512, 512)
     time: float = 0.0
     preset: str | None = None
@@ -102,7 +102,10 @@ class Session:
         m = self.mesh(mesh or rt.effect.default_mesh)
         _check_uvs(rt, m)
         dest = self._dest(size)
-        self.renderer.render(rt, vals, m, scene or Scene(), size, time, dest)
+        from app.scene import Camera
+
+        scene = scene or Scene(camera=Camera.of(rt.effect))
+        self.renderer.render(rt, vals, m, scene, size, time, dest)
         if linear:
             out = self.renderer.output_target(size)
             data = out.color.read()

@@ -70,6 +70,12 @@ class Camera:
             raise UserError(f"--camera distance {dist:g} must be in (0, 1000].")
         return cls(yaw=yaw, pitch=pitch, distance=dist)
 
+    @classmethod
+    def of(cls, effect: object) -> Camera:
+        """The effect's default camera (``Effect.default_camera``)."""
+        yaw, pitch, dist = getattr(effect, "default_camera", (30.0, 20.0, 3.2))
+        return cls(yaw=yaw, pitch=pitch, distance=dist)
+
     def eye(self) -> np.ndarray:
         y, p = math.radians(self.yaw), math.radians(self.pitch)
         d = np.array([math.sin(y) * math.cos(p), math.sin(p), math.cos(y) * math.cos(p)])

@@ -25,6 +25,7 @@ class Hedgehog(Effect):
     title = "Hedgehog normals"
     description = "A line along the normal from every vertex and/or face centre."
     default_mesh = "sphere"
+    default_camera = (30.0, 20.0, 4.4)
     params = [
         Enum("normals", "vertex", ("vertex", "face", "both"), group="Lines", extra={"host_only": True},
              help="Which normals: per vertex (the mesh's normals), per face (from the winding), "
