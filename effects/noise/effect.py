@@ -23,7 +23,7 @@ class NoiseExplorer(Effect):
              help="value (Catmull-Rom), gradient with cubic or quintic blending, simplex."),
         Int("dimension", 2, min=1, max=4, group="Noise",
             help="Noise dimension: 1D x, 2D (x, y), 3D (x, y, z), 4D (x, y, z, time)."),
-        Float("frequency", 4.0, min=0.01, max=256.0, soft_min=0.25, soft_max=64.0, log=True,
+        Float("frequency", 4.0, min=0.01, max=256.0, soft_min=0.25, soft_max=50.0, log=True,
               group="Noise", help="Lattice cells per object unit (the slice spans 2 units)."),
         Int("octaves", 1, min=1, max=10, group="fBm", help="Number of octaves summed."),
         Float("persistence", 0.5, min=0.0, max=1.0, group="fBm",
