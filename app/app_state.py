@@ -91,6 +91,7 @@ class AppState:
         self.sequence_frames = 60
         self.sequence_fps = 30.0
         self.messages: list[Message] = []
+        self._presets_cache: tuple[str, float, list[PresetInfo]] | None = None
         if live is not None:
             self.bind(live)
 
@@ -149,13 +150,21 @@ class AppState:
         return any(self.values.get(k) != v for k, v in base.items())
 
     # --- presets -----------------------------------------------------------------------------
-    def presets(self) -> list[PresetInfo]:
-        """Built-in and user presets of the running effect (a user preset shadows a built-in)."""
+    def presets(self, max_age: float = 1.0) -> list[PresetInfo]:
+        """Built-in and user presets of the running effect (a user preset shadows a built-in).
+
+        The folders are scanned again after ``max_age`` seconds or after any change made here.
+        """
         from app.presets import is_user_preset, list_presets
 
         name = self.effect_name
-        return [PresetInfo(n, p, is_user_preset(name, p))
-                for n, p in list_presets(name, self.live.folder).items()]
+        now = _time.monotonic()
+        cached = self._presets_cache
+        if cached is None or cached[0] != name or now - cached[1] > max_age:
+            items = [PresetInfo(n, p, is_user_preset(name, p))
+                     for n, p in list_presets(name, self.live.folder).items()]
+            cached = self._presets_cache = (name, now, items)
+        return cached[2]
 
     def load_preset(self, name: str) -> bool:
         """Load a preset by name (or path); on any problem show it and change nothing."""
@@ -190,6 +199,7 @@ class AppState:
         self.preset = name
         self._preset_values = dict(self.values)
         self.preset_error = ""
+        self._presets_cache = None
         self.info(f"saved preset '{name}' to {path}")
         return True
 
@@ -205,6 +215,7 @@ class AppState:
             return False
         if self.preset == old:
             self.preset = new
+        self._presets_cache = None
         self.info(f"renamed preset '{old}' to '{new}'")
         return True
 
@@ -219,6 +230,7 @@ class AppState:
             return False
         if self.preset == name:
             self.preset = None
+        self._presets_cache = None
         self.info(f"deleted preset '{name}'")
         return True
 

@@ -165,6 +165,7 @@ class ShaderplayApp(mglw.WindowConfig):
         self.wire = WireOverlay(ctx)
         self._thumbs: dict[int, tuple[Any, Any]] = {}
         self._entries: list[dict[str, Any]] | None = None
+        self._mesh_names: tuple[float, list[str]] | None = None
         self._cam_buttons: set[Any] = set()
         self._window_capture: Path | None | bool = None
         self._query: Any = None
@@ -277,10 +278,13 @@ class ShaderplayApp(mglw.WindowConfig):
 
     # --- scene -------------------------------------------------------------------------------
     def mesh_names(self) -> list[str]:
-        """Built-in and asset meshes."""
+        """Built-in and asset meshes (the assets folder is scanned at most once a second)."""
         from app.meshes import mesh_names
 
-        return mesh_names()
+        now = time.monotonic()
+        if self._mesh_names is None or now - self._mesh_names[0] > 1.0:
+            self._mesh_names = (now, mesh_names())
+        return self._mesh_names[1]
 
     def set_mesh(self, name_or_path: str) -> bool:
         """Load a mesh; a bad file keeps the current one (the state shows why)."""
@@ -519,8 +523,7 @@ class ShaderplayApp(mglw.WindowConfig):
             self.live.close()
         self.capturer.release()
         self.wire.release()
-        if self._query is not None:
-            self._query.release()
+        self._query = None
         self.gui.shutdown()
 
 

@@ -1,0 +1,442 @@
+"""GUI behaviour of the interactive app, driven like a user through the app's own event handlers.
+
+The app (``app.window.ShaderplayApp``) runs in a moderngl-window *headless* window; every input
+goes through ``on_mouse_*`` / ``on_key_event`` / ``on_unicode_char_entered`` exactly as a real
+backend would call them (the Dear ImGui test engine deadlocks inside a moderngl-window loop).
+Widgets are found through the item rectangles the panels record, keyed by parameter id.
+"""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+from moderngl_window.context.base import KeyModifiers
+from PIL import Image
+
+from app.presets import user_preset_dir
+from app.window import AppOptions, ShaderplayApp
+
+ROOT = Path(__file__).resolve().parents[1]
+SIZE = (1000, 640)
+
+
+# --- driving the app -----------------------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def app():
+    from moderngl_window.context.headless import Window
+
+    try:
+        wnd = Window(size=SIZE, backend="egl", gl_version=(4, 1))
+    except Exception as exc:  # pragma: no cover - no EGL at all
+        pytest.skip(f"no headless EGL context: {exc}")
+    a = ShaderplayApp(ctx=wnd.ctx, wnd=wnd, options=AppOptions(
+        effect="brick", watch=False, fixed_dt=1 / 60, backend="headless"))
+    a.t = 0.0
+    frames(a, 2)
+    yield a
+    a.shutdown()
+    wnd.destroy()
+
+
+@pytest.fixture
+def fresh(app):
+    """The app on brick with default values, camera and an idle GUI."""
+    if app.state.effect_name != "brick":
+        assert app.open_effect("brick")
+    app.state.reset_all()
+    app.state.preset = None
+    app.state.bind(app.live)
+    app.state.reset_camera()
+    app.state.wireframe = False
+    app.state.clock.time, app.state.clock.playing = 0.0, False
+    app.on_mouse_position_event(5, SIZE[1] - 5, 0, 0)
+    tap(app, app.gui.events.keys.ESCAPE)
+    frames(app, 2)
+    return app
+
+
+def frames(app: ShaderplayApp, n: int = 1) -> None:
+    """Render n frames (each also lets imgui process the queued input)."""
+    for _ in range(n):
+        app.t += 1 / 60
+        app.wnd.use()
+        app.wnd.render(app.t, 1 / 60)
+        app.wnd.swap_buffers()
+
+
+def mods(ctrl: bool = False, shift: bool = False) -> KeyModifiers:
+    m = KeyModifiers()
+    m.ctrl, m.shift = ctrl, shift
+    return m
+
+
+def tap(app: ShaderplayApp, key, char: str | None = None, modifiers=None) -> None:
+    keys = app.gui.events.keys
+    m = modifiers or mods()
+    app.on_key_event(key, keys.ACTION_PRESS, m)
+    if char:
+        app.on_unicode_char_entered(char)
+    frames(app)
+    app.on_key_event(key, keys.ACTION_RELEASE, m)
+    frames(app)
+
+
+def type_text(app: ShaderplayApp, text: str) -> None:
+    keys = app.gui.events.keys
+    names = {".": "PERIOD", "-": "MINUS", " ": "SPACE"}
+    for ch in text:
+        name = names.get(ch) or (f"NUMBER_{ch}" if ch.isdigit() else ch.upper())
+        tap(app, getattr(keys, name), ch)
+
+
+def center(r) -> tuple[float, float]:
+    return ((r[0] + r[2]) / 2, (r[1] + r[3]) / 2)
+
+
+def click(app: ShaderplayApp, x: float, y: float, button=None) -> None:
+    b = button or app.wnd.mouse.left
+    app.on_mouse_position_event(x, y, 0, 0)
+    frames(app)
+    app.on_mouse_press_event(x, y, b)
+    frames(app)
+    app.on_mouse_release_event(x, y, b)
+    frames(app)
+
+
+def ctrl_click(app: ShaderplayApp, x: float, y: float) -> None:
+    keys = app.gui.events.keys
+    app.on_key_event(keys.LEFT_CTRL, keys.ACTION_PRESS, mods())
+    frames(app)
+    click(app, x, y)
+    app.on_key_event(keys.LEFT_CTRL, keys.ACTION_RELEASE, mods(ctrl=True))
+    frames(app)
+
+
+def type_into(app: ShaderplayApp, pid: str, text: str, at: float = 0.5) -> None:
+    """Ctrl+click the widget of ``pid`` (at a fraction of its width), select all, type, Enter."""
+    keys = app.gui.events.keys
+    x1, y1, x2, y2 = app.panels.rects[pid]
+    ctrl_click(app, x1 + (x2 - x1) * at, (y1 + y2) / 2)
+    assert app.gui.io.want_text_input, f"Ctrl+click on {pid} did not open text entry"
+    app.on_key_event(keys.LEFT_CTRL, keys.ACTION_PRESS, mods())
+    tap(app, keys.A, None, mods(ctrl=True))
+    app.on_key_event(keys.LEFT_CTRL, keys.ACTION_RELEASE, mods(ctrl=True))
+    type_text(app, text)
+    tap(app, keys.ENTER)
+    frames(app, 2)
+
+
+def viewport_pixels(app: ShaderplayApp) -> np.ndarray:
+    from app.captures import read_fbo
+
+    return read_fbo(app.wnd.fbo, app.viewport_px).astype(np.int16)
+
+
+# --- parameters ----------------------------------------------------------------------------
+
+
+def test_every_parameter_gets_a_widget_with_a_stable_id(fresh):
+    assert fresh.panels.drawn == [p.id for p in fresh.state.schema]
+    assert all(fresh.panels.rects[p.id][2] > fresh.panels.rects[p.id][0]
+               for p in fresh.state.schema)
+
+
+def test_drag_on_slider_changes_parameter_and_pixels(fresh):
+    app = fresh
+    before = viewport_pixels(app)
+    x1, y1, x2, y2 = app.panels.rects["specular"]
+    cy = (y1 + y2) / 2
+    left = app.wnd.mouse.left
+    app.on_mouse_position_event(x1 + 3, cy, 0, 0)
+    frames(app)
+    app.on_mouse_press_event(x1 + 3, cy, left)
+    frames(app)
+    for i in range(1, 9):
+        app.on_mouse_drag_event(x1 + 3 + (x2 - x1) * i / 8, cy, 0, 0)
+        frames(app)
+    app.on_mouse_release_event(x2 + 40, cy, left)
+    frames(app, 2)
+    assert app.state.values["specular"] == pytest.approx(1.0)
+    assert app.state.is_changed("specular")
+    after = viewport_pixels(app)
+    assert np.abs(after - before).max() > 20, "the drag did not change the rendered image"
+    # the drag started on a widget: the camera must not have moved
+    assert (app.state.scene.camera.yaw, app.state.scene.camera.pitch) == (30.0, 20.0)
+
+
+def test_ctrl_click_and_typing_sets_exact_value(fresh):
+    type_into(fresh, "specular", "0.625")
+    assert fresh.state.values["specular"] == 0.625
+
+
+def test_typed_value_outside_hard_range_is_clamped(fresh):
+    type_into(fresh, "specular", "5")  # soft range == hard range [0, 1]
+    assert fresh.state.values["specular"] == 1.0
+    type_into(fresh, "brick_pct", "3", at=0.2)  # vector drag, first component, hard max 1
+    assert fresh.state.values["brick_pct"][0] == 1.0
+
+
+def test_soft_range_slider_accepts_typed_values_up_to_the_hard_range(fresh):
+    app = fresh
+    assert app.open_effect("gloss")
+    frames(app, 3)
+    p = app.state.schema["specular_strength"]
+    assert (p.soft_max, p.max) == (2.0, 4.0)
+    type_into(app, "specular_strength", "3")
+    assert app.state.values["specular_strength"] == 3.0  # beyond the slider, inside the range
+    type_into(app, "specular_strength", "9")
+    assert app.state.values["specular_strength"] == 4.0  # clamped to the hard range
+    type_into(app, "shininess", "5000")  # log slider, hard max 2048
+    assert app.state.values["shininess"] == 2048.0
+    # the texture picker draws thumbnails of the gloss maps
+    assert app._thumbs, "no texture thumbnail was registered"
+
+
+def test_reset_button_and_reset_all(fresh):
+    app = fresh
+    app.state.set_value("specular", 0.8)
+    app.state.set_value("brick_color", (0.1, 0.2, 0.3))
+    frames(app, 2)
+    click(app, *center(app.panels.rects["reset.specular"]))
+    assert app.state.values["specular"] == 0.3
+    assert app.state.values["brick_color"] == (0.1, 0.2, 0.3)
+    click(app, *center(app.panels.rects["reset_all"]))
+    assert app.state.values == app.state.schema.defaults()
+
+
+def test_keyboard_focus_on_a_widget_does_not_move_the_camera(fresh):
+    app = fresh
+    keys = app.gui.events.keys
+    ctrl_click(app, *center(app.panels.rects["specular"]))
+    assert app.gui.io.want_text_input
+    yaw = app.state.scene.camera.yaw
+    tap(app, keys.LEFT)
+    tap(app, keys.SPACE, " ")
+    assert app.state.scene.camera.yaw == yaw
+    assert not app.state.clock.playing
+    tap(app, keys.ESCAPE)
+    click(app, *center(app.panels.viewport[:2] + (app.panels.viewport[0] + 50,
+                                                  app.panels.viewport[1] + 50)))
+    tap(app, keys.LEFT)
+    assert app.state.scene.camera.yaw != yaw
+    tap(app, keys.SPACE, " ")
+    assert app.state.clock.playing
+
+
+def test_viewport_drag_orbits_and_wheel_zooms(fresh):
+    app = fresh
+    cam = app.state.scene.camera
+    vx, vy, vw, vh = app.panels.viewport
+    x, y = vx + vw / 2, vy + vh / 2
+    left = app.wnd.mouse.left
+    app.on_mouse_position_event(x, y, 0, 0)
+    frames(app)
+    app.on_mouse_press_event(x, y, left)
+    frames(app)
+    app.on_mouse_drag_event(x + 50, y + 20, 50, 20)
+    app.on_mouse_release_event(x + 50, y + 20, left)
+    frames(app)
+    assert cam.yaw != 30.0 and cam.pitch != 20.0
+    d = cam.distance
+    app.on_mouse_scroll_event(0, 1)
+    assert cam.distance < d
+    # a drag over a panel does nothing to the camera
+    yaw = cam.yaw
+    px, py = 100, 300
+    app.on_mouse_position_event(px, py, 0, 0)
+    frames(app)
+    app.on_mouse_press_event(px, py, left)
+    frames(app)
+    app.on_mouse_drag_event(px + 80, py, 80, 0)
+    app.on_mouse_release_event(px + 80, py, left)
+    frames(app)
+    assert cam.yaw == yaw
+
+
+# --- presets --------------------------------------------------------------------------------
+
+
+def test_save_preset_load_back_and_render_identically_with_the_cli(fresh, tmp_path):
+    app = fresh
+    st = app.state
+    wanted = {"brick_color": (0.2, 0.4, 0.9), "brick_size": (0.2, 0.1), "antialias": False,
+              "lighting": "unlit", "specular": 0.55, "brick_pct": (0.8, 0.7)}
+    for k, v in wanted.items():
+        st.set_value(k, v)
+    frames(app, 2)
+    assert st.dirty
+    # Save as... -> name -> Enter, through the GUI
+    click(app, *center(app.panels.rects["preset.saveas"]))
+    frames(app, 2)
+    keys = app.gui.events.keys
+    app.on_key_event(keys.LEFT_CTRL, keys.ACTION_PRESS, mods())
+    tap(app, keys.A, None, mods(ctrl=True))
+    app.on_key_event(keys.LEFT_CTRL, keys.ACTION_RELEASE, mods(ctrl=True))
+    type_text(app, "blue-test")
+    tap(app, keys.ENTER)
+    frames(app, 2)
+    path = user_preset_dir("brick") / "blue-test.json"
+    assert path.is_file(), [m.text for m in st.messages]
+    data = json.loads(path.read_text())
+    assert data["effect"] == "brick" and data["schema"] == 1
+    assert set(data["values"]) == set(wanted)  # only what differs from the defaults
+    assert st.preset == "blue-test" and not st.dirty
+
+    saved = dict(st.values)
+    st.reset_all()
+    st.set_value("specular", 0.1)
+    assert st.dirty
+    assert st.load_preset("blue-test")
+    assert st.values == saved and not st.dirty
+
+    # pixels: the app's render capture == `shaderplay render brick --preset blue-test`
+    ours = tmp_path / "app.png"
+    assert app.capture_render(ours, size=(192, 160)) == ours
+    cli = tmp_path / "cli.png"
+    res = subprocess.run([sys.executable, "-m", "app.cli", "render", "brick", "--preset",
+                          "blue-test", "--size", "192x160", "--out", str(cli)],
+                         cwd=ROOT, capture_output=True, text=True, timeout=120)
+    assert res.returncode == 0, res.stderr
+    a, b = np.asarray(Image.open(ours)), np.asarray(Image.open(cli))
+    assert a.shape == b.shape == (160, 192, 3)
+    assert np.array_equal(a, b)
+    meta = Image.open(ours).text
+    assert meta["shaderplay:effect"] == "brick" and meta["shaderplay:preset"] == "blue-test"
+    assert json.loads(meta["shaderplay:params"])["specular"] == "0.55"
+
+
+def test_rename_and_delete_user_preset(fresh):
+    st = fresh.state
+    st.set_value("specular", 0.9)
+    assert st.save_preset("to-rename")
+    assert st.rename_preset("to-rename", "renamed")
+    names = {p.name: p for p in st.presets()}
+    assert "renamed" in names and "to-rename" not in names and names["renamed"].user
+    assert st.preset == "renamed"
+    assert not st.rename_preset("default", "x")  # built-ins are read-only
+    assert st.delete_preset("renamed")
+    assert "renamed" not in {p.name for p in st.presets()}
+    assert not st.delete_preset("aliased")
+
+
+def test_corrupt_preset_shows_message_and_changes_nothing(fresh):
+    app, st = fresh, fresh.state
+    d = user_preset_dir("brick")
+    d.mkdir(parents=True, exist_ok=True)
+    (d / "broken.json").write_text('{"effect": "brick", "values": {"specular": 0.5,')
+    (d / "badvals.json").write_text(json.dumps(
+        {"effect": "brick", "schema": 1, "values": {"specular": 7, "nonsense": 1}}))
+    st.set_value("specular", 0.42)
+    before = dict(st.values)
+    assert not st.load_preset("broken")
+    assert st.values == before
+    assert "not valid JSON" in st.preset_error
+    assert not st.load_preset("badvals")
+    assert st.values == before
+    assert "specular" in st.preset_error and "nonsense" in st.preset_error
+    frames(app, 2)  # the message is drawn, nothing raises
+    assert st.last_message.level == "error"
+    assert st.preset is None
+
+
+# --- scene, time, captures ------------------------------------------------------------------
+
+
+def test_bad_mesh_file_keeps_current_mesh(fresh, tmp_path):
+    app = fresh
+    bad = tmp_path / "broken.obj"
+    bad.write_text("this is not a mesh\n")
+    mesh = app.state.mesh
+    app.panels.mesh_path = str(bad)
+    click(app, *center(app.panels.rects["mesh.load"]))
+    assert app.state.mesh is mesh
+    assert app.state.mesh_error
+    assert app.set_mesh("torus") and app.state.mesh.name == "torus"
+    assert not app.set_mesh(str(tmp_path / "missing.obj"))
+    assert app.state.mesh.name == "torus" and "does not exist" in app.state.mesh_error
+    assert app.set_mesh("sphere")
+
+
+def test_wireframe_overlay_draws_over_the_effect(fresh):
+    app = fresh
+    before = viewport_pixels(app)
+    tap(app, app.gui.events.keys.W)
+    assert app.state.wireframe
+    frames(app, 2)
+    after = viewport_pixels(app)
+    changed = (np.abs(after - before).max(axis=2) > 40).mean()
+    assert 0.01 < changed < 0.9
+    tap(app, app.gui.events.keys.W)
+    assert not app.state.wireframe
+
+
+def test_time_play_pause_and_fixed_step(fresh):
+    app = fresh
+    clock = app.state.clock
+    tap(app, app.gui.events.keys.SPACE, " ")
+    assert clock.playing
+    t0 = clock.time
+    frames(app, 6)
+    assert clock.time == pytest.approx(t0 + 6 / 60)
+    clock.speed = 2.0
+    frames(app, 3)
+    assert clock.time == pytest.approx(t0 + 12 / 60)
+    tap(app, app.gui.events.keys.SPACE, " ")
+    assert not clock.playing
+    clock.speed = 1.0
+
+
+def test_captures_render_window_and_sequence(fresh, tmp_path):
+    app = fresh
+    app.state.capture_dir = tmp_path
+    tap(app, app.gui.events.keys.F12)
+    renders = sorted(tmp_path.glob("brick-0*.png"))
+    assert len(renders) == 1
+    im = Image.open(renders[0])
+    assert im.size == app.viewport_px[2:]
+    assert im.text["shaderplay:capture"] == "render"
+    assert set(json.loads(im.text["shaderplay:params"])) == set(app.state.schema.params)
+    tap(app, app.gui.events.keys.F12, None, mods(shift=True))
+    wins = sorted(tmp_path.glob("brick-window-*.png"))
+    assert len(wins) == 1 and Image.open(wins[0]).size == SIZE
+    app.state.sequence_frames, app.state.sequence_fps = 4, 10.0
+    app.state.clock.time = 1.0
+    app.start_sequence()
+    frames(app, 6)
+    seq = sorted(next(tmp_path.glob("brick-seq*")).glob("*.png"))
+    assert len(seq) == 4
+    times = [float(Image.open(p).text["shaderplay:time"]) for p in seq]
+    assert times == pytest.approx([1.0, 1.1, 1.2, 1.3])
+
+
+def test_switching_effects_releases_the_old_runtime(fresh):
+    import moderngl
+
+    app = fresh
+    old = app.live.runtime
+    progs = list(old.programs.values())
+    assert app.open_effect("gloss")
+    frames(app, 2)
+    assert all(isinstance(p.mglo, moderngl.InvalidObject) for p in progs)
+    assert app.panels.drawn == [p.id for p in app.state.schema]
+    assert app.open_effect("brick")
+    assert not app.open_effect("no-such-effect")
+    assert app.state.effect_name == "brick"
+    assert "no-such-effect" in app.state.last_message.text
+
+
+def test_hud_records_timings(fresh):
+    app = fresh
+    app.state.accurate_timing = True
+    frames(app, 4)
+    app.state.accurate_timing = False
+    s = app.stats
+    assert s.count > 4 and s.mean("gl", 3) > 0 and s.mean("gui", 3) > 0
+    assert s.mean("overhead", 3) >= 0
