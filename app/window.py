@@ -552,6 +552,10 @@ def resolve_options(args: Any) -> AppOptions:
     if mesh:
         get_mesh(mesh)  # MeshError now, not later in the window
     backend = (getattr(args, "window", None) or os.environ.get("MODERNGL_WINDOW") or "glfw")
+    known = sorted(mglw.find_window_classes())
+    if backend not in known:
+        raise UserError(f"--window {backend!r} is not a moderngl-window backend; choose one of: "
+                        f"{', '.join(known)}.")
     frames = int(getattr(args, "frames", 0) or 0)
     if frames < 0:
         raise UserError("--frames must be 0 (run until closed) or a positive number.")

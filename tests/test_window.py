@@ -1,0 +1,123 @@
+"""`shaderplay run`: the real window under Xvfb, the headless backend, and the user's mistakes
+(no display, a bad backend, a bad preset) as one line each, never a traceback."""
+
+from __future__ import annotations
+
+import os
+import shutil
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+from PIL import Image
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def shaderplay(*args: str, env: dict | None = None, timeout: float = 120):
+    return subprocess.run([sys.executable, "-m", "app.cli", *args], cwd=ROOT, env=env,
+                          capture_output=True, text=True, timeout=timeout)
+
+
+def _free_display() -> int:
+    for n in range(120, 260):
+        if not Path(f"/tmp/.X{n}-lock").exists() and not Path(f"/tmp/.X11-unix/X{n}").exists():
+            return n
+    raise RuntimeError("no free X display number")
+
+
+@pytest.fixture
+def xvfb():
+    """A private Xvfb display (CI installs Xvfb: there a missing Xvfb is a failure, not a skip)."""
+    if shutil.which("Xvfb") is None:
+        if os.environ.get("CI"):
+            pytest.fail("Xvfb is not installed but CI is set: .ci/run must apt-get install xvfb")
+        pytest.skip("Xvfb is not installed (apt-get install -y xvfb) - the real-window test "
+                    "needs an X server")
+    n = _free_display()
+    proc = subprocess.Popen(["Xvfb", f":{n}", "-screen", "0", "1400x900x24", "-nolisten", "tcp"],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    sock = Path(f"/tmp/.X11-unix/X{n}")
+    for _ in range(200):
+        if sock.exists() or proc.poll() is not None:
+            break
+        time.sleep(0.05)
+    if proc.poll() is not None or not sock.exists():
+        proc.kill()
+        pytest.fail(f"Xvfb :{n} did not start")
+    yield f":{n}"
+    proc.terminate()
+    try:
+        proc.wait(5)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+
+
+def _check_screenshot(path: Path, size: tuple[int, int]) -> np.ndarray:
+    im = Image.open(path)
+    assert im.size == size
+    a = np.asarray(im.convert("RGB")).astype(np.int16)
+    # non-trivial: the brick colours in the middle, GUI text on the left panel
+    assert len(np.unique(a.reshape(-1, 3), axis=0)) > 200
+    mid = a[size[1] // 3: 2 * size[1] // 3, size[0] // 2 - 40: size[0] // 2 + 40]
+    assert (mid[..., 0] - mid[..., 2] > 80).mean() > 0.2, "no red brick in the viewport"
+    return a
+
+
+def test_real_glfw_window_under_xvfb(xvfb, tmp_path):
+    env = {**os.environ, "DISPLAY": xvfb}
+    env.pop("WAYLAND_DISPLAY", None)
+    out = tmp_path / "x.png"
+    res = shaderplay("run", "brick", "--frames", "5", "--size", "1000x640", "--screenshot",
+                     str(out), env=env)
+    assert res.returncode == 0, res.stdout + res.stderr
+    assert "Traceback" not in res.stderr
+    _check_screenshot(out, (1000, 640))
+    assert Image.open(out).text["shaderplay:capture"] == "window"
+
+
+def test_headless_backend_screenshot(tmp_path):
+    out = tmp_path / "h.png"
+    res = shaderplay("run", "brick", "--window", "headless", "--frames", "2", "--size",
+                     "1000x640", "--screenshot", str(out))
+    assert res.returncode == 0, res.stderr
+    _check_screenshot(out, (1000, 640))
+
+
+def test_no_display_says_so_in_one_line():
+    env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
+    res = shaderplay("run", "brick", env=env, timeout=60)
+    assert res.returncode == 2
+    lines = res.stderr.strip().splitlines()
+    assert len(lines) == 1 and "Traceback" not in res.stderr
+    assert "no display" in lines[0] and "shaderplay render" in lines[0] \
+        and "--window headless" in lines[0]
+
+
+@pytest.mark.parametrize("args, words", [
+    (["run", "brick", "--window", "nosuchbackend"], ["nosuchbackend", "headless"]),
+    (["run", "nosuch-effect", "--window", "headless"], ["unknown effect"]),
+    (["run", "brick", "--preset", "nope", "--window", "headless"], ["no preset 'nope'"]),
+    (["run", "brick", "--mesh", "/nonexistent.obj", "--window", "headless"], ["does not exist"]),
+    (["run", "brick", "--window", "headless", "--screenshot", "x.jpg"], ["must end in .png"]),
+])
+def test_user_mistakes_are_one_message(args, words):
+    res = shaderplay(*args, timeout=60)
+    assert res.returncode == 2, res.stderr
+    assert "Traceback" not in res.stderr
+    for w in words:
+        assert w in res.stderr
+
+
+def test_render_never_imports_the_gui_stack(tmp_path):
+    code = ("import sys; from app.cli import main; "
+            f"rc = main(['render', 'brick', '--size', '32x32', '--out', r'{tmp_path / 'r.png'}']); "
+            "bad = [m for m in sys.modules if m.split('.')[0] in "
+            "('imgui_bundle', 'moderngl_window', 'glfw', 'pyglet')]; "
+            "print(bad); sys.exit(rc or (1 if bad else 0))")
+    res = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True,
+                         timeout=120)
+    assert res.returncode == 0, res.stdout + res.stderr
