@@ -39,6 +39,32 @@ ICONS = {
 }
 _icons_loaded = False
 
+# flag combinations computed once (or-ing Python enums costs microseconds per call)
+_ALWAYS_CLAMP = int(imgui.SliderFlags_.always_clamp)
+_LOG = int(imgui.SliderFlags_.logarithmic)
+_COLOR = int(imgui.ColorEditFlags_.float | imgui.ColorEditFlags_.picker_hue_wheel)
+_COLOR4 = _COLOR | int(imgui.ColorEditFlags_.alpha_preview_half)
+_COLOR_FLOAT = int(imgui.ColorEditFlags_.float)
+_COLOR_NO_INPUTS = int(imgui.ColorEditFlags_.no_inputs)
+_ENTER = int(imgui.InputTextFlags_.enter_returns_true)
+_PANEL = int(imgui.WindowFlags_.no_move | imgui.WindowFlags_.no_collapse
+             | imgui.WindowFlags_.no_title_bar | imgui.WindowFlags_.no_bring_to_front_on_focus
+             | imgui.WindowFlags_.no_resize)
+_OVERLAY = int(imgui.WindowFlags_.no_decoration | imgui.WindowFlags_.no_inputs
+               | imgui.WindowFlags_.always_auto_resize | imgui.WindowFlags_.no_nav
+               | imgui.WindowFlags_.no_focus_on_appearing | imgui.WindowFlags_.no_saved_settings)
+_TABLE = int(imgui.TableFlags_.sizing_stretch_prop | imgui.TableFlags_.pad_outer_x)
+_COL_STRETCH = int(imgui.TableColumnFlags_.width_stretch)
+_COL_FIXED = int(imgui.TableColumnFlags_.width_fixed)
+_HOVER_DELAY = int(imgui.HoveredFlags_.delay_normal)
+_DEFAULT_OPEN = int(imgui.TreeNodeFlags_.default_open)
+_FMT_CACHE: dict[int, tuple[Any, int, float]] = {}
+
+
+def _clip(v: float, lo: float, hi: float) -> float:
+    """min(max(v, lo), hi) for plain numbers."""
+    return lo if v < lo else hi if v > hi else v
+
 
 def icon(name: str, fallback: str = "") -> str:
     """An icon glyph (with a text fallback when the icon font is missing)."""
@@ -64,6 +90,32 @@ def setup_style(io: Any, font_size: float = 15.0) -> None:
                 _icons_loaded = True
     except Exception:  # pragma: no cover - a broken font file: keep imgui's default font
         _icons_loaded = False
+
+# flag combinations computed once (or-ing Python enums costs microseconds per call)
+_ALWAYS_CLAMP = int(imgui.SliderFlags_.always_clamp)
+_LOG = int(imgui.SliderFlags_.logarithmic)
+_COLOR = int(imgui.ColorEditFlags_.float | imgui.ColorEditFlags_.picker_hue_wheel)
+_COLOR4 = _COLOR | int(imgui.ColorEditFlags_.alpha_preview_half)
+_COLOR_FLOAT = int(imgui.ColorEditFlags_.float)
+_COLOR_NO_INPUTS = int(imgui.ColorEditFlags_.no_inputs)
+_ENTER = int(imgui.InputTextFlags_.enter_returns_true)
+_PANEL = int(imgui.WindowFlags_.no_move | imgui.WindowFlags_.no_collapse
+             | imgui.WindowFlags_.no_title_bar | imgui.WindowFlags_.no_bring_to_front_on_focus
+             | imgui.WindowFlags_.no_resize)
+_OVERLAY = int(imgui.WindowFlags_.no_decoration | imgui.WindowFlags_.no_inputs
+               | imgui.WindowFlags_.always_auto_resize | imgui.WindowFlags_.no_nav
+               | imgui.WindowFlags_.no_focus_on_appearing | imgui.WindowFlags_.no_saved_settings)
+_TABLE = int(imgui.TableFlags_.sizing_stretch_prop | imgui.TableFlags_.pad_outer_x)
+_COL_STRETCH = int(imgui.TableColumnFlags_.width_stretch)
+_COL_FIXED = int(imgui.TableColumnFlags_.width_fixed)
+_HOVER_DELAY = int(imgui.HoveredFlags_.delay_normal)
+_DEFAULT_OPEN = int(imgui.TreeNodeFlags_.default_open)
+_FMT_CACHE: dict[int, tuple[Any, int, float]] = {}
+
+
+def _clip(v: float, lo: float, hi: float) -> float:
+    """min(max(v, lo), hi) for plain numbers."""
+    return lo if v < lo else hi if v > hi else v
     imgui.style_colors_dark()
     s = imgui.get_style()
     s.window_rounding = 0.0
@@ -110,7 +162,25 @@ def setup_style(io: Any, font_size: float = 15.0) -> None:
 # --- generic parameter widgets ---------------------------------------------------------------
 
 
+def _fmt_info(p: Param) -> tuple[int, float]:
+    """(decimals, drag speed) of a parameter, computed once per declaration."""
+    hit = _FMT_CACHE.get(id(p))
+    if hit is None or hit[0] is not p:
+        hit = _FMT_CACHE[id(p)] = (p, _decimals_of(p), _speed_of(p))
+    return hit[1], hit[2]
+
+
 def _decimals(p: Param) -> int:
+    """Decimals to show for a float parameter."""
+    return _fmt_info(p)[0]
+
+
+def _speed(p: Param) -> float:
+    """Drag speed of a parameter."""
+    return _fmt_info(p)[1]
+
+
+def _decimals_of(p: Param) -> int:
     """Decimals to show for a float parameter (from its step, else from its range)."""
     if p.step:
         return max(0, min(6, -math.floor(math.log10(p.step) + 1e-9)))
@@ -120,7 +190,7 @@ def _decimals(p: Param) -> int:
     return 3
 
 
-def _speed(p: Param) -> float:
+def _speed_of(p: Param) -> float:
     """Drag speed: the step, or 1/400 of the soft range."""
     if p.step:
         return float(p.step)
@@ -137,10 +207,10 @@ def _slider_flags(p: Param) -> int:
     narrower than the hard range we let the typed value through and clamp it ourselves to the
     hard range with :meth:`Param.clamp`.
     """
-    flags = imgui.SliderFlags_.logarithmic if p.log else 0
+    flags = _LOG if p.log else 0
     if (p.soft_min, p.soft_max) == (p.min, p.max):
-        flags |= imgui.SliderFlags_.always_clamp
-    return int(flags)
+        flags |= _ALWAYS_CLAMP
+    return flags
 
 
 def param_widget(p: Param, value: Any, wid: str,
@@ -175,19 +245,17 @@ def param_widget(p: Param, value: Any, wid: str,
         return ch, p.choices[idx]
     if t in ("color", "color4"):
         # values are sRGB in [0, 1]: exactly what the picker shows and edits
-        flags = int(imgui.ColorEditFlags_.float | imgui.ColorEditFlags_.picker_hue_wheel)
         if t == "color":
-            ch, v = imgui.color_edit3(wid, list(value), flags)
+            ch, v = imgui.color_edit3(wid, list(value), _COLOR)
             return ch, p.clamp(tuple(v)) if ch else value
-        ch, v4 = imgui.color_edit4(wid, imgui.ImVec4(*value),
-                                   flags | int(imgui.ColorEditFlags_.alpha_preview_half))
+        ch, v4 = imgui.color_edit4(wid, imgui.ImVec4(*value), _COLOR4)
         return ch, p.clamp((v4.x, v4.y, v4.z, v4.w)) if ch else value
     if p.is_vector:
         drag = {2: imgui.drag_float2, 3: imgui.drag_float3, 4: imgui.drag_float4}[p.components]
         lo = p.min if p.min is not None else -_FLT_MAX
         hi = p.max if p.max is not None else _FLT_MAX
         ch, v = drag(wid, list(value), _speed(p), lo, hi, f"%.{_decimals(p)}f",
-                     int(imgui.SliderFlags_.always_clamp))
+                     _ALWAYS_CLAMP)
         return ch, p.clamp(tuple(v)) if ch else value
     if t == "texture":
         return _texture_picker(p, value, wid, thumbnail)
@@ -267,6 +335,8 @@ class Panels:
         self.drawn: list[str] = []
         #: set the open state of every collapsing section (tests / benchmarks: "all open")
         self.force_open: bool | None = None
+        self.dirty = False
+        self.summary: dict[str, float] = {}
 
     # --- frame ---------------------------------------------------------------------------
     def layout(self, dw: float, dh: float) -> tuple[float, float, float, float]:
@@ -285,6 +355,8 @@ class Panels:
     def draw(self) -> tuple[float, float, float, float]:
         """Draw every panel; returns the viewport rectangle (x, y, w, h) in window units."""
         self.drawn = []
+        self.dirty = self.host.state.dirty
+        self.summary = self.host.stats.summary()
         io = imgui.get_io()
         dw, dh = io.display_size.x, io.display_size.y
         self._menu_bar()
@@ -304,8 +376,7 @@ class Panels:
         """A collapsing section (honours :attr:`force_open`)."""
         if self.force_open is not None:
             imgui.set_next_item_open(self.force_open)
-        flags = imgui.TreeNodeFlags_.default_open if default_open else 0
-        return imgui.collapsing_header(label, int(flags))
+        return imgui.collapsing_header(label, _DEFAULT_OPEN if default_open else 0)
 
     # --- menu --------------------------------------------------------------------------------
     def _menu_bar(self) -> None:
@@ -343,14 +414,14 @@ class Panels:
         st = h.state
         title = f"{h.effect_title()}"
         preset = st.preset or "defaults"
-        text = f"{title}  -  {preset}{' *' if st.dirty else ''}"
+        text = f"{title}  -  {preset}{' *' if self.dirty else ''}"
         w = imgui.calc_text_size(text).x
         imgui.set_cursor_pos_x(max(imgui.get_cursor_pos_x() + 20,
                                    (imgui.get_io().display_size.x - w) / 2))
         imgui.text(title)
         imgui.same_line(0, 0)
         imgui.text_colored(DIM, f"  -  {preset}")
-        if st.dirty:
+        if self.dirty:
             imgui.same_line(0, 0)
             imgui.text_colored(ACCENT, " *")
             imgui.set_item_tooltip("changed since the preset was loaded or saved")
@@ -362,10 +433,7 @@ class Panels:
                       resize_right: bool) -> bool:
         imgui.set_next_window_pos(imgui.ImVec2(x, y))
         imgui.set_next_window_size(imgui.ImVec2(w, hgt))
-        flags = (imgui.WindowFlags_.no_move | imgui.WindowFlags_.no_collapse
-                 | imgui.WindowFlags_.no_title_bar | imgui.WindowFlags_.no_bring_to_front_on_focus
-                 | imgui.WindowFlags_.no_resize)
-        return imgui.begin(name, None, int(flags))[0]
+        return imgui.begin(name, None, _PANEL)[0]
 
     def _splitter(self, which: str, x: float, y: float, hgt: float) -> None:
         """A thin draggable strip on a panel's inner edge that resizes it."""
@@ -376,9 +444,9 @@ class Panels:
         if imgui.is_item_active():
             dx = imgui.get_io().mouse_delta.x
             if which == "left":
-                self.left_w = float(np.clip(self.left_w + dx, 260, 700))
+                self.left_w = float(_clip(self.left_w + dx, 260, 700))
             else:
-                self.right_w = float(np.clip(self.right_w - dx, 260, 700))
+                self.right_w = float(_clip(self.right_w - dx, 260, 700))
 
     def _left_panel(self, x: float, y: float, w: float, hgt: float) -> None:
         if self._panel_window("Effect##panel", x, y, w, hgt, True):
@@ -482,7 +550,7 @@ class Panels:
             return
         presets = st.presets()
         names = [p.name for p in presets]
-        label = (st.preset or "(defaults)") + ("  *" if st.dirty else "")
+        label = (st.preset or "(defaults)") + ("  *" if self.dirty else "")
         imgui.set_next_item_width(-_FLT_MIN_WIDTH)
         if imgui.begin_combo("##preset", label):
             for p in presets:
@@ -543,7 +611,7 @@ class Panels:
             imgui.set_next_item_width(280)
             enter, self.preset_name = imgui.input_text(
                 "##preset.name", self.preset_name,
-                int(imgui.InputTextFlags_.enter_returns_true))
+                _ENTER)
             self.rects["preset.name"] = _rect()
             exists = any(p.name == self.preset_name.strip() and p.user for p in st.presets())
             if exists:
@@ -562,7 +630,7 @@ class Panels:
             imgui.set_next_item_width(280)
             enter, self.rename_to = imgui.input_text(
                 "##preset.rename_to", self.rename_to,
-                int(imgui.InputTextFlags_.enter_returns_true))
+                _ENTER)
             ok = imgui.button("Rename", imgui.ImVec2(120, 0))
             imgui.same_line()
             if imgui.button("Cancel", imgui.ImVec2(120, 0)):
@@ -592,12 +660,11 @@ class Panels:
         for group, params in schema.groups().items():
             if not self._section(f"{group}##group.{group}"):
                 continue
-            tflags = int(imgui.TableFlags_.sizing_stretch_prop | imgui.TableFlags_.pad_outer_x)
-            if not imgui.begin_table(f"##params.{group}", 3, tflags):
+            if not imgui.begin_table(f"##params.{group}", 3, _TABLE):
                 continue
-            imgui.table_setup_column("label", int(imgui.TableColumnFlags_.width_stretch), 0.36)
-            imgui.table_setup_column("widget", int(imgui.TableColumnFlags_.width_stretch), 0.64)
-            imgui.table_setup_column("reset", int(imgui.TableColumnFlags_.width_fixed),
+            imgui.table_setup_column("label", _COL_STRETCH, 0.36)
+            imgui.table_setup_column("widget", _COL_STRETCH, 0.64)
+            imgui.table_setup_column("reset", _COL_FIXED,
                                      imgui.get_frame_height())
             for p in params:
                 self._param_row(p, eff, st, h)
@@ -620,7 +687,7 @@ class Panels:
         ch, v = param_widget(p, st.values[p.id], wid, h.thumbnail)
         self.rects[p.id] = _rect()
         self.drawn.append(p.id)
-        if imgui.is_item_hovered(int(imgui.HoveredFlags_.delay_normal)) and p.help:
+        if imgui.is_item_hovered(_HOVER_DELAY) and p.help:
             imgui.set_tooltip(_tooltip(p))
         if ch:
             st.set_value(p.id, v)
@@ -663,7 +730,7 @@ class Panels:
         imgui.set_next_item_width(avail - 60)
         enter, self.mesh_path = imgui.input_text_with_hint(
             "##mesh.path", "path to .obj .ply .stl .glb ...", self.mesh_path,
-            int(imgui.InputTextFlags_.enter_returns_true))
+            _ENTER)
         self.rects["mesh.path"] = _rect()
         imgui.same_line()
         if (imgui.button("Load##mesh.load", imgui.ImVec2(-_FLT_MIN_WIDTH, 0)) or enter) \
@@ -682,7 +749,7 @@ class Panels:
         if st.wireframe:
             imgui.same_line()
             _, c = imgui.color_edit3("##wire.color", list(st.wire_color),
-                                     int(imgui.ColorEditFlags_.no_inputs))
+                                     _COLOR_NO_INPUTS)
             st.wire_color = tuple(c)
 
     def _camera_section(self) -> None:
@@ -693,8 +760,8 @@ class Panels:
         imgui.push_item_width(-_FLT_MIN_WIDTH)
         _, v = imgui.drag_float3("##camera", [cam.yaw, cam.pitch, cam.distance], 0.25,
                                  0.0, 0.0, "%.1f")
-        cam.yaw, cam.pitch = v[0] % 360.0, float(np.clip(v[1], -89, 89))
-        cam.distance = float(np.clip(v[2], 0.2, 100))
+        cam.yaw, cam.pitch = v[0] % 360.0, float(_clip(v[1], -89, 89))
+        cam.distance = float(_clip(v[2], 0.2, 100))
         imgui.set_item_tooltip("yaw, pitch (degrees), distance")
         _, cam.fov = imgui.slider_float("##fov", cam.fov, 10, 100, "FOV %.0f deg")
         imgui.pop_item_width()
@@ -719,10 +786,10 @@ class Panels:
                                               "ambient %.2f")
         imgui.pop_item_width()
         _, c = imgui.color_edit3("Light colour", list(light.color),
-                                 int(imgui.ColorEditFlags_.float))
+                                 _COLOR_FLOAT)
         light.color = tuple(c)
         _, bg = imgui.color_edit3("Background", list(st.scene.background),
-                                  int(imgui.ColorEditFlags_.float))
+                                  _COLOR_FLOAT)
         st.scene.background = tuple(bg)
         _, st.scene.headlight = imgui.checkbox("Headlight (light follows camera)",
                                                st.scene.headlight)
@@ -770,13 +837,13 @@ class Panels:
                                                 ["viewport", "custom"])
         if self.capture_size_mode == 1:
             _, self.custom_size = imgui.input_int2("WxH", self.custom_size)
-            self.custom_size = [int(np.clip(v, 16, 8192)) for v in self.custom_size]
+            self.custom_size = [int(_clip(v, 16, 8192)) for v in self.custom_size]
         imgui.set_next_item_width(120)
         _, st.sequence_frames = imgui.input_int("frames", st.sequence_frames)
-        st.sequence_frames = int(np.clip(st.sequence_frames, 1, 100000))
+        st.sequence_frames = int(_clip(st.sequence_frames, 1, 100000))
         imgui.set_next_item_width(120)
         _, st.sequence_fps = imgui.input_float("fps", st.sequence_fps, 1.0, 10.0, "%.2f")
-        st.sequence_fps = float(np.clip(st.sequence_fps, 0.1, 1000.0))
+        st.sequence_fps = float(_clip(st.sequence_fps, 0.1, 1000.0))
         job = h.sequence
         if job is not None and not job.finished:
             imgui.progress_bar(job.done / job.frames, imgui.ImVec2(-_FLT_MIN_WIDTH, 0),
@@ -791,11 +858,11 @@ class Panels:
         h, st = self.host, self.host.state
         if not self._section("Performance"):
             return
-        s = h.stats
-        imgui.text(f"{s.fps():6.1f} fps   {s.mean('frame'):6.2f} ms/frame")
-        imgui.text_colored(DIM, f"CPU (Python) {s.mean('cpu'):5.2f} ms   GUI {s.mean('gui'):5.2f} ms")
-        gl = s.mean("gl")
-        q = s.mean("query")
+        s, m = h.stats, self.summary
+        imgui.text(f"{m['fps']:6.1f} fps   {m['frame']:6.2f} ms/frame")
+        imgui.text_colored(DIM, f"CPU (Python) {m['cpu']:5.2f} ms   GUI {m['gui']:5.2f} ms")
+        gl = m["gl"]
+        q = m["query"]
         imgui.text_colored(DIM, (f"GL {gl:5.2f} ms (finish)" if st.accurate_timing else
                                  "GL  - (turn on accurate timing)")
                            + (f"   GPU query {q:5.2f} ms" if q > 0 else ""))
@@ -825,15 +892,13 @@ class Panels:
     def _overlay(self) -> None:
         st, h = self.host.state, self.host
         x, y, w, hgt = self.viewport
-        flags = int(imgui.WindowFlags_.no_decoration | imgui.WindowFlags_.no_inputs
-                    | imgui.WindowFlags_.always_auto_resize | imgui.WindowFlags_.no_nav
-                    | imgui.WindowFlags_.no_focus_on_appearing | imgui.WindowFlags_.no_saved_settings)
+        flags = _OVERLAY
         if self.show_hud:
             imgui.set_next_window_pos(imgui.ImVec2(x + 10, y + 10))
             imgui.set_next_window_bg_alpha(0.55)
             if imgui.begin("##hud", None, flags):
-                s = h.stats
-                imgui.text(f"{s.fps():5.1f} fps  {s.mean('frame'):5.2f} ms")
+                m = self.summary
+                imgui.text(f"{m['fps']:5.1f} fps  {m['frame']:5.2f} ms")
                 imgui.text_colored(DIM, f"t = {st.clock.time:7.3f} s"
                                         f"{'' if st.clock.playing else '  (paused)'}")
                 imgui.text_colored(DIM, f"{st.mesh_name}  {h.viewport_px[2]}x{h.viewport_px[3]}")

@@ -90,6 +90,16 @@ class FrameStats:
         a = self._recent(key, k)
         return float(np.median(a)) if len(a) else 0.0
 
+    def summary(self, k: int = 60) -> dict[str, float]:
+        """Means of the last ``k`` frames of every key, plus ``fps`` (one pass, for the HUD)."""
+        m = min(self.count, self.n, k)
+        if m == 0:
+            return {key: 0.0 for key in (*self.KEYS, "fps")}
+        idx = np.arange(self.count - m, self.count) % self.n
+        out = {key: float(self.data[key][idx].mean()) for key in self.KEYS}
+        out["fps"] = 1000.0 / out["frame"] if out["frame"] > 0 else 0.0
+        return out
+
     def fps(self) -> float:
         """Frames per second over the last second or so."""
         f = self.mean("frame", 60)
