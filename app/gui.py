@@ -91,31 +91,6 @@ def setup_style(io: Any, font_size: float = 15.0) -> None:
     except Exception:  # pragma: no cover - a broken font file: keep imgui's default font
         _icons_loaded = False
 
-# flag combinations computed once (or-ing Python enums costs microseconds per call)
-_ALWAYS_CLAMP = int(imgui.SliderFlags_.always_clamp)
-_LOG = int(imgui.SliderFlags_.logarithmic)
-_COLOR = int(imgui.ColorEditFlags_.float | imgui.ColorEditFlags_.picker_hue_wheel)
-_COLOR4 = _COLOR | int(imgui.ColorEditFlags_.alpha_preview_half)
-_COLOR_FLOAT = int(imgui.ColorEditFlags_.float)
-_COLOR_NO_INPUTS = int(imgui.ColorEditFlags_.no_inputs)
-_ENTER = int(imgui.InputTextFlags_.enter_returns_true)
-_PANEL = int(imgui.WindowFlags_.no_move | imgui.WindowFlags_.no_collapse
-             | imgui.WindowFlags_.no_title_bar | imgui.WindowFlags_.no_bring_to_front_on_focus
-             | imgui.WindowFlags_.no_resize)
-_OVERLAY = int(imgui.WindowFlags_.no_decoration | imgui.WindowFlags_.no_inputs
-               | imgui.WindowFlags_.always_auto_resize | imgui.WindowFlags_.no_nav
-               | imgui.WindowFlags_.no_focus_on_appearing | imgui.WindowFlags_.no_saved_settings)
-_TABLE = int(imgui.TableFlags_.sizing_stretch_prop | imgui.TableFlags_.pad_outer_x)
-_COL_STRETCH = int(imgui.TableColumnFlags_.width_stretch)
-_COL_FIXED = int(imgui.TableColumnFlags_.width_fixed)
-_HOVER_DELAY = int(imgui.HoveredFlags_.delay_normal)
-_DEFAULT_OPEN = int(imgui.TreeNodeFlags_.default_open)
-_FMT_CACHE: dict[int, tuple[Any, int, float]] = {}
-
-
-def _clip(v: float, lo: float, hi: float) -> float:
-    """min(max(v, lo), hi) for plain numbers."""
-    return lo if v < lo else hi if v > hi else v
     imgui.style_colors_dark()
     s = imgui.get_style()
     s.window_rounding = 0.0
