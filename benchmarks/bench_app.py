@@ -4,7 +4,8 @@
 
 1. *Startup*: ``shaderplay run brick`` in a real glfw window under a private Xvfb; the app writes
    the wall-clock time of its first ``swap_buffers`` when ``SHADERPLAY_FIRST_FRAME`` is set;
-   the time from spawning the process to that line is reported (median of ``--runs``).
+   the time from spawning the process to that line is reported (median of ``--runs``), each
+   run with a fresh, empty Mesa shader cache.
 2. *Overhead*: the app in a headless window at 1280x800 with every panel and section open.
    "Overhead" is the Python + GUI time of a frame on top of the effect's draw calls: the whole
    ``on_render`` minus the CPU time of the effect's ``Renderer.render`` (and minus the
@@ -57,7 +58,7 @@ def bench_startup(runs: int) -> list[float]:
             with tempfile.TemporaryDirectory() as d:
                 stamp = Path(d) / "first-frame"
                 env = {**os.environ, "DISPLAY": display, "SHADERPLAY_FIRST_FRAME": str(stamp),
-                       "XDG_CONFIG_HOME": d}
+                       "XDG_CONFIG_HOME": d, "MESA_SHADER_CACHE_DIR": d}  # cold cache
                 env.pop("WAYLAND_DISPLAY", None)
                 t0 = time.time()
                 proc = subprocess.Popen([sys.executable, "-m", "app.cli", "run", "brick"],
