@@ -35,6 +35,13 @@ def get_context() -> Any:
     return _CTX
 
 
+def make_current(ctx: Any) -> None:
+    """Make ``ctx`` current on this thread: another context (a window's, in the same process)
+    may have been made current since, and GL calls would silently go to it. glcontext's
+    ``__exit__`` does not restore reliably when nested, so only ``__enter__`` is used."""
+    ctx.__enter__()
+
+
 def get_renderer() -> Any:
     global _RENDERER
     if _RENDERER is None:
@@ -72,8 +79,14 @@ class Session:
         from app.renderer import EffectRuntime
 
         if name not in self.runtimes:
+            make_current(self.renderer.ctx)
+            return self._build_runtime(name, EffectRuntime)
+        return self.runtimes[name]
+
+    def _build_runtime(self, name: str, runtime_cls: Any) -> Any:
+        if name not in self.runtimes:
             cls = self.registry.load(name)
-            rt = EffectRuntime(self.renderer, cls(), self.registry.entry(name).folder)
+            rt = runtime_cls(self.renderer, cls(), self.registry.entry(name).folder)
             result = rt.build()
             if not result.ok:
                 rt.release()
@@ -94,6 +107,12 @@ class Session:
                      size: tuple[int, int] = (512, 512), time: float = 0.0,
                      linear: bool = False) -> Any:
         """Render and read back: uint8 (H, W, 3) sRGB, or float32 linear with ``linear``."""
+        make_current(self.renderer.ctx)
+        return self._render_array(effect, values, mesh, scene, size, time, linear)
+
+    def _render_array(self, effect: str, values: dict[str, Any] | None, mesh: str | None,
+                      scene: Scene | None, size: tuple[int, int], time: float,
+                      linear: bool) -> Any:
         import numpy as np
 
         rt = self.runtime(effect)
