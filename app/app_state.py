@@ -102,6 +102,7 @@ class AppState:
         self.preset = preset
         self.preset_error = ""
         self._preset_values = dict(live.values)
+        self.reset_camera()
 
     @property
     def schema(self) -> Any:
@@ -263,8 +264,9 @@ class AppState:
         self.scene.camera.frame(r)
 
     def reset_camera(self) -> None:
-        """The default orbit camera (the one ``shaderplay render`` uses)."""
-        self.scene.camera = Camera()
+        """The effect's default orbit camera (the one ``shaderplay render`` uses)."""
+        effect = getattr(self.live, "effect", None)
+        self.scene.camera = Camera.of(effect) if effect is not None else Camera()
 
     def reset_light(self) -> None:
         """The default light."""

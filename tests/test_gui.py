@@ -168,7 +168,8 @@ def test_drag_on_slider_changes_parameter_and_pixels(fresh):
     after = viewport_pixels(app)
     assert np.abs(after - before).max() > 20, "the drag did not change the rendered image"
     # the drag started on a widget: the camera must not have moved
-    assert (app.state.scene.camera.yaw, app.state.scene.camera.pitch) == (30.0, 20.0)
+    default = app.live.effect.default_camera
+    assert (app.state.scene.camera.yaw, app.state.scene.camera.pitch) == default[:2]
 
 
 def test_ctrl_click_and_typing_sets_exact_value(fresh):
@@ -243,7 +244,7 @@ def test_viewport_drag_orbits_and_wheel_zooms(fresh):
     app.on_mouse_drag_event(x + 50, y + 20, 50, 20)
     app.on_mouse_release_event(x + 50, y + 20, left)
     frames(app)
-    assert cam.yaw != 30.0 and cam.pitch != 20.0
+    assert (cam.yaw, cam.pitch) != app.live.effect.default_camera[:2]
     d = cam.distance
     app.on_mouse_scroll_event(0, 1)
     assert cam.distance < d
