@@ -3,6 +3,7 @@ work here (headless setups are where users of glslViewer and moderngl get stuck)
 
 from __future__ import annotations
 
+import functools
 import importlib
 import importlib.metadata as md
 import os
@@ -31,18 +32,50 @@ print(ctx.info["GL_RENDERER"], "|", ctx.info["GL_VERSION"])
 """
 
 
-def _probe(backend: str) -> str:
-    """Try a context in a child process (a failing driver can abort the process)."""
+_WINDOW_PROBE = {
+    "glfw": """
+import glfw, sys
+if not glfw.init():
+    sys.exit("glfw.init() failed")
+glfw.window_hint(glfw.VISIBLE, glfw.FALSE)
+glfw.window_hint(glfw.CONTEXT_VERSION_MAJOR, 4); glfw.window_hint(glfw.CONTEXT_VERSION_MINOR, 1)
+glfw.window_hint(glfw.OPENGL_PROFILE, glfw.OPENGL_CORE_PROFILE)
+glfw.window_hint(glfw.OPENGL_FORWARD_COMPAT, True)
+w = glfw.create_window(64, 64, "probe", None, None)
+if not w:
+    sys.exit("could not create an OpenGL 4.1 core window")
+glfw.make_context_current(w)
+import moderngl
+ctx = moderngl.create_context()
+print(ctx.info["GL_RENDERER"], "|", ctx.info["GL_VERSION"])
+""",
+    "pyglet": """
+import pyglet
+cfg = pyglet.gl.Config(major_version=4, minor_version=1, forward_compatible=True, double_buffer=True)
+w = pyglet.window.Window(64, 64, visible=False, config=cfg)
+import moderngl
+ctx = moderngl.create_context()
+print(ctx.info["GL_RENDERER"], "|", ctx.info["GL_VERSION"])
+""",
+}
+
+
+def _run_probe(code: str, *args: str) -> str:
     try:
-        r = subprocess.run(
-            [sys.executable, "-c", _PROBE, backend], capture_output=True, text=True, timeout=20
-        )
+        r = subprocess.run([sys.executable, "-c", code, *args], capture_output=True, text=True,
+                           timeout=20)
     except subprocess.TimeoutExpired:
         return "no (timed out)"
     if r.returncode == 0:
-        return "yes: " + r.stdout.strip()
+        return "yes: " + r.stdout.strip().splitlines()[-1]
     last = (r.stderr.strip().splitlines() or ["failed"])[-1]
     return f"no ({last[:120]})"
+
+
+@functools.cache
+def _probe(backend: str) -> str:
+    """Try a standalone context in a child process (a failing driver can abort the process)."""
+    return _run_probe(_PROBE, backend)
 
 
 def print_info() -> int:
@@ -64,9 +97,15 @@ def print_info() -> int:
         mod = {"glfw": "glfw", "pyglet": "pyglet", "headless": "moderngl"}[b]
         try:
             importlib.import_module(mod)
-            ok = "installed" + ("" if b == "headless" or display else ", needs a display")
         except Exception as e:  # an import can fail in many ways (missing libGL, ...)
-            ok = f"unavailable ({e})"
+            print(f"  {b:<9} unavailable ({e})")
+            continue
+        if b == "headless":
+            ok = "works (EGL)" if _probe("egl").startswith("yes") else "no EGL context"
+        elif not display:
+            ok = "installed; no display to open a window on"
+        else:
+            ok = _run_probe(_WINDOW_PROBE[b])
         print(f"  {b:<9} {ok}")
     return 0
 
