@@ -77,6 +77,16 @@ def parse_size(text: str) -> tuple[int, int]:
     return w, h
 
 
+def output_path(out: Path | None, effect: str) -> Path:
+    """``--out`` (default EFFECT.png), checked before any rendering is done."""
+    out = Path(out or f"{effect}.png")
+    if out.suffix.lower() != ".png":
+        raise UserError(f"--out {out} must end in .png.")
+    if not (out.parent if str(out.parent) else Path(".")).is_dir():
+        raise UserError(f"cannot write {out}: folder {out.parent} does not exist.")
+    return out
+
+
 def resolve_values(registry, effect: str, params: list[str], preset: str | None) -> dict:
     """Preset values, then --param on top; everything validated against the schema."""
     from app.params import Schema
@@ -131,11 +141,7 @@ def cmd_render(args) -> int:
     for prob in reg.problems:
         print(f"warning: {prob}", file=sys.stderr)
     values = resolve_values(reg, args.effect, args.param, args.preset)
-    out = args.out or Path(f"{args.effect}.png")
-    if out.suffix.lower() != ".png":
-        raise UserError(f"--out {out} must end in .png.")
-    if not (out.parent if str(out.parent) else Path(".")).is_dir():
-        raise UserError(f"cannot write {out}: folder {out.parent} does not exist.")
+    out = output_path(args.out, args.effect)
     session = Session(reg)
     img = session.render_image(RenderRequest(args.effect, values, args.mesh, scene, size,
                                              args.time))

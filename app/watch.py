@@ -24,7 +24,7 @@ def _say(text: str, err: bool = False) -> None:
 
 def run_watch(args: Any) -> int:
     """Watch ``args.effect`` and rewrite ``args.out`` after every change; 0 on Ctrl+C."""
-    from app.cli import parse_size, resolve_values
+    from app.cli import output_path, parse_size, resolve_values
     from app.headless import get_renderer
     from app.meshes import get_mesh
     from app.presets import find_preset, read_preset
@@ -33,22 +33,18 @@ def run_watch(args: Any) -> int:
     from app.scene import Camera, Scene
 
     size = parse_size(args.size)
-    scene = Scene(camera=Camera.parse(args.camera) if args.camera else Camera())
     reg = discover(args.effects_dir)
     for prob in reg.problems:
         _say(f"warning: {prob}", err=True)
     values = resolve_values(reg, args.effect, args.param, args.preset)
     entry = reg.entry(args.effect)
-    out = Path(args.out or f"{args.effect}.png")
-    if out.suffix.lower() != ".png":
-        raise UserError(f"--out {out} must end in .png.")
-    if not (out.parent if str(out.parent) else Path(".")).is_dir():
-        raise UserError(f"cannot write {out}: folder {out.parent} does not exist.")
+    out = output_path(args.out, args.effect)
     preset_path = find_preset(args.effect, entry.folder, args.preset) if args.preset else None
 
     live = LiveEffect(get_renderer(), args.effect, entry.folder, values, entry.class_name,
                       poll=args.poll, cls=reg.load(args.effect))
     mesh = get_mesh(args.mesh or live.effect.default_mesh)
+    scene = Scene(camera=Camera.parse(args.camera) if args.camera else Camera.of(live.effect))
     writer = _Writer(live, mesh, scene, size, args, out)
     stop = _install_sigterm()
     try:
