@@ -22,6 +22,7 @@ from typing import Any
 import numpy as np
 from imgui_bundle import imgui, implot
 
+from app.editor import EditorPanel, load_mono_font
 from app.params import Param
 
 _FLT_MAX = 3.402823466e38
@@ -53,6 +54,11 @@ _PANEL = int(imgui.WindowFlags_.no_move | imgui.WindowFlags_.no_collapse
 _OVERLAY = int(imgui.WindowFlags_.no_decoration | imgui.WindowFlags_.no_inputs
                | imgui.WindowFlags_.always_auto_resize | imgui.WindowFlags_.no_nav
                | imgui.WindowFlags_.no_focus_on_appearing | imgui.WindowFlags_.no_saved_settings)
+_SPLIT = int(imgui.WindowFlags_.no_decoration | imgui.WindowFlags_.no_background
+             | imgui.WindowFlags_.no_saved_settings | imgui.WindowFlags_.no_focus_on_appearing)
+_STRIP = int(imgui.WindowFlags_.no_decoration | imgui.WindowFlags_.no_inputs
+             | imgui.WindowFlags_.no_nav | imgui.WindowFlags_.no_focus_on_appearing
+             | imgui.WindowFlags_.no_saved_settings)
 _TABLE = int(imgui.TableFlags_.sizing_stretch_prop | imgui.TableFlags_.pad_outer_x)
 _COL_STRETCH = int(imgui.TableColumnFlags_.width_stretch)
 _COL_FIXED = int(imgui.TableColumnFlags_.width_fixed)
@@ -90,6 +96,7 @@ def setup_style(io: Any, font_size: float = 15.0) -> None:
                 _icons_loaded = True
     except Exception:  # pragma: no cover - a broken font file: keep imgui's default font
         _icons_loaded = False
+    load_mono_font(io, font_size)
 
     imgui.style_colors_dark()
     s = imgui.get_style()
@@ -312,6 +319,13 @@ class Panels:
         self.force_open: bool | None = None
         self.dirty = False
         self.summary: dict[str, float] = {}
+        #: the built-in code editor (F4), docked under the viewport
+        self.editor = EditorPanel(host)
+        self.show_editor = False
+        self.editor_frac = 0.5
+        self.editor_rect: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 0.0)
+        #: what the viewport's error strip says (tests read it)
+        self.overlay_lines: list[str] = []
 
     # --- frame ---------------------------------------------------------------------------
     def layout(self, dw: float, dh: float) -> tuple[float, float, float, float]:
@@ -323,8 +337,13 @@ class Panels:
             scale = max(0.0, dw - 160) / max(left + right, 1.0)
             left, right = left * scale, right * scale
         self._left, self._right = (left if left > 40 else 0.0), (right if right > 40 else 0.0)
-        self.viewport = (self._left, top, max(1.0, dw - self._left - self._right),
-                         max(1.0, dh - top))
+        cw = max(1.0, dw - self._left - self._right)
+        eh = 0.0
+        if self.show_editor:
+            eh = float(_clip(round((dh - top) * self.editor_frac), 120, max(120, dh - top - 80)))
+        # the editor spans the viewport's column and the scene panel's (which gets shorter)
+        self.editor_rect = (self._left, dh - eh, dw - self._left, eh)
+        self.viewport = (self._left, top, cw, max(1.0, dh - top - eh))
         return self.viewport
 
     def draw(self) -> tuple[float, float, float, float]:
@@ -340,12 +359,34 @@ class Panels:
         if self._left:
             self._left_panel(0.0, top, self._left, dh - top)
         if self._right:
-            self._right_panel(dw - self._right, top, self._right, dh - top)
+            self._right_panel(dw - self._right, top, self._right,
+                              dh - top - self.editor_rect[3])
+        if self.show_editor:
+            self.editor.draw(*self.editor_rect)
+            self._editor_splitter()
         self._overlay()
         if self.show_help:
             self._help_window()
         self.force_open = None
         return self.viewport
+
+    def _editor_splitter(self) -> None:
+        """A thin strip on the editor's top edge that moves the split with the viewport."""
+        x, y, w, _ = self.editor_rect
+        imgui.set_next_window_pos(imgui.ImVec2(x, y - 3))
+        imgui.set_next_window_size(imgui.ImVec2(w, 6))
+        imgui.push_style_var(imgui.StyleVar_.window_padding, imgui.ImVec2(0, 0))
+        imgui.push_style_var(imgui.StyleVar_.window_min_size, imgui.ImVec2(1, 1))
+        if imgui.begin("##editor.split", None, _SPLIT):
+            imgui.invisible_button("##split.editor", imgui.ImVec2(w, 6))
+            if imgui.is_item_hovered() or imgui.is_item_active():
+                imgui.set_mouse_cursor(imgui.MouseCursor_.resize_ns)
+            if imgui.is_item_active():
+                total = max(imgui.get_io().display_size.y - self.menu_h, 1.0)
+                dy = imgui.get_io().mouse_delta.y
+                self.editor_frac = float(_clip(self.editor_frac - dy / total, 0.15, 0.85))
+        imgui.end()
+        imgui.pop_style_var(2)
 
     def _section(self, label: str, default_open: bool = True) -> bool:
         """A collapsing section (honours :attr:`force_open`)."""
@@ -374,6 +415,7 @@ class Panels:
             self.show_left = imgui.menu_item("Effect panel", "F1", self.show_left)[1]
             self.show_right = imgui.menu_item("Scene panel", "F2", self.show_right)[1]
             self.show_hud = imgui.menu_item("HUD", "F3", self.show_hud)[1]
+            self.show_editor = imgui.menu_item("Code editor", "F4", self.show_editor)[1]
             st = h.state
             st.wireframe = imgui.menu_item("Wireframe", "W", st.wireframe)[1]
             imgui.separator()
@@ -499,25 +541,48 @@ class Panels:
         if info:
             imgui.same_line()
             imgui.text_disabled(info)
+        if imgui.button(f"{icon('pen')} Code editor (F4)##editor.toggle"):
+            self.show_editor = not self.show_editor
+        self.rects["editor.toggle"] = _rect()
+        imgui.set_item_tooltip("Edit the effect's shaders, includes and effect.py in the app; "
+                               "Ctrl+S saves and the watcher reloads")
         errors = h.effect_errors()
         if errors:
-            imgui.push_style_color(imgui.Col_.child_bg, imgui.ImVec4(0.22, 0.08, 0.08, 1.0))
-            n_lines = sum(2 + str(e).count("\n") for e in errors)
-            height = min(260.0, imgui.get_text_line_height_with_spacing() * (n_lines + 1) + 12)
-            imgui.begin_child("##errors", imgui.ImVec2(0, height),
-                              int(imgui.ChildFlags_.borders))
-            imgui.text_colored(ERROR, f"{icon('warn', '!')}  {len(errors)} error(s) - the last "
-                                      "good version keeps running")
-            for e in errors:
-                imgui.push_text_wrap_pos(0.0)
-                imgui.text_colored(ACCENT, getattr(e, "location", lambda: "")() or "")
-                imgui.text_unformatted(getattr(e, "message", str(e)))
-                imgui.pop_text_wrap_pos()
-                src = getattr(e, "source_line", "")
-                if src:
-                    imgui.text_colored(DIM, f"{e.line:>5} | {src.strip()}")
-            imgui.end_child()
-            imgui.pop_style_color()
+            self._errors_box(errors)
+        notes = list(getattr(h.live, "notes", ()) or ())
+        if notes:
+            imgui.push_text_wrap_pos(0.0)
+            for n in notes:
+                imgui.text_colored(ACCENT, f"{icon('dot', '-')} {n}")
+            imgui.pop_text_wrap_pos()
+
+    def _errors_box(self, errors: list[Any]) -> None:
+        """The located errors: file:line, message, the source line, a traceback on demand."""
+        imgui.push_style_color(imgui.Col_.child_bg, imgui.ImVec4(0.22, 0.08, 0.08, 1.0))
+        n_lines = sum(3 + (1 if e.traceback else 0) for e in errors)
+        height = min(300.0, imgui.get_text_line_height_with_spacing() * (n_lines + 1) + 14)
+        imgui.begin_child("##errors", imgui.ImVec2(0, height), int(imgui.ChildFlags_.borders))
+        imgui.text_colored(ERROR, f"{icon('warn', '!')}  {len(errors)} error(s) - the last "
+                                  "good version keeps running")
+        for i, e in enumerate(errors):
+            imgui.push_id(i)
+            imgui.push_text_wrap_pos(0.0)
+            imgui.text_colored(ACCENT, e.location())
+            if e.file and imgui.is_item_hovered():
+                imgui.set_tooltip("click: show it in the code editor")
+            if e.file and imgui.is_item_clicked():
+                self.show_editor = True
+                self.editor.reveal(e.file, e.line)
+            imgui.text_unformatted(e.message)
+            imgui.pop_text_wrap_pos()
+            if e.source_line:
+                _mono_text(f"{e.line:>5} | {e.source_line.rstrip()}", DIM)
+            if e.traceback and imgui.tree_node("Python traceback##tb"):
+                _mono_text(e.traceback.rstrip(), None)
+                imgui.tree_pop()
+            imgui.pop_id()
+        imgui.end_child()
+        imgui.pop_style_color()
 
     def _presets_section(self) -> None:
         st = self.host.state
@@ -868,8 +933,9 @@ class Panels:
         st, h = self.host.state, self.host
         x, y, w, hgt = self.viewport
         flags = _OVERLAY
+        strip = self._error_strip(x, y, w)
         if self.show_hud:
-            imgui.set_next_window_pos(imgui.ImVec2(x + 10, y + 10))
+            imgui.set_next_window_pos(imgui.ImVec2(x + 10, y + 10 + strip))
             imgui.set_next_window_bg_alpha(0.55)
             if imgui.begin("##hud", None, flags):
                 m = self.summary
@@ -891,6 +957,41 @@ class Panels:
                 imgui.pop_text_wrap_pos()
             imgui.end()
 
+    def _error_strip(self, x: float, y: float, w: float) -> float:
+        """A red strip across the top of the viewport naming the first error; returns its height."""
+        errors = self.host.effect_errors()
+        self.overlay_lines = []
+        if not errors:
+            return 0.0
+        e = errors[0]
+        lines = [e.headline()]
+        if e.source_line:
+            lines.append(f"{e.line:>5} | {e.source_line.strip()}")
+        more = len(errors) - 1
+        tail = "the last good version keeps running"
+        if more:
+            tail = f"(+{more} more)  " + tail
+        self.overlay_lines = lines
+        imgui.set_next_window_pos(imgui.ImVec2(x, y))
+        imgui.set_next_window_size(imgui.ImVec2(w, 0))
+        imgui.push_style_color(imgui.Col_.window_bg, imgui.ImVec4(0.55, 0.07, 0.07, 0.88))
+        imgui.push_style_color(imgui.Col_.border, imgui.ImVec4(1.0, 0.35, 0.3, 1.0))
+        hgt = 0.0
+        if imgui.begin("##errorstrip", None, _STRIP):
+            imgui.push_text_wrap_pos(max(w - 16, 50))
+            imgui.text_colored(imgui.ImVec4(1, 1, 1, 1), f"{icon('warn', '!')}  {lines[0]}")
+            imgui.pop_text_wrap_pos()
+            if len(lines) > 1:
+                _mono_text(lines[1], imgui.ImVec4(1.0, 0.85, 0.8, 1.0))
+            if e.traceback and not e.source_line:
+                tb = e.traceback.rstrip().splitlines()
+                _mono_text("\n".join(tb[-3:]), imgui.ImVec4(1.0, 0.85, 0.8, 1.0))
+            imgui.text_colored(imgui.ImVec4(1.0, 0.75, 0.7, 1.0), tail)
+            hgt = imgui.get_window_height()
+        imgui.end()
+        imgui.pop_style_color(2)
+        return hgt
+
     def _help_window(self) -> None:
         imgui.set_next_window_size(imgui.ImVec2(420, 0), imgui.Cond_.appearing)
         opened, self.show_help = imgui.begin("Keys and mouse", self.show_help)
@@ -901,12 +1002,27 @@ class Panels:
                 ("Space", "play / pause time"), ("W", "wireframe overlay"),
                 ("F5", "reload shaders and effect.py"), ("F12", "capture the render (no GUI)"),
                 ("Shift+F12", "capture the window"), ("F1 / F2 / F3", "effect / scene panel, HUD"),
+                ("F4", "code editor"), ("Ctrl+S", "save the file in the editor"),
                 ("Ctrl+click a slider", "type an exact value"), ("Ctrl+Q", "quit"),
             ]:
                 imgui.text_colored(ACCENT, f"{k:<22}")
                 imgui.same_line(170)
                 imgui.text(what)
         imgui.end()
+
+
+def _mono_text(text: str, color: Any) -> None:
+    """Text in the editor's monospace font (source lines, tracebacks)."""
+    from app import editor
+
+    if editor._MONO_FONT is not None:
+        imgui.push_font(editor._MONO_FONT, editor._MONO_SIZE)
+    if color is None:
+        imgui.text_unformatted(text)
+    else:
+        imgui.text_colored(color, text)
+    if editor._MONO_FONT is not None:
+        imgui.pop_font()
 
 
 def _rect() -> tuple[float, float, float, float]:

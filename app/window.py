@@ -370,8 +370,9 @@ class ShaderplayApp(mglw.WindowConfig):
             if ev is not None:
                 self._forget_thumbnails()
                 if ev.ok:
+                    notes = "; ".join(self.live.notes)
                     st.info(f"reloaded {', '.join(sorted(p.name for p in ev.changed))} "
-                            f"in {ev.build_ms:.0f} ms")
+                            f"in {ev.build_ms:.0f} ms" + (f" - {notes}" if notes else ""))
         if self.sequence is not None:
             self.sequence.step(self.capturer, st, self.live)
             if self.sequence.finished:
@@ -426,15 +427,25 @@ class ShaderplayApp(mglw.WindowConfig):
         self.gui.events.resize(*self.wnd.size, *self.wnd.buffer_size)
 
     def on_key_event(self, key: Any, action: Any, modifiers: Any) -> None:
-        """Keys: to imgui; F-keys always work; letters/space/arrows only when imgui lets go."""
+        """Keys: to imgui; F-keys always work; letters/space/arrows only when imgui lets go.
+
+        While a text field or the code editor has the keyboard, imgui's want_capture_keyboard
+        / want_text_input are set (the editor sets them every frame it is focused), so Space
+        types a space instead of toggling play.
+        """
         wants = self.gui.events.key_event(key, action, modifiers)
+        wants = wants or self.gui.events.want_text_input or self.panels.editor.focused
         k = self.gui.events.keys
         if action != k.ACTION_PRESS:
             return
         shift = bool(getattr(modifiers, "shift", False))
         ctrl = bool(getattr(modifiers, "ctrl", False))
         st = self.state
-        if key == k.F5:
+        if ctrl and key == k.S and self.panels.show_editor:
+            self.panels.editor.save()
+        elif key == k.F4:
+            self.panels.show_editor = not self.panels.show_editor
+        elif key == k.F5:
             self.reload_now()
         elif key == k.F12:
             if shift:
