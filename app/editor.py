@@ -126,6 +126,11 @@ class EditorTab:
         """The editor's current text."""
         return self.editor.get_text()
 
+    def edit(self, text: str) -> None:
+        """Replace the whole text as one undoable edit (like select-all + paste)."""
+        self.editor.select_all()
+        self.editor.replace_text_in_current_cursor(text)
+
     def load(self, text: str) -> None:
         """Replace the editor's text with the file's (cursor kept where it was, if possible)."""
         pos = self.editor.get_main_cursor_position()
@@ -317,6 +322,8 @@ class EditorPanel:
     def draw(self, x: float, y: float, w: float, h: float) -> None:
         """The editor window at (x, y, w, h): toolbar, tabs, the text, the conflict prompt."""
         self.sync()
+        self.rects.pop("keep", None)
+        self.rects.pop("theirs", None)
         imgui.set_next_window_pos(imgui.ImVec2(x, y))
         imgui.set_next_window_size(imgui.ImVec2(w, h))
         flags = int(imgui.WindowFlags_.no_move | imgui.WindowFlags_.no_collapse

@@ -1,0 +1,308 @@
+"""Errors in the window and the built-in editor, driven through the app's own event handlers.
+
+The app runs headless on a temporary copy of the frozen brick fixture (``--effects-dir``), with
+file watching on: every change below is a real file on disk and goes through the same watcher
+as an external editor. Nothing here touches the real effects' files.
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from app.shaders import display_path
+from app.window import AppOptions, ShaderplayApp
+from tests.test_gui import click, frames, mods, tap
+
+FIXTURE = Path(__file__).resolve().parent / "reload_fixture" / "brickcopy"
+SIZE = (1100, 720)
+DARKER = ("vec4(color * v_light_intensity, 1.0)", "vec4(color * v_light_intensity * 0.5, 1.0)")
+BAD = ("vec3 color = mix(", "vec3 color = undefined_thing + mix(")
+
+
+def save_atomic(path: Path, text: str) -> None:
+    """Write a temporary file, then rename it over the target (what vim and sed -i do)."""
+    tmp = path.parent / f".{path.name}.ext.tmp"
+    tmp.write_text(text)
+    os.replace(tmp, path)
+
+
+def line_of(path: Path, needle: str) -> int:
+    return next(i for i, ln in enumerate(path.read_text().splitlines(), 1) if needle in ln)
+
+
+def wait_until(app: ShaderplayApp, cond, timeout: float = 5.0, what: str = "") -> None:
+    """Render frames until ``cond()`` holds."""
+    deadline = time.perf_counter() + timeout
+    while time.perf_counter() < deadline:
+        frames(app)
+        if cond():
+            return
+        time.sleep(0.003)
+    raise AssertionError(f"timed out waiting for {what or cond}")
+
+
+def settle(app: ShaderplayApp, seconds: float = 0.35) -> None:
+    deadline = time.perf_counter() + seconds
+    while time.perf_counter() < deadline:
+        frames(app)
+        time.sleep(0.005)
+
+
+def pixels(app: ShaderplayApp) -> np.ndarray:
+    """The middle of the viewport as shown (below the error strip, above the message toast)."""
+    from app.captures import read_fbo
+
+    px = read_fbo(app.wnd.fbo, app.viewport_px).astype(np.int16)
+    h, w = px.shape[:2]
+    return px[int(h * 0.4):int(h * 0.75), int(w * 0.2):int(w * 0.8)]
+
+
+def ctrl_s(app: ShaderplayApp) -> None:
+    keys = app.gui.events.keys
+    app.on_key_event(keys.LEFT_CTRL, keys.ACTION_PRESS, mods())
+    tap(app, keys.S, None, mods(ctrl=True))
+    app.on_key_event(keys.LEFT_CTRL, keys.ACTION_RELEASE, mods(ctrl=True))
+
+
+@pytest.fixture(scope="module")
+def env(tmp_path_factory):
+    from moderngl_window.context.headless import Window
+
+    root = tmp_path_factory.mktemp("fx")
+    fx = root / "brickcopy"
+    shutil.copytree(FIXTURE, fx)
+    try:
+        wnd = Window(size=SIZE, backend="egl", gl_version=(4, 1))
+    except Exception as exc:  # pragma: no cover - no EGL at all
+        pytest.skip(f"no headless EGL context: {exc}")
+    app = ShaderplayApp(ctx=wnd.ctx, wnd=wnd, options=AppOptions(
+        effect="brickcopy", effects_dirs=[root], watch=True, fixed_dt=1 / 60,
+        backend="headless"))
+    app.t = 0.0
+    frames(app, 2)
+    yield app, fx
+    app.shutdown()
+    wnd.destroy()
+
+
+@pytest.fixture
+def fresh(env):
+    """The app with the fixture's original files, no errors, the editor open, time paused."""
+    app, fx = env
+    changed = False
+    for f in FIXTURE.iterdir():
+        if f.is_file() and (fx / f.name).read_bytes() != f.read_bytes():
+            save_atomic(fx / f.name, f.read_text())
+            changed = True
+    if changed:
+        wait_until(app, lambda: not app.live.errors and app.live.watcher.poll() == set(),
+                   what="the restored fixture to reload")
+    ed = app.panels.editor
+    for t in ed.tabs:
+        if t.theirs is not None:
+            ed.resolve(t, keep_mine=False)
+        if t.dirty:
+            t.load(t.disk_text)
+    app.state.clock.time, app.state.clock.playing = 0.0, False
+    app.panels.show_editor = True
+    app.panels.show_hud = False
+    tap(app, app.gui.events.keys.ESCAPE)
+    settle(app, 0.1)
+    assert not app.live.errors
+    return app, fx
+
+
+# --- the error display --------------------------------------------------------------------
+
+
+def test_bad_edit_shows_located_error_keeps_pixels_good_save_clears(fresh):
+    app, fx = fresh
+    before = pixels(app)
+    frag = fx / "brick.frag"
+    good = frag.read_text()
+    save_atomic(frag, good.replace(*BAD))
+    wait_until(app, lambda: app.live.errors, what="the compile error")
+    line = line_of(frag, "undefined_thing")
+    head = f"{display_path(frag)}:{line}: "
+    (err,) = app.effect_errors()
+    assert err.headline().startswith(head) and "undefined_thing" in err.message
+    frames(app, 2)
+    # the viewport's red strip: file:line: message, then the source line
+    strip = app.panels.overlay_lines
+    assert strip[0].startswith(head) and "undefined_thing" in strip[1] and f"{line} |" in strip[1]
+    # the editor's tab of that file carries a marker at the line
+    tab = app.panels.editor.tab(frag)
+    assert tab.errors and tab.markers == ((line, err.message),)
+    # the last good shader keeps running: same pixels
+    assert np.array_equal(pixels(app), before)
+    # the next good save clears the error and the new shader is on screen
+    save_atomic(frag, good.replace(*DARKER))
+    wait_until(app, lambda: not app.live.errors, what="the fix")
+    frames(app, 2)
+    assert app.panels.overlay_lines == [] and tab.markers == ()
+    assert pixels(app).mean() < before.mean() * 0.8
+
+
+def test_error_inside_an_include_points_at_the_include(fresh):
+    app, fx = fresh
+    inc = fx / "brick.glsl"
+    save_atomic(inc, inc.read_text().replace("return floor(x) * p", "return flor(x) * p"))
+    wait_until(app, lambda: app.live.errors, what="the include's error")
+    frames(app, 2)
+    line = line_of(inc, "flor(x)")
+    assert app.panels.overlay_lines[0].startswith(f"{display_path(inc)}:{line}: ")
+    assert "flor(x)" in app.panels.overlay_lines[1]
+    assert app.panels.editor.tab(inc).markers[0][0] == line
+    assert app.panels.editor.tab(fx / "brick.frag").markers == ()
+
+
+def test_effect_py_error_shows_traceback_and_notes_after_the_fix(fresh):
+    app, fx = fresh
+    py = fx / "effect.py"
+    good = py.read_text()
+    save_atomic(py, good + "\nraise RuntimeError('plugin broke')\n")
+    wait_until(app, lambda: app.live.errors, what="the plugin error")
+    frames(app, 2)
+    (err,) = app.effect_errors()
+    assert err.kind == "python" and "plugin broke" in err.message
+    assert err.file == display_path(py) and err.line == len(good.splitlines()) + 2
+    assert f'line {err.line}, in <module>' in err.traceback
+    assert "raise RuntimeError('plugin broke')" in err.traceback
+    assert app.panels.overlay_lines[0].startswith(f"{display_path(py)}:{err.line}: ")
+    assert app.panels.editor.tab(py).markers[0][0] == err.line
+    # fixed, with a new parameter: recovers, and the note says so
+    fixed = good.replace("    params = [", "    params = [\n        Float('extra', 0.25),", 1)
+    save_atomic(py, fixed)
+    wait_until(app, lambda: not app.live.errors, what="the fixed plugin")
+    assert any("new parameter 'extra'" in n for n in app.live.notes)
+    assert "new parameter 'extra'" in app.state.last_message.text
+    assert "extra" in app.state.values
+
+
+def test_f5_reloads_and_watch_toggle_stops_watching(fresh):
+    app, fx = fresh
+    n = app.live.reload_count
+    tap(app, app.gui.events.keys.F5)
+    assert app.live.reload_count == n + 1
+    app.set_watching(False)
+    try:
+        frag = fx / "brick.frag"
+        save_atomic(frag, frag.read_text().replace(*BAD))
+        settle(app)
+        assert app.live.reload_count == n + 1 and not app.live.errors
+    finally:
+        app.set_watching(True)
+    wait_until(app, lambda: app.live.errors, what="the deferred change")
+
+
+# --- the built-in editor ------------------------------------------------------------------
+
+
+def test_editor_tabs_cover_the_effects_files(fresh):
+    app, fx = fresh
+    ed = app.panels.editor
+    labels = [t.label for t in ed.tabs]
+    assert labels[:3] == ["brick.vert", "brick.frag", "brick.glsl"]
+    assert labels[-1] == "effect.py" and "glsl/lighting.glsl" in labels
+    assert {t.path for t in ed.tabs} == set(app.live.watch_files()) - {
+        p for p in app.live.watch_files() if p.suffix == ".json"}
+    tab = ed.tab(fx / "brick.frag")
+    assert tab.text() == (fx / "brick.frag").read_text() and not tab.dirty
+    assert tab.editor.get_language_name().lower() == "glsl"
+    assert ed.tab(fx / "effect.py").editor.get_language_name().lower() == "python"
+
+
+def test_ctrl_s_saves_atomically_and_the_watcher_reloads_once(fresh):
+    app, fx = fresh
+    ed = app.panels.editor
+    frag = fx / "brick.frag"
+    ed.select(frag)
+    frames(app, 2)
+    before = pixels(app)
+    tab = ed.current_tab
+    assert tab.path == frag.resolve()
+    ino = os.stat(frag).st_ino
+    tab.edit(tab.text().replace(*DARKER))
+    frames(app)
+    assert tab.dirty and DARKER[1] not in frag.read_text()
+    n, saves = app.live.reload_count, ed.saves
+    ctrl_s(app)
+    assert ed.saves == saves + 1
+    assert frag.read_text() == tab.text() and not tab.dirty
+    assert os.stat(frag).st_ino != ino, "not written through a rename"
+    assert not list(fx.glob(".*.tmp")), "the temporary file was left behind"
+    wait_until(app, lambda: app.live.reload_count > n, what="the watcher's reload")
+    ev = app.live.last_event
+    assert ev.ok and ev.changed == {frag.resolve()}
+    settle(app)
+    assert app.live.reload_count == n + 1, "the save reloaded more than once"
+    assert pixels(app).mean() < before.mean() * 0.8
+
+
+def test_typing_in_the_editor_goes_to_the_editor_not_the_shortcuts(fresh):
+    app, fx = fresh
+    ed = app.panels.editor
+    ed.select(fx / "brick.frag")
+    frames(app, 2)
+    x1, y1, x2, y2 = ed.rects["text"]
+    click(app, x1 + 120, y1 + 30)
+    assert ed.focused and app.gui.io.want_capture_keyboard
+    tab = ed.current_tab
+    keys = app.gui.events.keys
+    cam = app.state.scene.camera
+    yaw, wire = cam.yaw, app.state.wireframe
+    tap(app, keys.SPACE, " ")
+    tap(app, keys.W, "w")
+    tap(app, keys.F, "f")
+    assert not app.state.clock.playing, "Space toggled play while typing in the editor"
+    assert app.state.wireframe == wire and cam.yaw == yaw
+    assert tab.dirty
+    line = tab.editor.get_line_text(tab.editor.get_main_cursor_position().line)
+    assert " wf" in line
+    # the file on disk is untouched until Ctrl+S
+    assert (fx / "brick.frag").read_text() == (FIXTURE / "brick.frag").read_text()
+
+
+def test_external_change_updates_an_unmodified_tab(fresh):
+    app, fx = fresh
+    tab = app.panels.editor.tab(fx / "brick.frag")
+    new = (fx / "brick.frag").read_text() + "// edited elsewhere\n"
+    save_atomic(fx / "brick.frag", new)
+    wait_until(app, lambda: tab.text() == new, what="the tab to follow the file")
+    assert not tab.dirty and tab.theirs is None
+
+
+def test_external_change_to_a_dirty_tab_asks_and_keeps_the_edits(fresh):
+    app, fx = fresh
+    ed = app.panels.editor
+    frag = fx / "brick.frag"
+    tab = ed.tab(frag)
+    mine = tab.text() + "// mine\n"
+    tab.edit(mine)
+    theirs = frag.read_text() + "// theirs\n"
+    save_atomic(frag, theirs)
+    wait_until(app, lambda: tab.theirs is not None, what="the conflict")
+    frames(app, 2)
+    assert tab.text() == mine and tab.dirty, "the external change clobbered the edits"
+    assert "keep" in ed.rects and "theirs" in ed.rects, "the conflict prompt is not shown"
+    # "Keep mine": the text stays, still unsaved; the file stays theirs
+    click(app, *_center(ed.rects["keep"]))
+    assert tab.theirs is None and tab.text() == mine and tab.dirty
+    assert frag.read_text() == theirs
+    # another external change: this time "Load theirs"
+    theirs2 = theirs + "// theirs again\n"
+    save_atomic(frag, theirs2)
+    wait_until(app, lambda: tab.theirs is not None, what="the second conflict")
+    frames(app, 2)
+    click(app, *_center(ed.rects["theirs"]))
+    assert tab.text() == theirs2 and not tab.dirty
+
+
+def _center(r) -> tuple[float, float]:
+    return ((r[0] + r[2]) / 2, (r[1] + r[3]) / 2)
