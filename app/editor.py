@@ -54,7 +54,7 @@ def _u32(r: float, g: float, b: float, a: float = 1.0) -> int:
     return (int(a * 255) << 24) | (int(b * 255) << 16) | (int(g * 255) << 8) | int(r * 255)
 
 
-_MARK_NUMBER = _u32(1.0, 0.35, 0.3)
+_MARK_NUMBER = _u32(0.85, 0.2, 0.18, 0.75)
 _MARK_TEXT = _u32(0.55, 0.08, 0.08, 0.55)
 
 
@@ -277,6 +277,10 @@ class EditorPanel:
             if key == t.markers:
                 continue
             t.markers = key
+            lines = [int(e.line) for e in errs if e.line]
+            if lines and t is self.current_tab and not t.dirty:
+                # a new error in the file on show (just saved): bring its line into view
+                t.editor.scroll_to_line(lines[0] - 1, TextEditor.Scroll.align_middle)
             t.editor.clear_markers()
             for e in errs:
                 if e.line:
