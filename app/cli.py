@@ -137,7 +137,7 @@ def cmd_render(args) -> int:
 
     size = parse_size(args.size)
     scene = Scene(camera=Camera.parse(args.camera)) if args.camera else None
-    reg = discover(args.effects_dir)
+    reg = discover(args.effects_dir, want=args.effect)
     for prob in reg.problems:
         print(f"warning: {prob}", file=sys.stderr)
     values = resolve_values(reg, args.effect, args.param, args.preset)

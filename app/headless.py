@@ -78,8 +78,8 @@ class Session:
         """The effect's GL runtime, built on first use; compile errors raise."""
         from app.renderer import EffectRuntime
 
+        make_current(self.renderer.ctx)  # callers go on to draw with it
         if name not in self.runtimes:
-            make_current(self.renderer.ctx)
             return self._build_runtime(name, EffectRuntime)
         return self.runtimes[name]
 

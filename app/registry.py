@@ -15,8 +15,8 @@ import os
 import sys
 import traceback
 from dataclasses import dataclass, field
-from importlib import metadata
 from pathlib import Path
+from typing import Any
 
 from app.effect import Effect
 from app.errors import EffectError
@@ -89,11 +89,19 @@ class Registry:
         return out
 
 
-def discover(extra_dirs: list[Path] | None = None, entry_points: bool = True) -> Registry:
-    """Find every effect: built-ins, entry points, ``extra_dirs`` and ``$SHADERPLAY_EFFECTS_PATH``."""
+def discover(extra_dirs: list[Path] | None = None, entry_points: bool = True,
+             want: str | None = None) -> Registry:
+    """Find every effect: built-ins, entry points, ``extra_dirs`` and ``$SHADERPLAY_EFFECTS_PATH``.
+
+    ``want``: the one effect the caller needs. A built-in always wins a name clash, so when it
+    is a built-in the entry-point scan (~50 ms: every installed distribution's metadata) is
+    skipped — ``shaderplay render`` starts faster; ``list`` still scans everything.
+    """
     reg = Registry()
     _scan_dir(reg, BUILTIN_DIR, "built-in")
-    if entry_points:
+    if entry_points and not (want is not None and want in reg.entries):
+        from importlib import metadata
+
         for ep in metadata.entry_points(group=ENTRY_POINT_GROUP):
             _add_entry_point(reg, ep)
     env = [Path(p) for p in os.environ.get(ENV_PATH, "").split(os.pathsep) if p]
@@ -116,7 +124,7 @@ def _scan_dir(reg: Registry, d: Path, origin: str) -> None:
             reg.add(PluginEntry(sub.name, sub.resolve(), origin))
 
 
-def _add_entry_point(reg: Registry, ep: metadata.EntryPoint) -> None:
+def _add_entry_point(reg: Registry, ep: Any) -> None:
     module, _, attr = ep.value.partition(":")
     try:
         spec = importlib.util.find_spec(module)

@@ -537,4 +537,5 @@ class Renderer:
         self.ctx.enable_only(0)
         self._output.color.use(0)
         self.present["t_image"].value = 0
+        self.present["u_origin"].value = (int(viewport[0]), int(viewport[1]))
         self.empty_vao(self.present).render(moderngl.TRIANGLES, vertices=3)

@@ -219,7 +219,7 @@ def build_program(ctx: Any, stages: dict[str, Path], defines: dict[str, Any] | N
     kwargs = {f"{s}_shader": src.text for s, src in sources.items()}
     if varyings:
         kwargs["varyings"] = varyings
-    from app.reload import gl_name_mark, release_failed_program
+    from app.glnames import gl_name_mark, release_failed_program
 
     # moderngl 5.13 leaks the program and shaders of a failed link; they are found by GL-name
     # watermarks, which is only safe where names are never reused: Mesa's allocator.

@@ -50,5 +50,5 @@ def load_texture(ctx: Any, name: str, search: list[Path]) -> Any:
     tex = ctx.texture((w, h), 4, (a * 255.0 + 0.5).astype(np.uint8).tobytes())
     tex.build_mipmaps()
     tex.filter = (moderngl.LINEAR_MIPMAP_LINEAR, moderngl.LINEAR)
-    tex.anisotropy = 8.0
+    # no anisotropic filtering: on llvmpipe it multiplies the cost of a gloss frame by ~5
     return tex

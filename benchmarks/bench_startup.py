@@ -20,9 +20,10 @@ from pathlib import Path
 HERE = Path(__file__).resolve().parent
 
 
-def timed(cmd: list[str]) -> float:
-    with tempfile.TemporaryDirectory() as cache:
-        env = {**os.environ, "MESA_SHADER_CACHE_DIR": cache}
+def timed(cmd: list[str], cache: str | None = None) -> float:
+    """Wall time of one process; a fresh empty shader cache unless ``cache`` is given."""
+    with tempfile.TemporaryDirectory() as fresh:
+        env = {**os.environ, "MESA_SHADER_CACHE_DIR": cache or fresh}
         t0 = time.perf_counter()
         subprocess.run(cmd, check=True, env=env, stdout=subprocess.DEVNULL)
         return time.perf_counter() - t0
@@ -42,12 +43,22 @@ def main() -> None:
     }
     for cmd in cases.values():  # warm the OS file cache, not the shader cache
         timed(cmd)
-    results = {name: [timed(cmd) for _ in range(args.runs)] for name, cmd in cases.items()}
-    base = statistics.median(next(iter(results.values())))
-    print(f"{'case':<44} {'median s':>9} {'min s':>7} {'x baseline':>11}")
-    for name, ts in results.items():
-        med = statistics.median(ts)
-        print(f"{name:<44} {med:9.3f} {min(ts):7.3f} {med / base:11.2f}")
+    warm_dir = tempfile.mkdtemp()
+    for mode in ("cold shader cache", "warm shader cache"):
+        cache = warm_dir if mode.startswith("warm") else None
+        if cache:
+            for cmd in cases.values():
+                timed(cmd, cache)
+        results = {name: [] for name in cases}
+        for _ in range(args.runs):  # interleaved, so load changes hit every case alike
+            for name, cmd in cases.items():
+                results[name].append(timed(cmd, cache))
+        base = statistics.median(next(iter(results.values())))
+        print(f"\n{mode}")
+        print(f"{'case':<44} {'median s':>9} {'min s':>7} {'x baseline':>11}")
+        for name, ts in results.items():
+            med = statistics.median(ts)
+            print(f"{name:<44} {med:9.3f} {min(ts):7.3f} {med / base:11.2f}")
 
 
 if __name__ == "__main__":

@@ -40,4 +40,13 @@ class Brick(Effect):
         Float("edge_frequency", 6.0, min=0.1, max=100.0, soft_max=40.0, log=True,
               group="Noise", help="Edge displacement noise cells per object unit."),
     ]
-    programs = {"main": Program("brick.vert", "brick.frag")}
+    programs = {"main": Program("brick.vert", "brick.frag", defines={"BRICK_NOISE": 0}),
+                "noisy": Program("brick.vert", "brick.frag", defines={"BRICK_NOISE": 1})}
+
+    NOISE = ("color_noise", "brick_variation", "dirt_density", "edge_amplitude")
+
+    def render(self, frame) -> None:
+        """The plain program unless a noise step is on (llvmpipe runs untaken branches)."""
+        frame.clear()
+        noisy = any(frame.values[p] > 0.0 for p in self.NOISE)
+        frame.draw_mesh("noisy" if noisy else "main")

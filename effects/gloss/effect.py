@@ -22,7 +22,7 @@ class Gloss(Effect):
               help="Phong exponent p: larger is a tighter highlight."),
         Float("tiling", 2.0, min=0.01, max=64.0, soft_max=16.0, log=True, group="Gloss",
               help="How many times the map repeats over the UV square (or per 2 units)."),
-        Enum("mapping", "auto", ("auto", "uv", "triplanar"), group="Gloss",
+        Enum("mapping", "auto", ("auto", "uv", "triplanar"), group="Gloss", extra={"host_only": True},
              help="auto: mesh UVs if the mesh has them, otherwise a triplanar projection of "
                   "the object-space position (meshes without UVs, e.g. the teapot)."),
         Bool("show_map", False, group="Gloss", help="Show r_s itself instead of the shading."),
@@ -31,4 +31,12 @@ class Gloss(Effect):
         Vec("light_dir", (0.5, 0.7, 0.6), min=-1.0, max=1.0, group="Light",
             uniform="u_gloss_light_dir", help="Direction towards the light, world space."),
     ]
-    programs = {"main": Program("mesh.vert", "gloss.frag")}
+    programs = {"main": Program("mesh.vert", "gloss.frag", defines={"GLOSS_TRIPLANAR": 0}),
+                "triplanar": Program("mesh.vert", "gloss.frag", defines={"GLOSS_TRIPLANAR": 1})}
+
+    def render(self, frame) -> None:
+        """UV lookup, or the triplanar projection on request or on a mesh without UVs."""
+        mapping = frame.values["mapping"]
+        triplanar = mapping == "triplanar" or (mapping == "auto" and not frame.mesh.mesh.has_uvs)
+        frame.clear()
+        frame.draw_mesh("triplanar" if triplanar else "main")

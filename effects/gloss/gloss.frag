@@ -12,8 +12,6 @@ uniform vec3 u_gloss_light_dir;    // world space, towards the light
 uniform vec3 u_light_color;
 uniform float u_ambient;
 uniform vec3 u_eye_world;
-uniform int u_mapping;             // 0 auto, 1 uv, 2 triplanar
-uniform int u_has_uvs;
 uniform float u_tiling;
 uniform int u_show_map;
 
@@ -24,10 +22,14 @@ in vec3 v_object_normal;
 in vec2 v_uv;
 out vec4 f_color;
 
+// GLOSS_TRIPLANAR picks the lookup at compile time (effect.py chooses the program from the
+// mapping parameter and the mesh): llvmpipe would run both sides of a branch on a uniform.
 float gloss_coefficient() {
-    bool use_uv = u_mapping == 1 || (u_mapping == 0 && u_has_uvs == 1);
-    if (use_uv) return texture(t_gloss_map, v_uv * u_tiling).r;
+#if GLOSS_TRIPLANAR
     return triplanar(t_gloss_map, v_object, v_object_normal, 1.0 / u_tiling).r;
+#else
+    return texture(t_gloss_map, v_uv * u_tiling).r;
+#endif
 }
 
 void main() {
