@@ -21,6 +21,7 @@ Per frame, on the GL thread::
 from __future__ import annotations
 
 import gc
+import hashlib
 import logging
 import os
 import re
@@ -57,6 +58,15 @@ def signature(path: Path) -> Signature:
     return (st.st_mtime_ns, st.st_size, st.st_ino)
 
 
+def content_digest(path: str) -> bytes | None:
+    """A hash of the file's bytes (None when missing): a change is reported only if it changed."""
+    try:
+        with open(path, "rb") as f:
+            return hashlib.blake2b(f.read(), digest_size=16).digest()
+    except OSError:
+        return None
+
+
 # ---------------------------------------------------------------------------------------------
 class Watcher:
     """Changed files among ``paths``: OS events on their folders, or polling; bursts coalesced."""
@@ -70,12 +80,15 @@ class Watcher:
         self.safety_interval = safety_interval
         #: any file (of LOOSE_SUFFIXES) created/changed in a watched folder counts too
         self.loose = False
+        #: stat the watched files in poll() too (see poll)
+        self.frame_check = True
         self._lock = threading.Lock()
         self._cond = threading.Condition(self._lock)
         self._paths: set[str] = set()
         self._dirs: set[str] = set()
         self._known: dict[str, Signature] = {}   # signature when last reported
         self._polled: dict[str, Signature] = {}  # signature at the last poll
+        self._digests: dict[str, bytes | None] = {}  # content when last reported
         self._pending: dict[str, dict[str, Any]] = {}
         self._closed = False
         self._wake = threading.Event()  # the poll thread's sleep (not woken by file events)
@@ -118,9 +131,11 @@ class Watcher:
                 sig = signature(Path(p))
                 self._known[p] = sig
                 self._polled[p] = sig
+                self._digests[p] = content_digest(p)
             for p in self._paths - new:
                 self._known.pop(p, None)
                 self._polled.pop(p, None)
+                self._digests.pop(p, None)
             self._paths = new
             dirs = {os.path.dirname(p) for p in new}
         if self._observer is not None:
@@ -181,9 +196,37 @@ class Watcher:
 
     # --- consumer (GL thread) -------------------------------------------------------------
     def poll(self) -> set[Path]:
-        """Changed files whose burst of events has settled (non-blocking; empty set if none)."""
+        """Changed files whose burst of events has settled (non-blocking; empty set if none).
+
+        Also stats every watched file on the caller's (GL) thread: moderngl holds the GIL
+        through draw calls and glFinish, so the observer thread can be starved for a whole
+        frame; a few stat calls (~5 us each) see a save within the frame it lands in.
+        """
+        now = time.perf_counter()
+        if self.frame_check:
+            self._frame_check(now)
         with self._lock:
-            return self._take(time.perf_counter())
+            return self._take(now)
+
+    def _frame_check(self, now: float) -> None:
+        with self._lock:
+            paths = [(p, self._polled.get(p)) for p in self._paths]
+        for p, old in paths:
+            sig = signature(Path(p))
+            if sig == old:
+                continue
+            with self._lock:
+                if self._polled.get(p) != old:
+                    continue  # the poll thread saw it first
+                self._polled[p] = sig
+            replaced = old is not None and sig is not None and old[2] != sig[2]
+            self._event(p, "moved" if replaced else "deleted" if sig is None else "polled")
+            if replaced:  # an atomic rename: the new file is complete, no need to settle
+                with self._lock:
+                    e = self._pending.get(p)
+                    if e is not None:
+                        e["last"] = now - self.settle_final
+                        e["first"] = min(e["first"], e["last"])
 
     def wait(self, timeout: float | None = None) -> set[Path]:
         """Block until a settled batch of changes is there (or ``timeout`` seconds pass)."""
@@ -225,9 +268,10 @@ class Watcher:
                     and now < e["first"] + self.missing_grace:
                 continue  # deleted: give a delete-and-recreate save a moment to come back
             del self._pending[p]
-            content = e["kinds"] - {"attrib", "polled", "deleted"}
-            if sig == self._known.get(p) and not content and p in self._paths:
-                continue  # touched, not changed
+            digest = content_digest(p)
+            if p in self._paths and p in self._digests and digest == self._digests[p]:
+                continue  # touched, or a late event of a save already reported: same bytes
+            self._digests[p] = digest
             self._known[p] = sig
             self._polled[p] = sig
             out.add(Path(p))
