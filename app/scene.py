@@ -13,8 +13,12 @@ import numpy as np
 from app.errors import UserError
 
 
-def perspective(fov_y_deg: float, aspect: float, near: float, far: float) -> np.ndarray:
-    f = 1.0 / math.tan(math.radians(fov_y_deg) / 2)
+def perspective(fov_deg: float, aspect: float, near: float, far: float) -> np.ndarray:
+    """``fov_deg`` spans the narrower side, so a tall viewport (a window with side panels)
+    does not crop what a square one shows."""
+    f = 1.0 / math.tan(math.radians(fov_deg) / 2)
+    if aspect < 1.0:
+        f *= aspect
     m = np.zeros((4, 4), dtype=np.float64)
     m[0, 0], m[1, 1] = f / aspect, f
     m[2, 2], m[2, 3] = (far + near) / (near - far), 2 * far * near / (near - far)
