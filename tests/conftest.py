@@ -12,7 +12,8 @@ from pathlib import Path
 # subprocesses the tests start).
 _CACHE = tempfile.mkdtemp(prefix="shaderplay-mesa-cache-")
 os.environ["MESA_SHADER_CACHE_DIR"] = _CACHE
-os.environ.setdefault("XDG_CONFIG_HOME", tempfile.mkdtemp(prefix="shaderplay-config-"))
+# never read or write the user's real presets
+os.environ["XDG_CONFIG_HOME"] = tempfile.mkdtemp(prefix="shaderplay-config-")
 
 import pytest  # noqa: E402
 

@@ -13,7 +13,7 @@ import pytest
 from PIL import Image
 
 from app.params import Param
-from app.presets import list_presets, read_preset
+from app.presets import builtin_preset_dir, read_preset
 from app.registry import discover
 from tests.golden import (
     GOLDEN_SIZE,
@@ -27,6 +27,13 @@ from tests.golden import (
 )
 
 REGISTRY = discover(entry_points=False)
+
+
+def list_presets(name: str, folder) -> dict:
+    """The effect's built-in presets (user presets, e.g. written by GUI tests, don't count)."""
+    return {p.stem: p for p in sorted(builtin_preset_dir(folder).glob("*.json"))}
+
+
 EFFECTS = {n: c for n, c in REGISTRY.load_all().items() if not isinstance(c, str)}
 CASES = [(name, preset) for name in sorted(EFFECTS)
          for preset in list_presets(name, REGISTRY.entry(name).folder)]
