@@ -478,7 +478,9 @@ class Panels:
         h, st = self.host, self.host.state
         imgui.separator_text("Effect")
         imgui.set_next_item_width(-_FLT_MIN_WIDTH)
-        entries = h.effect_entries()
+        # the first frame does not wait for every other plugin to be found and imported
+        ready = h.frame_index > 0
+        entries = h.effect_entries() if ready else []
         current = st.effect_name
         if imgui.begin_combo("##effect", f"{h.effect_title()}  ({current})",
                              int(imgui.ComboFlags_.height_large)):
@@ -510,7 +512,7 @@ class Panels:
             imgui.text_colored(DIM, desc)
             imgui.pop_text_wrap_pos()
         broken = [e for e in entries if e["error"]]
-        problems = h.registry_problems()
+        problems = h.registry_problems() if ready else []
         if broken or problems:
             imgui.push_style_color(imgui.Col_.text, ERROR)
             opened = imgui.tree_node_ex(f"{icon('warn', '!')} {len(broken) + len(problems)} "

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import os
 import sys
+import threading
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -26,7 +27,6 @@ import numpy as np
 from app.app_state import AppState
 from app.captures import Capturer, SequenceJob, start_sequence
 from app.errors import EffectError, UserError
-from app.imgui_backend import ImguiLayer
 from app.renderer import Renderer
 from app.scene import gl_bytes
 from app.shaders import GLSL_DIR, build_program
@@ -54,6 +54,40 @@ class AppOptions:
     watch: bool = True
     #: fixed time step (seconds) instead of the real frame time (scripted runs, tests)
     fixed_dt: float | None = None
+    #: the registry ``resolve_options`` already discovered (reused instead of a second scan)
+    registry: Any = field(default=None, repr=False, compare=False)
+
+
+# --- the GUI stack (imgui-bundle, ~0.15 s of imports) loads while the window opens -----------
+_gui_preload: threading.Thread | None = None
+_gui_preload_error: BaseException | None = None
+
+
+def _import_gui() -> None:
+    """Import the imgui stack and the panels (run on the preload thread)."""
+    global _gui_preload_error
+    try:
+        import app.gui  # noqa: F401  (imgui_bundle, implot, the text editor)
+        import app.imgui_backend  # noqa: F401
+    except BaseException as e:  # re-raised by the main thread's own import
+        _gui_preload_error = e
+
+
+def preload_gui() -> None:
+    """Start importing the GUI stack on a thread (glfw's window creation releases the GIL)."""
+    global _gui_preload
+    if _gui_preload is None and "app.gui" not in sys.modules:
+        _gui_preload = threading.Thread(target=_import_gui, name="shaderplay-gui-import",
+                                        daemon=True)
+        _gui_preload.start()
+
+
+def _join_gui_preload() -> None:
+    """Wait for :func:`preload_gui` (the main thread then imports normally: errors surface)."""
+    global _gui_preload
+    if _gui_preload is not None:
+        _gui_preload.join()
+        _gui_preload = None
 
 
 class FrameStats:
@@ -160,19 +194,21 @@ class ShaderplayApp(mglw.WindowConfig):
     def __init__(self, ctx: Any = None, wnd: Any = None, timer: Any = None,
                  options: AppOptions | None = None, **kwargs: Any) -> None:
         super().__init__(ctx=ctx, wnd=wnd, timer=timer, **kwargs)
-        from app.gui import Panels, setup_style
         from app.registry import discover
 
         self.opts = options or AppOptions(effect="brick")
         self.renderer = Renderer(ctx)
-        self.registry = discover(self.opts.effects_dirs)
+        # only what the first frame needs: the entry-point scan waits for the effect browser
+        self.registry = self.opts.registry or discover(self.opts.effects_dirs,
+                                                       want=self.opts.effect)
+        self._registry_full = False
         self.state = AppState()
         self.live: Any = None
         self.watching = bool(self.opts.watch)
         self.capturer = Capturer(ctx)
         self.sequence: SequenceJob | None = None
         self.stats = FrameStats()
-        self.wire = WireOverlay(ctx)
+        self._wire: WireOverlay | None = None
         self._thumbs: dict[int, tuple[Any, Any]] = {}
         self._entries: list[dict[str, Any]] | None = None
         self._mesh_names: tuple[float, list[str]] | None = None
@@ -185,6 +221,10 @@ class ShaderplayApp(mglw.WindowConfig):
         self.last_frame_pixels: np.ndarray | None = None
         self.open_effect(self.opts.effect, self.opts.values, self.opts.preset, initial=True)
         self.state.set_mesh(self.opts.mesh or self.live.effect.default_mesh)
+        _join_gui_preload()
+        from app.gui import Panels, setup_style
+        from app.imgui_backend import ImguiLayer
+
         self.gui = ImguiLayer.from_window(wnd, ini_filename=None)
         setup_style(self.gui.io)
         self.panels = Panels(self)
@@ -196,6 +236,8 @@ class ShaderplayApp(mglw.WindowConfig):
         from app.reload import LiveEffect
 
         try:
+            if name not in self.registry.entries:
+                self.full_registry()
             entry = self.registry.entry(name)
             live = LiveEffect(self.renderer, name, entry.folder, values=values,
                               class_name=entry.class_name, watch=self.watching)
@@ -241,11 +283,21 @@ class ShaderplayApp(mglw.WindowConfig):
         """Located errors of the running effect (file:line + source line)."""
         return list(self.live.errors)
 
+    def full_registry(self) -> Any:
+        """The registry with every source scanned (entry points too; done once, on demand)."""
+        if not self._registry_full:
+            from app.registry import discover
+
+            self.registry = discover(self.opts.effects_dirs)
+            self._registry_full = True
+            self._entries = None
+        return self.registry
+
     def effect_entries(self) -> list[dict[str, Any]]:
         """Every discovered effect with its title and description, or its load error."""
         if self._entries is None:
             out = []
-            for name, cls in self.registry.load_all().items():
+            for name, cls in self.full_registry().load_all().items():
                 if isinstance(cls, str):
                     out.append({"name": name, "title": name, "description": "", "error": cls})
                 else:
@@ -256,7 +308,7 @@ class ShaderplayApp(mglw.WindowConfig):
 
     def registry_problems(self) -> list[str]:
         """Discovery problems (duplicates, missing folders, bad entry points)."""
-        return list(self.registry.problems)
+        return list(self.full_registry().problems)
 
     def effect_title(self) -> str:
         """Title of the running effect."""
@@ -285,6 +337,13 @@ class ShaderplayApp(mglw.WindowConfig):
         for tex, _ in self._thumbs.values():
             self.gui.unregister_texture(tex)
         self._thumbs.clear()
+
+    @property
+    def wire(self) -> WireOverlay:
+        """The wireframe pass (its program is built the first time the overlay is shown)."""
+        if self._wire is None:
+            self._wire = WireOverlay(self.ctx)
+        return self._wire
 
     # --- scene -------------------------------------------------------------------------------
     def mesh_names(self) -> list[str]:
@@ -543,7 +602,8 @@ class ShaderplayApp(mglw.WindowConfig):
         if self.live is not None:
             self.live.close()
         self.capturer.release()
-        self.wire.release()
+        if self._wire is not None:
+            self._wire.release()
         self._query = None
         self.gui.shutdown()
 
@@ -566,7 +626,7 @@ def resolve_options(args: Any) -> AppOptions:
 
     effect = args.effect or DEFAULT_EFFECT
     dirs = list(getattr(args, "effects_dir", []) or [])
-    reg = discover(dirs)
+    reg = discover(dirs, want=effect)  # a built-in: no entry-point scan before the window
     values = resolve_values(reg, effect, list(getattr(args, "param", []) or []),
                             getattr(args, "preset", None))
     mesh = getattr(args, "mesh", None)
@@ -594,17 +654,23 @@ def resolve_options(args: Any) -> AppOptions:
                       mesh=mesh, effects_dirs=dirs, frames=frames, screenshot=shot,
                       size=parse_size(getattr(args, "size", "1280x800") or "1280x800"),
                       backend=backend, watch=frames == 0,
-                      fixed_dt=1 / 60 if frames else None)
+                      fixed_dt=1 / 60 if frames else None, registry=reg)
 
 
-def create_window(opts: AppOptions) -> Any:
-    """Open a moderngl-window window of the requested backend (UserError when it can't)."""
+def create_window(opts: AppOptions, preload: bool = False) -> Any:
+    """Open a moderngl-window window of the requested backend (UserError when it can't).
+
+    ``preload``: import the GUI stack on a thread meanwhile (window creation waits on the
+    display server and the driver with the GIL released).
+    """
     try:
         cls = mglw.get_local_window_cls(opts.backend)
     except Exception:
         known = ", ".join(sorted(mglw.find_window_classes()))
         raise UserError(f"--window {opts.backend!r} is not a moderngl-window backend; "
                         f"choose one of: {known}.") from None
+    if preload:
+        preload_gui()
     kwargs: dict[str, Any] = dict(title="shaderplay", gl_version=ShaderplayApp.gl_version,
                                   size=opts.size, resizable=True,
                                   vsync=opts.frames == 0, samples=0)
@@ -643,7 +709,7 @@ def run_app(args: Any) -> int:
               f"{opts.effect} --window headless --frames N --screenshot out.png'.",
               file=sys.stderr)
         return 2
-    wnd = create_window(opts)
+    wnd = create_window(opts, preload=True)
     app = None
     try:
         app = ShaderplayApp(ctx=wnd.ctx, wnd=wnd, options=opts)

@@ -1,26 +1,36 @@
 """Interactive app speed: time to the first presented frame, and the app's per-frame overhead.
 
-    python benchmarks/bench_app.py [--runs 5] [--frames 200]
+    python benchmarks/bench_app.py [--runs 5] [--frames 200] [--reps 3] [--baseline DIR]
 
-1. *Startup*: ``shaderplay run brick`` in a real glfw window under a private Xvfb; the app writes
-   the wall-clock time of its first ``swap_buffers`` when ``SHADERPLAY_FIRST_FRAME`` is set;
-   the time from spawning the process to that line is reported (median of ``--runs``), each
-   run with a fresh, empty Mesa shader cache.
-2. *Overhead*: the app in a headless window at 1280x800 with every panel and section open.
-   "Overhead" is the Python + GUI time of a frame on top of the effect's draw calls: the whole
-   ``on_render`` minus the CPU time of the effect's ``Renderer.render`` (and minus the
-   ``ctx.finish()`` waits). It is measured with accurate timing on, so the GL is idle when the
-   GUI starts and the GUI's time is not a stall on the effect's rasterisation. The GUI's own
-   draw-call submission is listed apart: on llvmpipe, vertex processing and binning run
-   synchronously inside each draw call, so it is software-GPU work that a hardware GPU does not
-   charge to the CPU.
+``--baseline DIR``: another checkout of shaderplay (``git worktree add /tmp/base HEAD~3``, or
+``git archive REV | tar -x -C DIR``), measured interleaved with this one, run for run, so a
+change of machine load hits both alike; the tables then give ``new / baseline`` ratios.
 
-Prints a Markdown table.
+1. *Startup*: ``shaderplay run brick`` in a real glfw window under a private Xvfb, from spawning
+   the process to the wall-clock time of its first ``swap_buffers`` (the app writes it when
+   ``SHADERPLAY_FIRST_FRAME`` is set); median of ``--runs``. Every run gets a fresh, empty Mesa
+   shader cache (llvmpipe JIT-compiles each program on its first draw). Two bytecode states:
+   *.pyc cached* (a private ``PYTHONPYCACHEPREFIX`` filled by one unmeasured run: an installed
+   app after its first start) and *no .pyc* (``PYTHONDONTWRITEBYTECODE``, every module compiled
+   from source, as in CI). The floor is ``benchmarks/minimal_window.py``: the same imports
+   (moderngl-window, imgui-bundle), a glfw window, one cleared frame.
+2. *Overhead*: the app in a headless 1280x800 window, every panel of issue 3 open (effect,
+   presets, parameters, scene, time, capture, performance, HUD, help), every section open.
+   Overhead = the whole ``on_render`` minus the CPU time of the effect's ``Renderer.render``
+   (and minus the ``ctx.finish()`` waits): our Python frame, building the GUI, and submitting
+   its draw calls. Accurate timing is on, so the GL is idle when the GUI starts and the GUI's
+   time is not a stall on the effect's rasterisation. The GUI's draw-call submission is listed
+   apart: on llvmpipe, vertex processing and binning run synchronously inside each draw call
+   (software-GPU work a hardware GPU does not charge to the CPU). A second row opens the code
+   editor (F4) as well. Each tree runs in its own process, ``--reps`` times, interleaved.
+
+Prints Markdown tables.
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import shutil
 import statistics
@@ -29,9 +39,10 @@ import sys
 import tempfile
 import time
 from pathlib import Path
+from typing import Any
 
 ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
+FLOOR = ROOT / "benchmarks" / "minimal_window.py"
 
 
 def _start_xvfb() -> tuple[subprocess.Popen, str]:
@@ -47,49 +58,83 @@ def _start_xvfb() -> tuple[subprocess.Popen, str]:
     return proc, f":{n}"
 
 
-def bench_startup(runs: int) -> list[float]:
-    """Seconds from spawning `shaderplay run brick` to its first presented frame (Xvfb)."""
-    if shutil.which("Xvfb") is None:
-        return []
-    xvfb, display = _start_xvfb()
-    out: list[float] = []
-    try:
-        for _ in range(runs):
-            with tempfile.TemporaryDirectory() as d:
-                stamp = Path(d) / "first-frame"
-                env = {**os.environ, "DISPLAY": display, "SHADERPLAY_FIRST_FRAME": str(stamp),
-                       "XDG_CONFIG_HOME": d, "MESA_SHADER_CACHE_DIR": d}  # cold cache
-                env.pop("WAYLAND_DISPLAY", None)
-                t0 = time.time()
-                proc = subprocess.Popen([sys.executable, "-m", "app.cli", "run", "brick"],
-                                        cwd=ROOT, env=env, stdout=subprocess.DEVNULL,
-                                        stderr=subprocess.PIPE)
-                deadline = t0 + 60
-                while time.time() < deadline and proc.poll() is None:
-                    if stamp.is_file() and stamp.read_text().strip():
-                        break
-                    time.sleep(0.005)
-                text = stamp.read_text() if stamp.is_file() else ""
-                proc.terminate()
-                try:
-                    proc.wait(10)
-                except subprocess.TimeoutExpired:
-                    proc.kill()
+def first_frame(cmd: list[str], cwd: Path, display: str, pyc: str | None) -> float | None:
+    """Seconds from spawning ``cmd`` to its first presented frame; cold Mesa shader cache.
+
+    ``pyc``: a PYTHONPYCACHEPREFIX folder to read/write bytecode in; None: no .pyc at all.
+    """
+    with tempfile.TemporaryDirectory() as d:
+        stamp = Path(d) / "first-frame"
+        env = {**os.environ, "DISPLAY": display, "SHADERPLAY_FIRST_FRAME": str(stamp),
+               "XDG_CONFIG_HOME": d, "MESA_SHADER_CACHE_DIR": d}  # cold shader cache
+        env.pop("WAYLAND_DISPLAY", None)
+        if pyc is None:
+            env["PYTHONDONTWRITEBYTECODE"] = "1"
+            env.pop("PYTHONPYCACHEPREFIX", None)
+        else:
+            env.pop("PYTHONDONTWRITEBYTECODE", None)
+            env["PYTHONPYCACHEPREFIX"] = pyc
+        t0 = time.time()
+        proc = subprocess.Popen(cmd, cwd=cwd, env=env, stdout=subprocess.DEVNULL,
+                                stderr=subprocess.DEVNULL)
+        deadline = t0 + 60
+        text = ""
+        while time.time() < deadline and proc.poll() is None:
+            if stamp.is_file():
+                text = stamp.read_text().strip()
                 if text:
-                    out.append(float(text.split()[-1]) - t0)
+                    break
+            time.sleep(0.002)
+        if not text and stamp.is_file():
+            text = stamp.read_text().strip()
+        proc.terminate()
+        try:
+            proc.wait(10)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+        return float(text.split()[-1]) - t0 if text else None
+
+
+def bench_startup(trees: dict[str, Path], runs: int) -> dict[str, dict[str, list[float]]]:
+    """{bytecode state: {case: seconds per run}} for the floor and ``run brick`` of each tree."""
+    if shutil.which("Xvfb") is None:
+        return {}
+    cases: dict[str, tuple[list[str], Path]] = {
+        "floor (minimal_window.py)": ([sys.executable, str(FLOOR)], ROOT)}
+    for name, root in trees.items():
+        cases[name] = ([sys.executable, "-m", "app.cli", "run", "brick"], root)
+    xvfb, display = _start_xvfb()
+    out: dict[str, dict[str, list[float]]] = {}
+    pyc = tempfile.mkdtemp(prefix="shaderplay-pyc-")
+    try:
+        for cmd, cwd in cases.values():  # fill the bytecode prefix and the OS file cache
+            first_frame(cmd, cwd, display, pyc)
+        for state, prefix in ((".pyc cached", pyc), ("no .pyc", None)):
+            res: dict[str, list[float]] = {name: [] for name in cases}
+            for _ in range(runs):  # interleaved
+                for name, (cmd, cwd) in cases.items():
+                    t = first_frame(cmd, cwd, display, prefix)
+                    if t is not None:
+                        res[name].append(t)
+            out[state] = res
     finally:
         xvfb.terminate()
         xvfb.wait(5)
+        shutil.rmtree(pyc, ignore_errors=True)
     return out
 
 
-def bench_overhead(frames: int, size: tuple[int, int] = (1280, 800)) -> dict[str, float]:
-    """Median per-frame timings (ms) with every panel open, headless window."""
+# --- overhead (one process per tree and repetition) -----------------------------------------
+
+
+def overhead_worker(root: Path, frames: int, editor: bool) -> dict[str, float]:
+    """Median per-frame timings (ms) of the app in ``root``, every panel open, headless."""
+    sys.path.insert(0, str(root))
     from moderngl_window.context.headless import Window
 
     from app.window import AppOptions, ShaderplayApp
 
-    wnd = Window(size=size, backend="egl", gl_version=(4, 1))
+    wnd = Window(size=(1280, 800), backend="egl", gl_version=(4, 1))
     app = ShaderplayApp(ctx=wnd.ctx, wnd=wnd, options=AppOptions(
         effect="brick", watch=False, fixed_dt=1 / 60, backend="headless"))
     renderer = app.gui.renderer
@@ -97,22 +142,23 @@ def bench_overhead(frames: int, size: tuple[int, int] = (1280, 800)) -> dict[str
     vao = renderer._vao
 
     class TimedVao:
-        def __getattr__(self, k):
+        def __getattr__(self, k: str) -> Any:
             return getattr(vao, k)
 
-        def render(self, *a, **k):
+        def render(self, *a: Any, **k: Any) -> None:
             t = time.perf_counter()
             vao.render(*a, **k)
             sub.append(time.perf_counter() - t)
 
     renderer._vao = TimedVao()
-    app.panels.show_left = app.panels.show_right = app.panels.show_hud = True
-    app.panels.show_help = True
+    p = app.panels
+    p.show_left = p.show_right = p.show_hud = p.show_help = True
+    p.show_editor = editor
     app.state.accurate_timing = True
 
     def run(n: int) -> None:
         for i in range(n):
-            app.panels.force_open = True
+            p.force_open = True
             wnd.use()
             wnd.render(i / 60, 1 / 60)
             wnd.swap_buffers()
@@ -134,32 +180,108 @@ def bench_overhead(frames: int, size: tuple[int, int] = (1280, 800)) -> dict[str
     return res
 
 
+def bench_overhead(trees: dict[str, Path], frames: int, reps: int,
+                   editor: bool) -> dict[str, dict[str, float]]:
+    """{tree: median over ``reps`` processes of each timing}, trees interleaved."""
+    runs: dict[str, list[dict[str, float]]] = {name: [] for name in trees}
+    for _ in range(reps):
+        for name, root in trees.items():
+            cmd = [sys.executable, __file__, "--overhead-worker", str(root),
+                   "--frames", str(frames)] + (["--editor"] if editor else [])
+            res = subprocess.run(cmd, cwd=root, capture_output=True, text=True, check=True)
+            runs[name].append(json.loads(res.stdout.strip().splitlines()[-1]))
+    return {name: {k: statistics.median(r[k] for r in rs) for k in rs[0]}
+            for name, rs in runs.items()}
+
+
+# --- report -------------------------------------------------------------------------------
+
+
+def _ratio(new: float, base: float | None) -> str:
+    return f"{new / base:.2f}x" if base else ""
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--runs", type=int, default=5)
-    ap.add_argument("--frames", type=int, default=200)
+    ap.add_argument("--runs", type=int, default=5, help="startup runs per case")
+    ap.add_argument("--frames", type=int, default=200, help="measured frames per process")
+    ap.add_argument("--reps", type=int, default=3, help="overhead processes per tree")
+    ap.add_argument("--baseline", type=Path, help="another shaderplay checkout to compare with")
+    ap.add_argument("--only", choices=("startup", "overhead"), help="measure one of the two")
+    ap.add_argument("--overhead-worker", type=Path, help=argparse.SUPPRESS)
+    ap.add_argument("--editor", action="store_true", help=argparse.SUPPRESS)
     args = ap.parse_args()
-    starts = bench_startup(args.runs)
-    ov = bench_overhead(args.frames)
-    print(f"\nmachine: {os.cpu_count()} CPUs, {sys.platform}, Python {sys.version.split()[0]}\n")
-    print("| measurement | value | target |")
-    print("|---|---|---|")
-    if starts:
-        print(f"| `shaderplay run brick` start -> first presented frame (Xvfb, glfw), median of "
-              f"{len(starts)} | {statistics.median(starts):.2f} s (min {min(starts):.2f}, "
-              f"max {max(starts):.2f}) | < 1.5 s |")
-    else:
-        print("| start -> first frame | (Xvfb not installed) | < 1.5 s |")
-    print(f"| per-frame overhead, every panel open, 1280x800 (Python + GUI) | "
-          f"{ov['overhead']:.2f} ms | < 2 ms |")
-    print(f"| - of which Python (our frame + building the GUI) | {ov['overhead_python']:.2f} ms | |")
-    print(f"| - of which GUI draw-call submission (llvmpipe vertex/binning) | "
-          f"{ov['gui_draw_calls']:.2f} ms | |")
-    print(f"| GUI (new_frame + panels + imgui render) | {ov['gui']:.2f} ms | |")
-    print(f"| effect CPU (Renderer.render submission) | {ov['effect']:.2f} ms | |")
-    print(f"| effect GL time (ctx.finish) | {ov['gl']:.2f} ms | |")
-    print(f"| effect GPU timer query | {ov['query']:.2f} ms | |")
+    if args.overhead_worker is not None:
+        print(json.dumps(overhead_worker(args.overhead_worker, args.frames, args.editor)))
+        return 0
+    trees = {"this tree": ROOT}
+    if args.baseline is not None:
+        trees = {"baseline": args.baseline.resolve(), "this tree": ROOT}
+    load0 = os.getloadavg()[0]
+    starts = bench_startup(trees, args.runs) if args.only != "overhead" else {}
+    ov = ov_ed = {}
+    if args.only != "startup":
+        ov = bench_overhead(trees, args.frames, args.reps, editor=False)
+        ov_ed = bench_overhead(trees, args.frames, args.reps, editor=True)
+    load1 = os.getloadavg()[0]
+    print(f"\nmachine: {os.cpu_count()} CPUs, {sys.platform}, Python {sys.version.split()[0]}; "
+          f"load average {load0:.2f} before, {load1:.2f} after"
+          + (f"; baseline = {args.baseline}" if args.baseline else ""))
+
+    if args.only != "overhead":
+        _print_startup(starts)
+    if args.only != "startup":
+        _print_overhead(list(trees), ov, ov_ed)
     return 0
+
+
+def _print_startup(starts: dict[str, dict[str, list[float]]]) -> None:
+    print("\n### Start -> first presented frame (`shaderplay run brick`, Xvfb, glfw, cold Mesa "
+          "shader cache; target < 1.5 s)\n")
+    if not starts:
+        print("(Xvfb is not installed)")
+    else:
+        print("| bytecode | case | median s | min s | max s | x floor | x baseline |")
+        print("|---|---|---|---|---|---|---|")
+        for state, res in starts.items():
+            floor = statistics.median(res["floor (minimal_window.py)"] or [0.0]) or None
+            base = res.get("baseline")
+            base_med = statistics.median(base) if base else None
+            for name, ts in res.items():
+                if not ts:
+                    print(f"| {state} | {name} | (no frame) | | | | |")
+                    continue
+                med = statistics.median(ts)
+                is_tree = name != "floor (minimal_window.py)"
+                print(f"| {state} | {name} | {med:.3f} | {min(ts):.3f} | {max(ts):.3f} | "
+                      f"{_ratio(med, floor) if is_tree else '1.00x'} | "
+                      f"{_ratio(med, base_med) if is_tree and name != 'baseline' else ''} |")
+
+
+
+def _print_overhead(names: list[str], ov: dict[str, dict[str, float]],
+                    ov_ed: dict[str, dict[str, float]]) -> None:
+    print("\n### Per-frame overhead, 1280x800 headless, every section open, accurate timing "
+          "(ms, median; target < 2 ms)\n")
+    head = " | ".join(names)
+    print(f"| measurement | {head} |" + (" new / baseline |" if len(names) > 1 else ""))
+    print("|---|" + "---|" * len(names) + ("---|" if len(names) > 1 else ""))
+    rows = [
+        ("**overhead, every panel open (Python + GUI)**", ov, "overhead"),
+        ("- Python (our frame + building the GUI)", ov, "overhead_python"),
+        ("- GUI draw-call submission (llvmpipe vertex/binning)", ov, "gui_draw_calls"),
+        ("GUI (new_frame + panels + imgui render)", ov, "gui"),
+        ("**overhead, code editor (F4) open as well**", ov_ed, "overhead"),
+        ("- Python", ov_ed, "overhead_python"),
+        ("- GUI draw-call submission", ov_ed, "gui_draw_calls"),
+        ("effect CPU (Renderer.render submission), not overhead", ov, "effect"),
+        ("effect GL time (ctx.finish), not overhead", ov, "gl"),
+    ]
+    for label, table, key in rows:
+        vals = [table[n][key] for n in names]
+        cells = " | ".join(f"{v:.2f}" for v in vals)
+        ratio = f" {_ratio(vals[-1], vals[0])} |" if len(names) > 1 else ""
+        print(f"| {label} | {cells} |{ratio}")
 
 
 if __name__ == "__main__":
