@@ -16,6 +16,7 @@ import os
 import tempfile
 import time
 from dataclasses import dataclass, field
+from functools import cached_property
 from pathlib import Path
 from typing import Any
 
@@ -26,6 +27,7 @@ from app.reload import signature
 from app.shaders import GLSL_DIR, display_path
 
 TextEditor = ed.TextEditor
+_GLSL_DIR = GLSL_DIR.resolve()
 CONFLICT_POPUP = "File changed on disk##editor.conflict"
 #: how often (seconds) open files are checked for external changes (a stat per file)
 CHECK_INTERVAL = 0.05
@@ -56,6 +58,14 @@ def _u32(r: float, g: float, b: float, a: float = 1.0) -> int:
 
 _MARK_NUMBER = _u32(0.85, 0.2, 0.18, 0.75)
 _MARK_TEXT = _u32(0.55, 0.08, 0.08, 0.55)
+_HOVER_DELAY = int(imgui.HoveredFlags_.delay_normal)
+_WINDOW = int(imgui.WindowFlags_.no_move | imgui.WindowFlags_.no_collapse
+              | imgui.WindowFlags_.no_title_bar | imgui.WindowFlags_.no_resize
+              | imgui.WindowFlags_.no_scrollbar | imgui.WindowFlags_.no_bring_to_front_on_focus)
+_TAB_BAR = int(imgui.TabBarFlags_.fitting_policy_scroll)
+_TAB_UNSAVED = int(imgui.TabItemFlags_.unsaved_document)
+_TAB_SELECT = int(imgui.TabItemFlags_.set_selected)
+_FOCUS_CHILDREN = int(imgui.FocusedFlags_.child_windows)
 
 
 def write_atomic(path: Path, text: str) -> None:
@@ -103,15 +113,38 @@ class EditorTab:
     _undo_seen: int = -1
     _dirty: bool = False
     errors: list[Any] = field(default_factory=list)
+    _display: tuple[str, str] | None = None
 
-    @property
+    @cached_property
     def label(self) -> str:
         """What the tab shows: the file name (shared library files say so)."""
         try:
-            self.path.relative_to(GLSL_DIR.resolve())
+            self.path.relative_to(_GLSL_DIR)
             return f"glsl/{self.path.name}"
         except ValueError:
             return self.path.name
+
+    @cached_property
+    def tab_id(self) -> str:
+        """The tab's imgui label: its name, then a stable id (the path)."""
+        return f"{self.label}###tab.{self.path}"
+
+    @cached_property
+    def rect_key(self) -> str:
+        """Key of the tab's rectangle in :attr:`EditorPanel.rects`."""
+        return f"tab.{self.path.name}"
+
+    def display(self) -> str:
+        """The file as ``display_path`` shows it (made again only if the working dir changed)."""
+        cwd = os.getcwd()
+        if self._display is None or self._display[0] != cwd:
+            self._display = (cwd, display_path(self.path))
+        return self._display[1]
+
+    def tooltip(self) -> str:
+        """The tab's tooltip: the path, and whether other effects share the file."""
+        return self.display() + ("\nshared: every effect that includes it reloads"
+                                 if self.label.startswith("glsl/") else "")
 
     @property
     def dirty(self) -> bool:
@@ -152,6 +185,8 @@ class EditorPanel:
         self._select: int | None = None
         self._live: Any = None
         self._files: tuple[Path, ...] = ()
+        self._files_key: tuple[Any, Any, int] | None = None
+        self._files_now: tuple[Path, ...] = ()
         self._checked = 0.0
         self._conflict_open = False
         #: messages of the last save (for tests and the status line)
@@ -220,10 +255,22 @@ class EditorPanel:
         t.disk_sig = signature(path)
         return t
 
+    def _current_files(self) -> tuple[Path, ...]:
+        """:meth:`files`, computed again only when the effect, its runtime or a reload changed."""
+        live = self.host.live
+        if live is None:
+            return ()
+        k = self._files_key
+        if k is None or k[0] is not live or k[1] is not live.runtime or \
+                k[2] != live.reload_count:
+            self._files_key = (live, live.runtime, live.reload_count)
+            self._files_now = tuple(self.files())
+        return self._files_now
+
     def sync(self) -> None:
         """Follow the running effect (its file list) and external changes of open files."""
         live = self.host.live
-        files = tuple(self.files()) if live is not None else ()
+        files = self._current_files()
         if live is not self._live or files != self._files:
             old = {t.path: t for t in self.tabs}
             keep_current = self.current_tab.path if self.current_tab else None
@@ -330,10 +377,7 @@ class EditorPanel:
         self.rects.pop("theirs", None)
         imgui.set_next_window_pos(imgui.ImVec2(x, y))
         imgui.set_next_window_size(imgui.ImVec2(w, h))
-        flags = int(imgui.WindowFlags_.no_move | imgui.WindowFlags_.no_collapse
-                    | imgui.WindowFlags_.no_title_bar | imgui.WindowFlags_.no_resize
-                    | imgui.WindowFlags_.no_scrollbar
-                    | imgui.WindowFlags_.no_bring_to_front_on_focus)
+        flags = _WINDOW
         imgui.push_style_var(imgui.StyleVar_.window_padding, imgui.ImVec2(6, 4))
         self.focused = False
         if imgui.begin("Editor##editor", None, flags)[0]:
@@ -364,7 +408,7 @@ class EditorPanel:
         pos = t.editor.get_main_cursor_position()
         cursor = f"Ln {pos.line + 1}, Col {pos.index + 1}"
         right = imgui.get_window_width() - imgui.calc_text_size(cursor).x - 12
-        shown = display_path(t.path) + (" (deleted on disk)" if t.missing else "") \
+        shown = t.display() + (" (deleted on disk)" if t.missing else "") \
             + (" - unsaved" if t.dirty else "")
         imgui.same_line()
         if imgui.get_cursor_pos_x() + imgui.calc_text_size(shown).x + 20 < right:
@@ -376,25 +420,23 @@ class EditorPanel:
     def _tab_bar(self) -> None:
         from app.gui import ERROR, icon
 
-        if not imgui.begin_tab_bar("##editor.tabs", int(imgui.TabBarFlags_.fitting_policy_scroll)):
+        if not imgui.begin_tab_bar("##editor.tabs", _TAB_BAR):
             return
         for i, t in enumerate(self.tabs):
             flags = 0
             if t.dirty:
-                flags |= int(imgui.TabItemFlags_.unsaved_document)
+                flags |= _TAB_UNSAVED
             if self._select == i:
-                flags |= int(imgui.TabItemFlags_.set_selected)
-            label = (f"{icon('warn', '!')} " if t.errors else "") + t.label
+                flags |= _TAB_SELECT
             if t.errors:
                 imgui.push_style_color(imgui.Col_.text, ERROR)
-            opened = imgui.begin_tab_item(f"{label}###tab.{t.path}", None, flags)[0]
-            if t.errors:
+                opened = imgui.begin_tab_item(f"{icon('warn', '!')} {t.tab_id}", None, flags)[0]
                 imgui.pop_style_color()
-            self.rects[f"tab.{t.path.name}"] = _rect()
-            if imgui.is_item_hovered(int(imgui.HoveredFlags_.delay_normal)):
-                imgui.set_tooltip(display_path(t.path)
-                                  + ("\nshared: every effect that includes it reloads"
-                                     if t.label.startswith("glsl/") else ""))
+            else:
+                opened = imgui.begin_tab_item(t.tab_id, None, flags)[0]
+            self.rects[t.rect_key] = _rect()
+            if imgui.is_item_hovered(_HOVER_DELAY):
+                imgui.set_tooltip(t.tooltip())
             if opened:
                 if self._select is None:
                     self.current = i
@@ -416,7 +458,7 @@ class EditorPanel:
         a = imgui.get_cursor_screen_pos()
         t.editor.render(f"##code.{t.path}", imgui.ImVec2(0, 0))
         self.focused = imgui.is_item_focused() or imgui.is_window_focused(
-            int(imgui.FocusedFlags_.child_windows))
+            _FOCUS_CHILDREN)
         b = imgui.get_item_rect_max()
         self.rects["text"] = (a.x, a.y, b.x, b.y)
         if _MONO_FONT is not None:

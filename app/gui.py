@@ -63,8 +63,14 @@ _TABLE = int(imgui.TableFlags_.sizing_stretch_prop | imgui.TableFlags_.pad_outer
 _COL_STRETCH = int(imgui.TableColumnFlags_.width_stretch)
 _COL_FIXED = int(imgui.TableColumnFlags_.width_fixed)
 _HOVER_DELAY = int(imgui.HoveredFlags_.delay_normal)
+_FOR_TOOLTIP = int(imgui.HoveredFlags_.for_tooltip)
 _DEFAULT_OPEN = int(imgui.TreeNodeFlags_.default_open)
-_FMT_CACHE: dict[int, tuple[Any, int, float]] = {}
+_PLOT = int(implot.Flags_.no_menus | implot.Flags_.no_box_select | implot.Flags_.no_mouse_text)
+_AXIS_NO_TICKS = int(implot.AxisFlags_.no_tick_labels)
+_AXIS_AUTO_FIT = int(implot.AxisFlags_.auto_fit)
+_LEGEND_HORIZONTAL = int(implot.LegendFlags_.horizontal)
+_FMT_CACHE: dict[int, tuple[Any, int, float, str, str, int]] = {}
+_DRAGS = {2: imgui.drag_float2, 3: imgui.drag_float3, 4: imgui.drag_float4}
 
 
 def _clip(v: float, lo: float, hi: float) -> float:
@@ -144,12 +150,15 @@ def setup_style(io: Any, font_size: float = 15.0) -> None:
 # --- generic parameter widgets ---------------------------------------------------------------
 
 
-def _fmt_info(p: Param) -> tuple[int, float]:
-    """(decimals, drag speed) of a parameter, computed once per declaration."""
+def _fmt_info(p: Param) -> tuple[int, float, str, str, int]:
+    """(decimals, drag speed, "%.Nf", slider format, slider flags), once per declaration."""
     hit = _FMT_CACHE.get(id(p))
     if hit is None or hit[0] is not p:
-        hit = _FMT_CACHE[id(p)] = (p, _decimals_of(p), _speed_of(p))
-    return hit[1], hit[2]
+        dec = _decimals_of(p)
+        fixed = f"%.{dec}f"
+        hit = _FMT_CACHE[id(p)] = (p, dec, _speed_of(p), fixed, "%.4g" if p.log else fixed,
+                                   _slider_flags(p))
+    return hit[1:]
 
 
 def _decimals(p: Param) -> int:
@@ -200,15 +209,14 @@ def param_widget(p: Param, value: Any, wid: str,
     """Draw the widget of one parameter; returns (changed, new value clamped to the hard range)."""
     t = p.type
     if t == "float":
+        _, speed, fixed, slider_fmt, flags = _fmt_info(p)
         if p.soft_min is None or p.soft_max is None:
-            ch, v = imgui.drag_float(wid, float(value), _speed(p),
+            ch, v = imgui.drag_float(wid, float(value), speed,
                                      p.min if p.min is not None else -_FLT_MAX,
-                                     p.max if p.max is not None else _FLT_MAX,
-                                     f"%.{_decimals(p)}f")
+                                     p.max if p.max is not None else _FLT_MAX, fixed)
         else:
-            fmt = "%.4g" if p.log else f"%.{_decimals(p)}f"
             ch, v = imgui.slider_float(wid, float(value), float(p.soft_min), float(p.soft_max),
-                                       fmt, _slider_flags(p))
+                                       slider_fmt, flags)
         return ch, p.clamp(v) if ch else value
     if t == "int":
         if p.soft_min is None or p.soft_max is None:
@@ -217,7 +225,7 @@ def param_widget(p: Param, value: Any, wid: str,
                                    int(p.max) if p.max is not None else 2**31 - 1)
         else:
             ch, v = imgui.slider_int(wid, int(value), int(p.soft_min), int(p.soft_max), "%d",
-                                     _slider_flags(p))
+                                     _fmt_info(p)[4])
         return ch, p.clamp(v) if ch else value
     if t == "bool":
         return imgui.checkbox(wid, bool(value))
@@ -233,11 +241,10 @@ def param_widget(p: Param, value: Any, wid: str,
         ch, v4 = imgui.color_edit4(wid, imgui.ImVec4(*value), _COLOR4)
         return ch, p.clamp((v4.x, v4.y, v4.z, v4.w)) if ch else value
     if p.is_vector:
-        drag = {2: imgui.drag_float2, 3: imgui.drag_float3, 4: imgui.drag_float4}[p.components]
+        _, speed, fixed, _, _ = _fmt_info(p)
         lo = p.min if p.min is not None else -_FLT_MAX
         hi = p.max if p.max is not None else _FLT_MAX
-        ch, v = drag(wid, list(value), _speed(p), lo, hi, f"%.{_decimals(p)}f",
-                     _ALWAYS_CLAMP)
+        ch, v = _DRAGS[p.components](wid, list(value), speed, lo, hi, fixed, _ALWAYS_CLAMP)
         return ch, p.clamp(tuple(v)) if ch else value
     if t == "texture":
         return _texture_picker(p, value, wid, thumbnail)
@@ -326,6 +333,9 @@ class Panels:
         self.editor_rect: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 0.0)
         #: what the viewport's error strip says (tests read it)
         self.overlay_lines: list[str] = []
+        self._plot_spec = implot.Spec()
+        self._groups: tuple[Any, dict[str, list[Param]]] | None = None
+        self._row_cache: dict[tuple[str, str], tuple[Param, str, str, str]] = {}
 
     # --- frame ---------------------------------------------------------------------------
     def layout(self, dw: float, dh: float) -> tuple[float, float, float, float]:
@@ -699,23 +709,38 @@ class Panels:
         if len(schema) == 0:
             imgui.text_disabled("this effect has no parameters")
             return
-        for group, params in schema.groups().items():
+        if self._groups is None or self._groups[0] is not schema:
+            self._groups = (schema, schema.groups())
+        values = st.values
+        thumbnail = h.thumbnail
+        reset_size = imgui.ImVec2(imgui.get_frame_height(), 0)
+        for group, params in self._groups[1].items():
             if not self._section(f"{group}##group.{group}"):
                 continue
             if not imgui.begin_table(f"##params.{group}", 3, _TABLE):
                 continue
             imgui.table_setup_column("label", _COL_STRETCH, 0.36)
             imgui.table_setup_column("widget", _COL_STRETCH, 0.64)
-            imgui.table_setup_column("reset", _COL_FIXED,
-                                     imgui.get_frame_height())
+            imgui.table_setup_column("reset", _COL_FIXED, reset_size.x)
             for p in params:
-                self._param_row(p, eff, st, h)
+                self._param_row(p, eff, st, values, thumbnail, reset_size)
             imgui.end_table()
 
-    def _param_row(self, p: Param, eff: str, st: Any, h: Any) -> None:
+    def _row_ids(self, p: Param, eff: str) -> tuple[str, str, str]:
+        """(widget id, reset button label, reset rect key) of a parameter, made once."""
+        hit = self._row_cache.get((eff, p.id))
+        if hit is None or hit[0] is not p:
+            hit = self._row_cache[(eff, p.id)] = (
+                p, f"##{eff}.{p.id}", f"{icon('reset', 'R')}##reset.{p.id}", f"reset.{p.id}")
+        return hit[1:]
+
+    def _param_row(self, p: Param, eff: str, st: Any, values: dict[str, Any],
+                   thumbnail: Callable[[str], Any], reset_size: Any) -> None:
+        wid, reset_label, reset_key = self._row_ids(p, eff)
+        value = values[p.id]
         imgui.table_next_row()
         imgui.table_next_column()
-        changed_default = st.is_changed(p.id)
+        changed_default = value != p.default  # st.is_changed, without the schema lookup
         imgui.align_text_to_frame_padding()
         if changed_default:
             imgui.text_colored(ACCENT, p.label)
@@ -725,8 +750,7 @@ class Panels:
             imgui.set_tooltip(_tooltip(p))
         imgui.table_next_column()
         imgui.set_next_item_width(-_FLT_MIN_WIDTH)
-        wid = f"##{eff}.{p.id}"
-        ch, v = param_widget(p, st.values[p.id], wid, h.thumbnail)
+        ch, v = param_widget(p, value, wid, thumbnail)
         self.rects[p.id] = _rect()
         self.drawn.append(p.id)
         if imgui.is_item_hovered(_HOVER_DELAY) and p.help:
@@ -735,13 +759,12 @@ class Panels:
             st.set_value(p.id, v)
         imgui.table_next_column()
         imgui.begin_disabled(not changed_default)
-        if imgui.button(f"{icon('reset', 'R')}##reset.{p.id}",
-                        imgui.ImVec2(imgui.get_frame_height(), 0)):
+        if imgui.button(reset_label, reset_size):
             st.reset(p.id)
-        self.rects[f"reset.{p.id}"] = _rect()
+        self.rects[reset_key] = _rect()
         imgui.end_disabled()
-        if changed_default:
-            imgui.set_item_tooltip(f"Reset to {p.format(p.default)}")
+        if changed_default and imgui.is_item_hovered(_FOR_TOOLTIP):  # = set_item_tooltip
+            imgui.set_tooltip(f"Reset to {p.format(p.default)}")
 
     # --- right: scene, time, capture, performance ----------------------------------------------
     def _right_panel(self, x: float, y: float, w: float, hgt: float) -> None:
@@ -914,20 +937,20 @@ class Panels:
             "Waits for the GL to finish after the effect and after the GUI each frame, so the GL "
             "time is real wall time (and the frame rate drops a little).\nGPU timer queries "
             "under-report 10-70x on software renderers such as llvmpipe: trust the finish time.")
-        if implot.begin_plot("##frametimes", imgui.ImVec2(-1, 130),
-                             int(implot.Flags_.no_menus | implot.Flags_.no_box_select
-                                 | implot.Flags_.no_mouse_text)):
-            xs, series = s.series()
-            implot.setup_axes("", "ms", int(implot.AxisFlags_.no_tick_labels),
-                              int(implot.AxisFlags_.auto_fit))
-            implot.setup_axis_limits(implot.ImAxis_.x1, float(xs[0]) if len(xs) else 0.0,
-                                     float(xs[-1]) if len(xs) else 1.0, implot.Cond_.always)
-            implot.setup_legend(implot.Location_.north_west, int(implot.LegendFlags_.horizontal))
-            if len(xs):
-                implot.plot_line("frame", xs, series["frame"])
-                implot.plot_line("cpu", xs, series["cpu"])
+        if implot.begin_plot("##frametimes", imgui.ImVec2(-1, 130), _PLOT):
+            frame, first, offset = s.ring("frame")  # the ring buffers as they are: no copies
+            n = len(frame)
+            implot.setup_axes("", "ms", _AXIS_NO_TICKS, _AXIS_AUTO_FIT)
+            implot.setup_axis_limits(implot.ImAxis_.x1, float(first) if n else 0.0,
+                                     float(first + n - 1) if n else 1.0, implot.Cond_.always)
+            implot.setup_legend(implot.Location_.north_west, _LEGEND_HORIZONTAL)
+            if n:
+                spec = self._plot_spec
+                spec.offset = offset
+                implot.plot_line("frame", frame, 1.0, float(first), spec)
+                implot.plot_line("cpu", s.ring("cpu")[0], 1.0, float(first), spec)
                 if st.accurate_timing:
-                    implot.plot_line("gl", xs, series["gl"])
+                    implot.plot_line("gl", s.ring("gl")[0], 1.0, float(first), spec)
             implot.end_plot()
 
     # --- overlay -------------------------------------------------------------------------------

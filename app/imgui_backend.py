@@ -33,6 +33,8 @@ log = logging.getLogger(__name__)
 GLSL_DIR = Path(__file__).resolve().parent / "glsl"
 
 _GL_FRAMEBUFFER_SRGB = 0x8DB9
+#: one draw command: texture id, first index, index count, clip rect (x1, y1, x2, y2)
+_Draw = tuple[int, int, int, float, float, float, float]
 _FLT_MAX = 3.402823466e38
 
 
@@ -64,6 +66,10 @@ class ModernglImguiRenderer:
         self._ibo_capacity = 4 * 16384
         self._vbo = ctx.buffer(reserve=self._vbo_capacity, dynamic=True)
         self._ibo = ctx.buffer(reserve=self._ibo_capacity, dynamic=True)
+        # CPU staging for one write per buffer per frame (grown with the GL buffers)
+        self._vtx_stage = np.empty(self._vbo_capacity, np.uint8)
+        self._idx_stage = np.empty(self._ibo_capacity // 4, np.uint32)
+        self._proj_key: tuple[float, float, float, float] | None = None
         # ImDrawVert = {ImVec2 pos; ImVec2 uv; ImU32 col} -> "2f 2f 4f1" (col normalised RGBA8).
         # Indices are always uploaded as uint32 (vtx_offset / list base folded in on the CPU).
         self._vao = ctx.vertex_array(
@@ -186,6 +192,58 @@ class ModernglImguiRenderer:
         self._vbo.orphan(self._vbo_capacity)
         self._ibo.orphan(self._ibo_capacity)
 
+    def _upload(self, draw_data: imgui.ImDrawData) -> list[_Draw]:
+        """Copy every draw list into one staging array each (vertices, uint32 indices), write
+        each to its orphaned GL buffer once; returns ``(tex, first, count, clip rect)`` draws.
+
+        Indices are rebased on the CPU (list base + ``vtx_offset``): moderngl has no base-vertex
+        draw. The staging arrays grow with the buffers and are reused every frame.
+        """
+        vtx_size = imgui.VERTEX_SIZE
+        n_vtx, n_idx = draw_data.total_vtx_count, draw_data.total_idx_count
+        self._ensure_capacity(n_vtx * vtx_size, n_idx * 4)
+        if self._vtx_stage.nbytes < self._vbo_capacity:
+            self._vtx_stage = np.empty(self._vbo_capacity, np.uint8)
+        if self._idx_stage.nbytes < self._ibo_capacity:
+            self._idx_stage = np.empty(self._ibo_capacity // 4, np.uint32)
+        vaddr = self._vtx_stage.ctypes.data
+        iaddr = self._idx_stage.ctypes.data
+        istage = self._idx_stage
+        idx32 = imgui.INDEX_SIZE == 4
+        memmove = ctypes.memmove
+        draws: list[_Draw] = []
+        vtx_base = idx_base = 0
+        for dl in draw_data.cmd_lists:
+            nv, ni = dl.vtx_buffer.size(), dl.idx_buffer.size()
+            if nv == 0 or ni == 0:
+                continue
+            memmove(vaddr + vtx_base * vtx_size, dl.vtx_buffer.data_address(), nv * vtx_size)
+            seg = istage[idx_base : idx_base + ni]
+            if idx32:
+                memmove(iaddr + idx_base * 4, dl.idx_buffer.data_address(), ni * 4)
+            else:  # 16-bit ImDrawIdx: widen (never mutate imgui's memory)
+                seg[:] = np.frombuffer(
+                    (ctypes.c_ubyte * (ni * 2)).from_address(dl.idx_buffer.data_address()),
+                    dtype=np.uint16,
+                )
+            if vtx_base:
+                seg += np.uint32(vtx_base)
+            for cmd in dl.cmd_buffer:
+                count = cmd.elem_count
+                if count == 0:
+                    continue
+                off = cmd.idx_offset
+                if cmd.vtx_offset:
+                    seg[off : off + count] += np.uint32(cmd.vtx_offset)
+                c = cmd.clip_rect
+                draws.append((int(cmd.get_tex_id()), idx_base + off, count, c.x, c.y, c.z, c.w))
+            vtx_base += nv
+            idx_base += ni
+        if idx_base:
+            self._vbo.write(self._vtx_stage[: vtx_base * vtx_size])
+            self._ibo.write(istage[:idx_base])
+        return draws
+
     def render(
         self, draw_data: imgui.ImDrawData, framebuffer: moderngl.Framebuffer | None = None
     ) -> None:
@@ -207,65 +265,25 @@ class ModernglImguiRenderer:
         if fbo is None:
             raise RuntimeError("no framebuffer bound (standalone context): pass one to render()")
 
-        # Upload every draw list into one vertex + one (uint32) index buffer.
-        vtx_size = imgui.VERTEX_SIZE
-        idx_dtype = np.uint32 if imgui.INDEX_SIZE == 4 else np.uint16
-        cmd_lists = list(draw_data.cmd_lists)
-        self._ensure_capacity(draw_data.total_vtx_count * vtx_size, draw_data.total_idx_count * 4)
-        vtx_base = 0
-        idx_base = 0
-        draws: list[tuple[int, int, int, tuple[float, float, float, float]]] = []
-        for dl in cmd_lists:
-            n_vtx = dl.vtx_buffer.size()
-            n_idx = dl.idx_buffer.size()
-            if n_vtx == 0 or n_idx == 0:
-                continue
-            vtx_bytes = (ctypes.c_ubyte * (n_vtx * vtx_size)).from_address(
-                dl.vtx_buffer.data_address()
-            )
-            self._vbo.write(vtx_bytes, offset=vtx_base * vtx_size)
-            raw_idx = np.frombuffer(
-                (ctypes.c_ubyte * (n_idx * imgui.INDEX_SIZE)).from_address(
-                    dl.idx_buffer.data_address()
-                ),
-                dtype=idx_dtype,
-            )
-            idx = raw_idx.astype(np.uint32)  # copy: never mutate imgui's memory
-            if vtx_base:
-                idx += np.uint32(vtx_base)
-            for cmd in dl.cmd_buffer:
-                if cmd.elem_count == 0:
-                    continue
-                if cmd.vtx_offset:
-                    idx[cmd.idx_offset : cmd.idx_offset + cmd.elem_count] += np.uint32(
-                        cmd.vtx_offset
-                    )
-                c = cmd.clip_rect
-                draws.append(
-                    (
-                        int(cmd.get_tex_id()),
-                        idx_base + cmd.idx_offset,
-                        cmd.elem_count,
-                        (c.x, c.y, c.z, c.w),
-                    )
-                )
-            self._ibo.write(idx, offset=idx_base * 4)
-            vtx_base += n_vtx
-            idx_base += n_idx
+        draws = self._upload(draw_data)
 
         # Orthographic projection: display_pos .. display_pos + display_size, y down.
-        left, right, top, bottom = disp_x, disp_x + disp_w, disp_y, disp_y + disp_h
-        self._u_proj.write(
-            np.array(
-                [
-                    [2.0 / (right - left), 0.0, 0.0, 0.0],
-                    [0.0, 2.0 / (top - bottom), 0.0, 0.0],
-                    [0.0, 0.0, -1.0, 0.0],
-                    [(right + left) / (left - right), (top + bottom) / (bottom - top), 0.0, 1.0],
-                ],
-                dtype="f4",
-            ).tobytes()
-        )
+        key = (disp_x, disp_y, disp_w, disp_h)
+        if key != self._proj_key:  # the uniform keeps its value between frames
+            self._proj_key = key
+            left, right, top, bottom = disp_x, disp_x + disp_w, disp_y, disp_y + disp_h
+            self._u_proj.write(
+                np.array(
+                    [
+                        [2.0 / (right - left), 0.0, 0.0, 0.0],
+                        [0.0, 2.0 / (top - bottom), 0.0, 0.0],
+                        [0.0, 0.0, -1.0, 0.0],
+                        [(right + left) / (left - right), (top + bottom) / (bottom - top), 0.0,
+                         1.0],
+                    ],
+                    dtype="f4",
+                ).tobytes()
+            )
 
         prev_fbo = ctx.fbo
         fbo.use()
@@ -287,7 +305,7 @@ class ModernglImguiRenderer:
                 )
                 fbo.viewport = (0, 0, fb_w, fb_h)
                 bound = -1
-                for tex_id, first, count, (x1, y1, x2, y2) in draws:
+                for tex_id, first, count, x1, y1, x2, y2 in draws:
                     # Clip rect in framebuffer pixels, y flipped for GL.
                     cx1 = max((x1 - disp_x) * scale_x, 0.0)
                     cy1 = max((y1 - disp_y) * scale_y, 0.0)

@@ -97,14 +97,14 @@ class FrameStats:
 
     def __init__(self, n: int = 300) -> None:
         self.n = n
-        self.data = {k: np.zeros(n, np.float64) for k in self.KEYS}
+        #: one row per key (a frame is one column: one numpy write per push)
+        self.table = np.zeros((len(self.KEYS), n), np.float64)
+        self.data = {k: self.table[i] for i, k in enumerate(self.KEYS)}
         self.count = 0
 
     def push(self, **ms: float) -> None:
         """Record one frame."""
-        i = self.count % self.n
-        for k in self.KEYS:
-            self.data[k][i] = ms.get(k, 0.0)
+        self.table[:, self.count % self.n] = [ms.get(k, 0.0) for k in self.KEYS]
         self.count += 1
 
     def _recent(self, key: str, k: int) -> np.ndarray:
@@ -113,6 +113,14 @@ class FrameStats:
             return np.zeros(0)
         idx = (np.arange(self.count - m, self.count)) % self.n
         return self.data[key][idx]
+
+    def _window(self, k: int) -> np.ndarray:
+        """The columns of the last ``k`` frames (a view unless they wrap around the ring)."""
+        m = min(self.count, self.n, k)
+        a = (self.count - m) % self.n
+        if a + m <= self.n:
+            return self.table[:, a : a + m]
+        return np.concatenate((self.table[:, a:], self.table[:, : a + m - self.n]), axis=1)
 
     def mean(self, key: str, k: int = 60) -> float:
         """Mean of the last ``k`` frames."""
@@ -129,8 +137,8 @@ class FrameStats:
         m = min(self.count, self.n, k)
         if m == 0:
             return {key: 0.0 for key in (*self.KEYS, "fps")}
-        idx = np.arange(self.count - m, self.count) % self.n
-        out = {key: float(self.data[key][idx].mean()) for key in self.KEYS}
+        sums = np.add.reduce(self._window(k), axis=1).tolist()  # (ndarray.mean's wrapper: 3x)
+        out = {key: v / m for key, v in zip(self.KEYS, sums, strict=True)}
         out["fps"] = 1000.0 / out["frame"] if out["frame"] > 0 else 0.0
         return out
 
@@ -144,6 +152,18 @@ class FrameStats:
         m = min(self.count, self.n)
         xs = np.arange(self.count - m, self.count, dtype=np.float64)
         return xs, {k: np.ascontiguousarray(self._recent(k, m)) for k in self.KEYS}
+
+    def ring(self, key: str) -> tuple[np.ndarray, int, int]:
+        """(values, frame number of the oldest, its index) of ``key``, without a copy.
+
+        ``values[(offset + i) % len(values)]`` is frame ``first + i``: what implot's
+        ``Spec.offset`` plots.
+        """
+        m = min(self.count, self.n)
+        row = self.data[key]
+        if m < self.n:  # not wrapped yet
+            return row[:m], 0, 0
+        return row, self.count - m, self.count % self.n
 
 
 class WireOverlay:
