@@ -44,8 +44,12 @@ class Mesh:
         return len(self.faces)
 
     def radius(self) -> float:
-        """Bounding-sphere radius around the origin (for framing the camera)."""
-        return float(np.sqrt((self.positions.astype(np.float64) ** 2).sum(1).max()))
+        """Bounding-sphere radius around the origin (for framing the camera); computed once."""
+        r = self._cache.get("radius")
+        if r is None:
+            r = self._cache["radius"] = float(
+                np.sqrt((self.positions.astype(np.float64) ** 2).sum(1).max()))
+        return r
 
     def adjacency(self) -> np.ndarray:
         """GL_TRIANGLES_ADJACENCY indices (M, 6), built once per mesh and cached."""

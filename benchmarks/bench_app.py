@@ -156,14 +156,14 @@ def overhead_worker(root: Path, frames: int, editor: bool) -> dict[str, float]:
     p.show_editor = editor
     app.state.accurate_timing = True
 
-    def run(n: int) -> None:
+    def run(n: int, force: bool = False) -> None:
         for i in range(n):
-            p.force_open = True
+            p.force_open = True if force else None  # opened once, they stay open
             wnd.use()
             wnd.render(i / 60, 1 / 60)
             wnd.swap_buffers()
 
-    run(30)
+    run(30, force=True)
     sub.clear()
     per_frame: list[float] = []
     for _ in range(frames):
