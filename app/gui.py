@@ -19,7 +19,6 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-import numpy as np
 from imgui_bundle import imgui, implot
 
 from app.editor import EditorPanel, load_mono_font
@@ -844,7 +843,7 @@ class Panels:
         light = st.scene.light
         imgui.push_item_width(-_FLT_MIN_WIDTH)
         _, d = imgui.slider_float3("##light.dir", list(light.direction), -1.0, 1.0, "%.2f")
-        if np.linalg.norm(d) > 1e-6:
+        if math.hypot(*d) > 1e-6:  # np.linalg.norm costs ~20x more for three floats
             light.direction = tuple(d)
         imgui.set_item_tooltip("direction towards the light (world space x, y, z)")
         _, light.ambient = imgui.slider_float("##ambient", light.ambient, 0.0, 1.0,
