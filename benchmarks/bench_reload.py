@@ -2,7 +2,8 @@
 
     python benchmarks/bench_reload.py [--edits 60] [--size 512x512]
 
-Edits a temporary copy of the plain brick effect (tests/reload_fixture) (atomic rename, like vim/VS Code), each edit a new
+The first 5 reloads of each case are not counted (a process's first reloads pay one-time
+costs). Edits a temporary copy of the plain brick effect (tests/reload_fixture) (atomic rename, like vim/VS Code), each edit a new
 constant so every reload is a real, cold compile (private Mesa shader cache). In-process: a
 LiveEffect driven by a simulated 60 Hz frame loop (update + render + glFinish per frame) and by
 a tight loop (update every 1 ms: the mechanism's own floor). External: ``shaderplay watch`` in a
@@ -27,10 +28,19 @@ os.environ["MESA_SHADER_CACHE_DIR"] = tempfile.mkdtemp(prefix="shaderplay-bench-
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 LINE = "vec4(color * v_light_intensity, 1.0)"
+#: reloads done before measuring: a process's first reloads are ~3x slower (first JITs,
+#: first-time code paths), which would otherwise land on whichever case runs first
+WARMUP = 5
+
+
+_EDITS = iter(range(10**9))
 
 
 def edit_text(good: str, i: int) -> str:
-    return good.replace(LINE, f"vec4(color * v_light_intensity * {0.5 + i * 0.001:.4f}, 1.0)")
+    """A source no earlier edit of this run produced: every compile misses Mesa's disk cache
+    (reusing the constants of an earlier case would make later cases look ~3x faster)."""
+    k = next(_EDITS)
+    return good.replace(LINE, f"vec4(color * v_light_intensity * {0.5 + k * 1e-5:.6f}, 1.0)")
 
 
 def save_atomic(path: Path, text: str) -> float:
@@ -72,8 +82,8 @@ def in_process(base: Path, edits: int, size: tuple[int, int], poll: bool, fps: f
     for _ in range(3):  # warm the mesh and the render path
         live.render(fbo, mesh, scene, size)
     ctx.finish()
-    for i in range(edits):
-        t_replace = save_atomic(frag, edit_text(good, i))
+    for i in range(-WARMUP, edits):  # the first reloads of a process pay one-time costs
+        t_replace = save_atomic(frag, edit_text(good, i + WARMUP))
         next_frame = time.perf_counter()
         while True:
             ev = live.update()
@@ -86,11 +96,13 @@ def in_process(base: Path, edits: int, size: tuple[int, int], poll: bool, fps: f
                 break
             next_frame += period
             time.sleep(max(0.0, next_frame - time.perf_counter()))
+        time.sleep(0.03)
+        if i < 0:
+            continue
         lat.append((t_done - t_replace) * 1e3)
         detect.append(((t_built - ev.build_ms / 1e3) - t_replace) * 1e3)
         build.append(ev.build_ms)
         frame.append((t_done - t_built) * 1e3)
-        time.sleep(0.03)
     live.close()
     fbo.release()
     rb.release()
@@ -123,7 +135,7 @@ def external(base: Path, edits: int, size: tuple[int, int], poll: bool, name: st
     frag = d / "brick.frag"
     good = frag.read_text()
     lat, reported = [], []
-    for i in range(edits):
+    for i in range(edits + WARMUP):
         ino = out.stat().st_ino
         t_replace = save_atomic(frag, edit_text(good, i))
         while True:
@@ -133,13 +145,16 @@ def external(base: Path, edits: int, size: tuple[int, int], poll: bool, name: st
             except FileNotFoundError:
                 pass
             time.sleep(0.0005)
-        lat.append((time.perf_counter() - t_replace) * 1e3)
+        t_png = time.perf_counter()
         wait_lines(i + 2)
         msg = lines[i + 1]
         if not msg.startswith("reloaded"):
             raise RuntimeError(msg)
-        reported.append(float(msg.split(" in ")[1].split()[0]))
         time.sleep(0.03)
+        if i < WARMUP:
+            continue
+        lat.append((t_png - t_replace) * 1e3)
+        reported.append(float(msg.split(" in ")[1].split()[0]))
     proc.terminate()
     proc.wait(10)
     return {"lat": lat, "reported": reported}
