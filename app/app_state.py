@@ -266,7 +266,7 @@ class AppState:
     def reset_camera(self) -> None:
         """The effect's default orbit camera (the one ``shaderplay render`` uses)."""
         effect = getattr(self.live, "effect", None)
-        self.scene.camera = Camera.of(effect) if effect is not None else Camera()
+        self.scene.camera = Camera.of(effect, self.mesh) if effect is not None else Camera()
 
     def reset_light(self) -> None:
         """The default light."""

@@ -123,7 +123,7 @@ class Session:
         dest = self._dest(size)
         from app.scene import Camera
 
-        scene = scene or Scene(camera=Camera.of(rt.effect))
+        scene = scene or Scene(camera=Camera.of(rt.effect, m))
         self.renderer.render(rt, vals, m, scene, size, time, dest)
         if linear:
             out = self.renderer.output_target(size)

@@ -75,10 +75,22 @@ class Camera:
         return cls(yaw=yaw, pitch=pitch, distance=dist)
 
     @classmethod
-    def of(cls, effect: object) -> Camera:
-        """The effect's default camera (``Effect.default_camera``)."""
+    def of(cls, effect: object, mesh: object | None = None) -> Camera:
+        """The effect's default camera (``Effect.default_camera``), backed off if ``mesh``
+        would not fit in view from there (a loaded model's corners reach past radius 1)."""
         yaw, pitch, dist = getattr(effect, "default_camera", (30.0, 20.0, 3.2))
-        return cls(yaw=yaw, pitch=pitch, distance=dist)
+        cam = cls(yaw=yaw, pitch=pitch, distance=dist)
+        if mesh is not None:
+            cam.distance = max(dist, cam.fit_distance(mesh.positions))
+        return cam
+
+    def fit_distance(self, positions: np.ndarray, margin: float = 1.05) -> float:
+        """The distance from ``target`` at which every point is in view (square viewport)."""
+        v = self.view()[:3, :3]  # rotation part: camera axes, z towards the eye
+        p = (np.asarray(positions, dtype=np.float64) - np.asarray(self.target)) @ v.T
+        t = math.tan(math.radians(self.fov) / 2) / margin
+        # a point (x, y, z) is inside when |x|, |y| <= t * (d - z)
+        return float((p[:, 2] + np.abs(p[:, :2]).max(axis=1) / t).max())
 
     def eye(self) -> np.ndarray:
         y, p = math.radians(self.yaw), math.radians(self.pitch)

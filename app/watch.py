@@ -44,7 +44,7 @@ def run_watch(args: Any) -> int:
     live = LiveEffect(get_renderer(), args.effect, entry.folder, values, entry.class_name,
                       poll=args.poll, cls=reg.load(args.effect))
     mesh = get_mesh(args.mesh or live.effect.default_mesh)
-    scene = Scene(camera=Camera.parse(args.camera) if args.camera else Camera.of(live.effect))
+    scene = Scene(camera=Camera.parse(args.camera) if args.camera else Camera.of(live.effect, mesh))
     writer = _Writer(live, mesh, scene, size, args, out)
     stop = _install_sigterm()
     try:
