@@ -462,6 +462,8 @@ class LiveEffect:
         self._enabled = True
         self._deferred: set[Path] = set()
         self._plugin_error: ReloadError | None = None
+        #: id(compile error) -> (error, located ReloadError), see errors
+        self._located: dict[int, tuple[Any, ReloadError]] = {}
         self._render_error: ReloadError | None = None
         self._fallback: tuple[Any, dict[str, Any]] | None = None
         self._texture_files: dict[Path, list[str]] = {}
@@ -492,8 +494,24 @@ class LiveEffect:
 
     @property
     def errors(self) -> list[ReloadError]:
-        """Every current problem, located; empty when the latest code is what runs."""
-        out = [shader_error(p, e) for p, e in self.runtime.errors.items()]
+        """Every current problem, located; empty when the latest code is what runs.
+
+        Called every frame by the GUI: each compile error is located once (that may read a
+        source line from disk), and the same error in several variants of a program (brick's
+        plain and noisy builds of one file) is listed once.
+        """
+        live = {id(e): (p, e) for p, e in self.runtime.errors.items()}
+        cache = {k: v for k, v in self._located.items()
+                 if k in live and v[0] is live[k][1]}
+        out, seen = [], set()
+        for key, (p, e) in live.items():
+            if key not in cache:
+                cache[key] = (e, shader_error(p, e))
+            r = cache[key][1]
+            if (r.file, r.line, r.message) not in seen:
+                seen.add((r.file, r.line, r.message))
+                out.append(r)
+        self._located = cache
         if self._plugin_error is not None:
             out.insert(0, self._plugin_error)
         if self._render_error is not None:

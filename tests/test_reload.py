@@ -399,3 +399,22 @@ def test_thousand_reloads_do_not_leak(fx, live, snap):
     # no program or shader object left behind by the failed compiles (moderngl leaks them)
     assert names1 == names0
     assert elapsed < 60
+
+
+def test_one_error_in_a_file_shared_by_two_programs_is_listed_once(tmp_path):
+    """The real brick builds brick.frag twice (plain and noisy variants): one mistake, one error."""
+    d = tmp_path / "fx" / "brick2"
+    shutil.copytree(Path(__file__).resolve().parents[1] / "effects" / "brick", d)
+    le = LiveEffect(get_renderer(), "brick2", d)
+    try:
+        frag = d / "brick.frag"
+        save_atomic(frag, frag.read_text().replace("f_color = vec4(", "f_color = vec3(", 1))
+        ev = wait_reload(le)
+        assert not ev.ok
+        assert len(le.runtime.errors) == 2  # both variants failed...
+        errors = le.errors
+        assert len(errors) == 1              # ...and the user sees it once, located
+        assert errors[0].file.endswith("brick.frag") and errors[0].line == line_of(frag, "vec3(")
+        assert le.errors[0] is errors[0]     # located once, not every frame
+    finally:
+        le.close()
