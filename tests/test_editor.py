@@ -17,7 +17,7 @@ import pytest
 
 from app.shaders import display_path
 from app.window import AppOptions, ShaderplayApp
-from tests.test_gui import click, frames, mods, tap
+from tests.gui_input import click, frames, mods, tap
 
 FIXTURE = Path(__file__).resolve().parent / "reload_fixture" / "brickcopy"
 SIZE = (1100, 720)

@@ -15,11 +15,11 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from moderngl_window.context.base import KeyModifiers
 from PIL import Image
 
 from app.presets import user_preset_dir
 from app.window import AppOptions, ShaderplayApp
+from tests.gui_input import center, click, frames, mods, tap, type_text  # noqa: F401
 
 ROOT = Path(__file__).resolve().parents[1]
 SIZE = (1000, 640)
@@ -60,54 +60,6 @@ def fresh(app):
     tap(app, app.gui.events.keys.ESCAPE)
     frames(app, 2)
     return app
-
-
-def frames(app: ShaderplayApp, n: int = 1) -> None:
-    """Render n frames (each also lets imgui process the queued input)."""
-    for _ in range(n):
-        app.t += 1 / 60
-        app.wnd.use()
-        app.wnd.render(app.t, 1 / 60)
-        app.wnd.swap_buffers()
-
-
-def mods(ctrl: bool = False, shift: bool = False) -> KeyModifiers:
-    m = KeyModifiers()
-    m.ctrl, m.shift = ctrl, shift
-    return m
-
-
-def tap(app: ShaderplayApp, key, char: str | None = None, modifiers=None) -> None:
-    keys = app.gui.events.keys
-    m = modifiers or mods()
-    app.on_key_event(key, keys.ACTION_PRESS, m)
-    if char:
-        app.on_unicode_char_entered(char)
-    frames(app)
-    app.on_key_event(key, keys.ACTION_RELEASE, m)
-    frames(app)
-
-
-def type_text(app: ShaderplayApp, text: str) -> None:
-    keys = app.gui.events.keys
-    names = {".": "PERIOD", "-": "MINUS", " ": "SPACE"}
-    for ch in text:
-        name = names.get(ch) or (f"NUMBER_{ch}" if ch.isdigit() else ch.upper())
-        tap(app, getattr(keys, name), ch)
-
-
-def center(r) -> tuple[float, float]:
-    return ((r[0] + r[2]) / 2, (r[1] + r[3]) / 2)
-
-
-def click(app: ShaderplayApp, x: float, y: float, button=None) -> None:
-    b = button or app.wnd.mouse.left
-    app.on_mouse_position_event(x, y, 0, 0)
-    frames(app)
-    app.on_mouse_press_event(x, y, b)
-    frames(app)
-    app.on_mouse_release_event(x, y, b)
-    frames(app)
 
 
 def ctrl_click(app: ShaderplayApp, x: float, y: float) -> None:

@@ -22,13 +22,13 @@ import moderngl_window as mglw
 import numpy as np
 import pytest
 from imgui_bundle import imgui, implot
-from moderngl_window.context.base import KeyModifiers
 
 ROOT = Path(__file__).resolve().parents[1]
 if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 
 from app.imgui_backend import ImguiLayer, SyntheticKeys  # noqa: E402
+from tests.gui_input import center, click, frames, mods, tap, type_text  # noqa: E402
 
 CLEAR = (0.1, 0.2, 0.3)
 CLEAR_U8 = np.array([round(c * 255) for c in CLEAR], dtype=np.int16)
@@ -142,10 +142,6 @@ def rect() -> tuple[float, float, float, float]:
     return (a.x, a.y, b.x, b.y)
 
 
-def center(r: tuple[float, float, float, float]) -> tuple[float, float]:
-    return ((r[0] + r[2]) / 2, (r[1] + r[3]) / 2)
-
-
 # -- fixtures -------------------------------------------------------------------------------
 
 
@@ -162,50 +158,6 @@ def app():
     yield a
     a.on_close()
     wnd.destroy()
-
-
-def frames(app: GuiApp, n: int = 1) -> None:
-    """Render n frames (each frame also processes queued input events)."""
-    for _ in range(n):
-        app.t += 1 / 60
-        app.wnd.render(app.t, 1 / 60)
-        app.wnd.swap_buffers()
-
-
-def mods(ctrl: bool = False, shift: bool = False, alt: bool = False) -> KeyModifiers:
-    m = KeyModifiers()
-    m.ctrl, m.shift, m.alt = ctrl, shift, alt
-    return m
-
-
-def tap(app: GuiApp, key, char: str | None = None, modifiers: KeyModifiers | None = None) -> None:
-    """Press and release a key like a real backend does (key down, char, key up)."""
-    keys = app.gui.events.keys
-    m = modifiers or mods()
-    app.on_key_event(key, keys.ACTION_PRESS, m)
-    if char:
-        app.on_unicode_char_entered(char)
-    frames(app)
-    app.on_key_event(key, keys.ACTION_RELEASE, m)
-    frames(app)
-
-
-def type_text(app: GuiApp, text: str) -> None:
-    keys = app.gui.events.keys
-    names = {".": "PERIOD", "-": "MINUS", " ": "SPACE"}
-    for ch in text:
-        name = names.get(ch) or (f"NUMBER_{ch}" if ch.isdigit() else ch.upper())
-        tap(app, getattr(keys, name), ch)
-
-
-def click(app: GuiApp, x: float, y: float, button=None) -> None:
-    b = app.wnd.mouse.left if button is None else button
-    app.on_mouse_position_event(x, y, 0, 0)
-    frames(app)
-    app.on_mouse_press_event(x, y, b)
-    frames(app)
-    app.on_mouse_release_event(x, y, b)
-    frames(app)
 
 
 # -- tests ----------------------------------------------------------------------------------
@@ -543,39 +495,6 @@ def test_shutdown_releases_everything():
 
 
 # -- real glfw window under Xvfb, driven by xdotool ------------------------------------------
-
-
-def _free_display() -> int:
-    for n in range(90, 200):
-        if not Path(f"/tmp/.X{n}-lock").exists() and not Path(f"/tmp/.X11-unix/X{n}").exists():
-            return n
-    raise RuntimeError("no free X display number")
-
-
-@pytest.fixture
-def xvfb():
-    if shutil.which("Xvfb") is None:
-        pytest.skip("Xvfb is not installed (apt-get install -y xvfb xdotool)")
-    n = _free_display()
-    proc = subprocess.Popen(
-        ["Xvfb", f":{n}", "-screen", "0", "800x600x24", "-nolisten", "tcp"],
-        stdout=subprocess.DEVNULL,
-        stderr=subprocess.DEVNULL,
-    )
-    sock = Path(f"/tmp/.X11-unix/X{n}")
-    for _ in range(100):
-        if sock.exists() or proc.poll() is not None:
-            break
-        time.sleep(0.05)
-    if proc.poll() is not None or not sock.exists():
-        proc.kill()
-        pytest.fail(f"Xvfb :{n} did not start")
-    yield f":{n}"
-    proc.terminate()
-    try:
-        proc.wait(5)
-    except subprocess.TimeoutExpired:
-        proc.kill()
 
 
 def test_glfw_window_under_xvfb(xvfb, tmp_path):

@@ -4,10 +4,8 @@
 from __future__ import annotations
 
 import os
-import shutil
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
@@ -20,40 +18,6 @@ ROOT = Path(__file__).resolve().parents[1]
 def shaderplay(*args: str, env: dict | None = None, timeout: float = 120):
     return subprocess.run([sys.executable, "-m", "app.cli", *args], cwd=ROOT, env=env,
                           capture_output=True, text=True, timeout=timeout)
-
-
-def _free_display() -> int:
-    for n in range(120, 260):
-        if not Path(f"/tmp/.X{n}-lock").exists() and not Path(f"/tmp/.X11-unix/X{n}").exists():
-            return n
-    raise RuntimeError("no free X display number")
-
-
-@pytest.fixture
-def xvfb():
-    """A private Xvfb display (CI installs Xvfb: there a missing Xvfb is a failure, not a skip)."""
-    if shutil.which("Xvfb") is None:
-        if os.environ.get("CI"):
-            pytest.fail("Xvfb is not installed but CI is set: .ci/run must apt-get install xvfb")
-        pytest.skip("Xvfb is not installed (apt-get install -y xvfb) - the real-window test "
-                    "needs an X server")
-    n = _free_display()
-    proc = subprocess.Popen(["Xvfb", f":{n}", "-screen", "0", "1400x900x24", "-nolisten", "tcp"],
-                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    sock = Path(f"/tmp/.X11-unix/X{n}")
-    for _ in range(200):
-        if sock.exists() or proc.poll() is not None:
-            break
-        time.sleep(0.05)
-    if proc.poll() is not None or not sock.exists():
-        proc.kill()
-        pytest.fail(f"Xvfb :{n} did not start")
-    yield f":{n}"
-    proc.terminate()
-    try:
-        proc.wait(5)
-    except subprocess.TimeoutExpired:
-        proc.kill()
 
 
 def _check_screenshot(path: Path, size: tuple[int, int]) -> np.ndarray:

@@ -1,0 +1,58 @@
+"""Driving a moderngl-window app like a user, through its own event handlers (the Dear ImGui
+test engine deadlocks inside a moderngl-window loop). Shared by the GUI, editor and imgui tests;
+``app`` is any WindowConfig with ``t``, ``wnd`` and an ``ImguiLayer`` at ``app.gui``."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from moderngl_window.context.base import KeyModifiers
+
+
+def frames(app: Any, n: int = 1) -> None:
+    """Render n frames (each also lets imgui process the queued input)."""
+    for _ in range(n):
+        app.t += 1 / 60
+        app.wnd.use()
+        app.wnd.render(app.t, 1 / 60)
+        app.wnd.swap_buffers()
+
+
+def mods(ctrl: bool = False, shift: bool = False, alt: bool = False) -> KeyModifiers:
+    m = KeyModifiers()
+    m.ctrl, m.shift, m.alt = ctrl, shift, alt
+    return m
+
+
+def tap(app: Any, key: Any, char: str | None = None, modifiers: KeyModifiers | None = None) -> None:
+    """Press and release a key like a real backend does (key down, char, key up)."""
+    keys = app.gui.events.keys
+    m = modifiers or mods()
+    app.on_key_event(key, keys.ACTION_PRESS, m)
+    if char:
+        app.on_unicode_char_entered(char)
+    frames(app)
+    app.on_key_event(key, keys.ACTION_RELEASE, m)
+    frames(app)
+
+
+def type_text(app: Any, text: str) -> None:
+    keys = app.gui.events.keys
+    names = {".": "PERIOD", "-": "MINUS", " ": "SPACE"}
+    for ch in text:
+        name = names.get(ch) or (f"NUMBER_{ch}" if ch.isdigit() else ch.upper())
+        tap(app, getattr(keys, name), ch)
+
+
+def center(r: tuple[float, float, float, float]) -> tuple[float, float]:
+    return ((r[0] + r[2]) / 2, (r[1] + r[3]) / 2)
+
+
+def click(app: Any, x: float, y: float, button: Any = None) -> None:
+    b = app.wnd.mouse.left if button is None else button
+    app.on_mouse_position_event(x, y, 0, 0)
+    frames(app)
+    app.on_mouse_press_event(x, y, b)
+    frames(app)
+    app.on_mouse_release_event(x, y, b)
+    frames(app)
