@@ -60,7 +60,6 @@ class RenderRequest:
     scene: Scene | None = None  # None: the effect's default camera
     size: tuple[int, int] = (512, 512)
     time: float = 0.0
-    preset: str | None = None
 
 
 class Session:
@@ -73,6 +72,7 @@ class Session:
         self.renderer = get_renderer()
         self.runtimes: dict[str, Any] = {}
         self.meshes: dict[str, Any] = {}
+        self._dests: dict[tuple[int, int], Any] = {}  # 8-bit sRGB framebuffers by size
 
     def runtime(self, name: str) -> Any:
         """The effect's GL runtime, built on first use; compile errors raise."""
@@ -133,14 +133,11 @@ class Session:
         raw = dest.read(components=3, alignment=1)
         return np.frombuffer(raw, dtype=np.uint8).reshape(size[1], size[0], 3)[::-1]
 
-    _dests: dict = {}
-
     def _dest(self, size: tuple[int, int]) -> Any:
-        ctx = self.renderer.ctx
-        fbo = Session._dests.get(size)
+        fbo = self._dests.get(size)
         if fbo is None:
-            fbo = ctx.framebuffer(color_attachments=[ctx.renderbuffer(size, 4)])
-            Session._dests[size] = fbo
+            ctx = self.renderer.ctx
+            fbo = self._dests[size] = ctx.framebuffer(color_attachments=[ctx.renderbuffer(size, 4)])
         return fbo
 
     def render_image(self, req: RenderRequest) -> Any:
