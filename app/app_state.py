@@ -14,8 +14,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Protocol
 
-from app.errors import MeshError, ParamError, PresetError, UserError
-from app.scene import Camera, Light, Scene
+from shaderplay.errors import MeshError, ParamError, PresetError, UserError
+from shaderplay.scene import Camera, Light, Scene
 
 
 class EffectLike(Protocol):
@@ -156,7 +156,7 @@ class AppState:
 
         The folders are scanned again after ``max_age`` seconds or after any change made here.
         """
-        from app.presets import is_user_preset, list_presets
+        from shaderplay.presets import is_user_preset, list_presets
 
         name = self.effect_name
         now = _time.monotonic()
@@ -169,7 +169,7 @@ class AppState:
 
     def load_preset(self, name: str) -> bool:
         """Load a preset by name (or path); on any problem show it and change nothing."""
-        from app.presets import find_preset, read_preset
+        from shaderplay.presets import find_preset, read_preset
 
         try:
             path = find_preset(self.effect_name, self.live.folder, name)
@@ -189,7 +189,7 @@ class AppState:
 
     def save_preset(self, name: str) -> bool:
         """Save the current values as a user preset (atomic write)."""
-        from app.presets import save_user_preset
+        from shaderplay.presets import save_user_preset
 
         name = name.strip()
         try:
@@ -206,7 +206,7 @@ class AppState:
 
     def rename_preset(self, old: str, new: str) -> bool:
         """Rename a user preset."""
-        from app.presets import rename_preset
+        from shaderplay.presets import rename_preset
 
         new = new.strip()
         try:
@@ -222,7 +222,7 @@ class AppState:
 
     def delete_preset(self, name: str) -> bool:
         """Delete a user preset (the values stay as they are, now unsaved)."""
-        from app.presets import delete_preset
+        from shaderplay.presets import delete_preset
 
         try:
             delete_preset(self.effect_name, name)
@@ -238,7 +238,7 @@ class AppState:
     # --- mesh --------------------------------------------------------------------------------
     def set_mesh(self, name_or_path: str) -> bool:
         """Load a built-in, asset or file mesh; a bad one keeps the current mesh and says why."""
-        from app.meshes import get_mesh
+        from shaderplay.meshes import get_mesh
 
         text = str(name_or_path).strip()
         if not text:

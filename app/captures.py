@@ -1,11 +1,11 @@
 """Captures from the interactive app: the render alone, the whole window, image sequences.
 
 A *render* capture draws the effect's frame again, without GUI, through the same
-:meth:`app.renderer.Renderer.render` as the window and ``shaderplay render`` (into an 8-bit
+:meth:`shaderplay.renderer.Renderer.render` as the window and ``shaderplay render`` (into an 8-bit
 offscreen framebuffer), so a capture equals what ``shaderplay render`` writes for the same
 values, mesh, camera and time. A *window* capture reads the window's framebuffer with the GUI.
 Every PNG carries the effect, preset, mesh, time, camera and all parameter values as text
-metadata and is written atomically by :func:`app.headless.save_png`.
+metadata and is written atomically by :func:`shaderplay.headless.save_png`.
 """
 
 from __future__ import annotations
@@ -16,8 +16,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-
-from app.headless import save_png
+from shaderplay.headless import save_png
 
 
 def read_fbo(fbo: Any, viewport: tuple[int, int, int, int] | None = None) -> np.ndarray:
@@ -90,8 +89,7 @@ class Capturer:
 
 def _save(state: Any, a: np.ndarray, path: Path, extra: dict[str, str]) -> Path | None:
     from PIL import Image
-
-    from app.errors import UserError
+    from shaderplay.errors import UserError
 
     meta = state.metadata()
     meta.update(extra)
@@ -138,8 +136,7 @@ class SequenceJob:
             state.error("sequence stopped: the effect did not render.")
             return
         from PIL import Image
-
-        from app.errors import UserError
+        from shaderplay.errors import UserError
 
         meta = state.metadata()
         meta.update({"shaderplay:time": repr(t), "shaderplay:capture": "sequence",

@@ -10,9 +10,8 @@ import sys
 import time as _time
 from pathlib import Path
 
-from app.errors import UserError
-
-DEFAULT_EFFECT = "brick"
+from shaderplay.errors import UserError
+from shaderplay.options import DEFAULT_EFFECT, output_path, parse_size, resolve_values  # noqa: F401
 
 
 def _add_scene_args(p: argparse.ArgumentParser) -> None:
@@ -67,44 +66,9 @@ def build_parser() -> argparse.ArgumentParser:
     return ap
 
 
-def parse_size(text: str) -> tuple[int, int]:
-    try:
-        w, h = (int(x) for x in text.lower().split("x"))
-    except ValueError:
-        raise UserError(f"--size {text!r} is not WxH (for example 512x512).") from None
-    if not (1 <= w <= 8192 and 1 <= h <= 8192):
-        raise UserError(f"--size {text!r}: width and height must be between 1 and 8192.")
-    return w, h
-
-
-def output_path(out: Path | None, effect: str) -> Path:
-    """``--out`` (default EFFECT.png), checked before any rendering is done."""
-    out = Path(out or f"{effect}.png")
-    if out.suffix.lower() != ".png":
-        raise UserError(f"--out {out} must end in .png.")
-    if not (out.parent if str(out.parent) else Path(".")).is_dir():
-        raise UserError(f"cannot write {out}: folder {out.parent} does not exist.")
-    return out
-
-
-def resolve_values(registry, effect: str, params: list[str], preset: str | None) -> dict:
-    """Preset values, then --param on top; everything validated against the schema."""
-    from app.params import Schema
-    from app.presets import find_preset, read_preset
-
-    cls = registry.load(effect)
-    schema = Schema(cls.params, owner=f"effect '{effect}'")
-    values = schema.defaults()
-    if preset:
-        values.update(read_preset(find_preset(effect, registry.entry(effect).folder, preset),
-                                  effect, schema))
-    values.update(schema.parse_assignments(params))
-    return values
-
-
 def cmd_list(args) -> int:
-    from app.params import Schema
-    from app.registry import discover
+    from shaderplay.params import Schema
+    from shaderplay.registry import discover
 
     reg = discover(args.effects_dir)
     loaded = reg.load_all()
@@ -131,9 +95,9 @@ def cmd_list(args) -> int:
 
 
 def cmd_render(args) -> int:
-    from app.headless import RenderRequest, Session, save_png
-    from app.registry import discover
-    from app.scene import Camera, Scene
+    from shaderplay.headless import RenderRequest, Session, save_png
+    from shaderplay.registry import discover
+    from shaderplay.scene import Camera, Scene
 
     size = parse_size(args.size)
     scene = Scene(camera=Camera.parse(args.camera)) if args.camera else None
@@ -156,17 +120,17 @@ def cmd_render(args) -> int:
 
 
 def cmd_info(args) -> int:
-    from app.info import print_info
+    from shaderplay.info import print_info
     return print_info()
 
 
 def cmd_run(args) -> int:
-    from app.window import run_app
+    from shaderplay.window import run_app
     return run_app(args)
 
 
 def cmd_watch(args) -> int:
-    from app.watch import run_watch
+    from shaderplay.watch import run_watch
     return run_watch(args)
 
 

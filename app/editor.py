@@ -2,7 +2,7 @@
 
 * One tab per file the effect was built from (its own shaders first, then the files they
   include, then ``effect.py``), GLSL or Python highlighting, a monospace font, line numbers.
-* Error markers at the lines :attr:`LiveEffect.errors <app.reload.LiveEffect.errors>` reports.
+* Error markers at the lines :attr:`LiveEffect.errors <shaderplay.reload.LiveEffect.errors>` reports.
 * Save (Ctrl+S or the button) writes the file atomically (a temporary file in the same folder,
   then a rename) and does nothing else: the effect's file watcher sees the rename and reloads,
   exactly as for an external editor — one mechanism.
@@ -22,9 +22,8 @@ from typing import Any
 
 from imgui_bundle import imgui
 from imgui_bundle import imgui_color_text_edit as ed
-
-from app.reload import signature
-from app.shaders import GLSL_DIR, display_path
+from shaderplay.reload import signature
+from shaderplay.shaders import GLSL_DIR, display_path
 
 TextEditor = ed.TextEditor
 _GLSL_DIR = GLSL_DIR.resolve()
@@ -388,7 +387,7 @@ class EditorPanel:
         imgui.pop_style_var()
 
     def _toolbar(self) -> None:
-        from app.gui import ACCENT, DIM, ERROR, icon
+        from shaderplay.theme import ACCENT, DIM, ERROR, icon
 
         t = self.current_tab
         imgui.begin_disabled(t is None or not t.dirty)
@@ -418,7 +417,7 @@ class EditorPanel:
         imgui.text_colored(ACCENT if t.dirty else DIM, cursor)
 
     def _tab_bar(self) -> None:
-        from app.gui import ERROR, icon
+        from shaderplay.theme import ERROR, icon
 
         if not imgui.begin_tab_bar("##editor.tabs", _TAB_BAR):
             return
@@ -446,7 +445,7 @@ class EditorPanel:
         imgui.end_tab_bar()
 
     def _editor_area(self, t: EditorTab) -> None:
-        from app.gui import ERROR
+        from shaderplay.theme import ERROR
 
         if t.errors:
             e = t.errors[0]

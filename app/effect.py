@@ -16,10 +16,10 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any, ClassVar
 
-from app.params import Param
+from shaderplay.params import Param
 
 if TYPE_CHECKING:  # pragma: no cover
-    from app.renderer import Frame  # noqa: F401
+    from shaderplay.renderer import Frame  # noqa: F401
 
 
 @dataclass(frozen=True)

@@ -1,6 +1,6 @@
 """The app's panels, generated from the parameter schema: nothing here is written per effect.
 
-* :func:`param_widget` — one generic widget per :class:`~app.params.Param` type (sliders over
+* :func:`param_widget` — one generic widget per :class:`~shaderplay.params.Param` type (sliders over
   the soft range with typed input clamped to the hard range, log sliders, sRGB colour pickers,
   checkboxes, combos, vector drags, texture pickers with thumbnails).
 * :class:`Panels` — the effect browser, presets, parameters, errors (left); scene, time,
@@ -20,25 +20,12 @@ from pathlib import Path
 from typing import Any
 
 from imgui_bundle import imgui, implot
-
-from app.editor import EditorPanel, load_mono_font
-from app.params import Param
+from shaderplay import theme
+from shaderplay.editor import EditorPanel, load_mono_font
+from shaderplay.params import Param
+from shaderplay.theme import ACCENT, DIM, ERROR, ICONS, OK, icon  # noqa: F401
 
 _FLT_MAX = 3.402823466e38
-ACCENT = imgui.ImVec4(1.0, 0.62, 0.25, 1.0)
-ERROR = imgui.ImVec4(1.0, 0.42, 0.38, 1.0)
-DIM = imgui.ImVec4(0.62, 0.64, 0.68, 1.0)
-OK = imgui.ImVec4(0.45, 0.85, 0.5, 1.0)
-
-# Font Awesome 6 (solid) code points, merged into the UI font when it is available.
-ICONS = {
-    "reset": "\uf2ea", "play": "\uf04b", "pause": "\uf04c", "camera": "\uf030",
-    "save": "\uf0c7", "trash": "\uf2ed", "pen": "\uf304", "reload": "\uf021",
-    "frame": "\uf065", "rewind": "\uf049", "image": "\uf03e", "window": "\uf2d0",
-    "film": "\uf008", "warn": "\uf071", "copy": "\uf0c5", "dot": "\uf111",
-}
-_icons_loaded = False
-
 # flag combinations computed once (or-ing Python enums costs microseconds per call)
 _ALWAYS_CLAMP = int(imgui.SliderFlags_.always_clamp)
 _LOG = int(imgui.SliderFlags_.logarithmic)
@@ -77,14 +64,8 @@ def _clip(v: float, lo: float, hi: float) -> float:
     return lo if v < lo else hi if v > hi else v
 
 
-def icon(name: str, fallback: str = "") -> str:
-    """An icon glyph (with a text fallback when the icon font is missing)."""
-    return ICONS[name] if _icons_loaded else fallback
-
-
 def setup_style(io: Any, font_size: float = 15.0) -> None:
     """Load Roboto + Font Awesome from imgui-bundle's assets and set a dark artist theme."""
-    global _icons_loaded
     import imgui_bundle
 
     fonts = Path(imgui_bundle.__file__).resolve().parent / "assets" / "fonts"
@@ -98,9 +79,9 @@ def setup_style(io: Any, font_size: float = 15.0) -> None:
                 cfg.merge_mode = True
                 cfg.glyph_min_advance_x = font_size * 1.1
                 io.fonts.add_font_from_file_ttf(str(awesome), font_size * 0.85, cfg)
-                _icons_loaded = True
+                theme.icons_loaded = True
     except Exception:  # pragma: no cover - a broken font file: keep imgui's default font
-        _icons_loaded = False
+        theme.icons_loaded = False
     load_mono_font(io, font_size)
 
     imgui.style_colors_dark()
@@ -1037,7 +1018,7 @@ class Panels:
 
 def _mono_text(text: str, color: Any) -> None:
     """Text in the editor's monospace font (source lines, tracebacks)."""
-    from app import editor
+    from shaderplay import editor
 
     if editor._MONO_FONT is not None:
         imgui.push_font(editor._MONO_FONT, editor._MONO_SIZE)

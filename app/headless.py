@@ -1,6 +1,6 @@
 """Headless rendering: one EGL context per process, render-to-PNG, deterministic time.
 
-The same :class:`app.renderer.Renderer` draws here and in the window; this module only adds the
+The same :class:`shaderplay.renderer.Renderer` draws here and in the window; this module only adds the
 context, an 8-bit sRGB framebuffer to present into, and PNG writing.
 """
 
@@ -11,8 +11,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from app.errors import UserError
-from app.scene import Scene
+from shaderplay.errors import UserError
+from shaderplay.scene import Scene
 
 _CTX: Any = None
 _RENDERER: Any = None
@@ -45,7 +45,7 @@ def make_current(ctx: Any) -> None:
 def get_renderer() -> Any:
     global _RENDERER
     if _RENDERER is None:
-        from app.renderer import Renderer
+        from shaderplay.renderer import Renderer
         _RENDERER = Renderer(get_context())
     return _RENDERER
 
@@ -66,17 +66,18 @@ class Session:
     """Effects loaded into the headless renderer, kept for repeated renders (tests, watch)."""
 
     def __init__(self, registry: Any = None) -> None:
-        from app.registry import discover
+        from shaderplay.registry import discover
 
         self.registry = registry or discover()
         self.renderer = get_renderer()
+        self.renderer.registry = self.registry  # where composed effects come from
         self.runtimes: dict[str, Any] = {}
         self.meshes: dict[str, Any] = {}
         self._dests: dict[tuple[int, int], Any] = {}  # 8-bit sRGB framebuffers by size
 
     def runtime(self, name: str) -> Any:
         """The effect's GL runtime, built on first use; compile errors raise."""
-        from app.renderer import EffectRuntime
+        from shaderplay.renderer import EffectRuntime
 
         make_current(self.renderer.ctx)  # callers go on to draw with it
         if name not in self.runtimes:
@@ -96,7 +97,7 @@ class Session:
         return self.runtimes[name]
 
     def mesh(self, name: str) -> Any:
-        from app.meshes import get_mesh
+        from shaderplay.meshes import get_mesh
 
         if name not in self.meshes:
             self.meshes[name] = get_mesh(name)
@@ -121,7 +122,7 @@ class Session:
         m = self.mesh(mesh or rt.effect.default_mesh)
         _check_uvs(rt, m)
         dest = self._dest(size)
-        from app.scene import Camera
+        from shaderplay.scene import Camera
 
         scene = scene or Scene(camera=Camera.of(rt.effect, m))
         self.renderer.render(rt, vals, m, scene, size, time, dest)

@@ -30,7 +30,7 @@ from imgui_bundle import imgui, implot
 
 log = logging.getLogger(__name__)
 
-GLSL_DIR = Path(__file__).resolve().parent / "glsl"
+from shaderplay.paths import GLSL_DIR  # noqa: E402
 
 _GL_FRAMEBUFFER_SRGB = 0x8DB9
 #: one draw command: texture id, first index, index count, clip rect (x1, y1, x2, y2)

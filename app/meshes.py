@@ -12,10 +12,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
+from shaderplay.errors import MeshError
+from shaderplay.paths import ASSETS_DIR
 
-from app.errors import MeshError
-
-ASSETS_DIR = Path(__file__).resolve().parent.parent / "assets"
 MESH_SUFFIXES = (".obj", ".ply", ".stl", ".off", ".glb", ".gltf")
 
 
@@ -54,7 +53,7 @@ class Mesh:
     def adjacency(self) -> np.ndarray:
         """GL_TRIANGLES_ADJACENCY indices (M, 6), built once per mesh and cached."""
         if "adjacency" not in self._cache:
-            from app.topology import adjacency_indices
+            from shaderplay.topology import adjacency_indices
             self._cache["adjacency"] = adjacency_indices(self.faces, self.positions)
         return self._cache["adjacency"]
 

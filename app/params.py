@@ -14,8 +14,8 @@ from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
-from app.color import srgb_to_linear
-from app.errors import ParamError
+from shaderplay.color import srgb_to_linear
+from shaderplay.errors import ParamError
 
 #: number of float components of each vector-like type
 _COMPONENTS = {

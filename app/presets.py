@@ -19,8 +19,8 @@ import tempfile
 from pathlib import Path
 from typing import Any
 
-from app.errors import ParamError, PresetError
-from app.params import Schema
+from shaderplay.errors import ParamError, PresetError
+from shaderplay.params import Schema
 
 SCHEMA_VERSION = 1
 _NAME_RE = re.compile(r"^[A-Za-z0-9][A-Za-z0-9 _.-]{0,63}$")

@@ -18,10 +18,11 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from app.effect import Effect
-from app.errors import EffectError
+from shaderplay.effect import Effect
+from shaderplay.errors import EffectError
+from shaderplay.paths import EFFECTS_DIR
 
-BUILTIN_DIR = Path(__file__).resolve().parent.parent / "effects"
+BUILTIN_DIR = EFFECTS_DIR
 ENTRY_POINT_GROUP = "shaderplay.effects"
 ENV_PATH = "SHADERPLAY_EFFECTS_PATH"
 
@@ -180,7 +181,7 @@ def plugin_traceback(err: BaseException, folder: Path) -> str:
 
 def _check_class(cls: type[Effect], path: Path) -> None:
     """Validate the declarations before any GL work (npe2-style manifest check)."""
-    from app.params import Schema
+    from shaderplay.params import Schema
 
     problems = []
     if not cls.programs:

@@ -5,7 +5,7 @@
   fallback comparing ``(st_mtime_ns, st_size, st_ino)``; a burst of events from one save is
   coalesced (quiet for ``settle`` seconds, never longer than ``max_wait``); thread-safe, drained
   by the GL thread with :meth:`Watcher.poll` (non-blocking) or :meth:`Watcher.wait` (blocking).
-* :class:`LiveEffect` — owns an effect's :class:`~app.renderer.EffectRuntime`; :meth:`update`
+* :class:`LiveEffect` — owns an effect's :class:`~shaderplay.renderer.EffectRuntime`; :meth:`update`
   (once per frame, GL thread) rebuilds only the programs whose files changed, re-imports
   ``effect.py`` when it changed (swapped only if import + build + first render succeed), carries
   parameter values over, and guards ``Effect.render``. The last good program keeps running.
@@ -33,9 +33,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from app.errors import EffectError, ParamError
-from app.glnames import gl_name_mark, leaked_gl_names, release_failed_program  # noqa: F401
-from app.shaders import ShaderCompileError, ShaderError, display_path
+from shaderplay.errors import EffectError, ParamError
+from shaderplay.glnames import gl_name_mark, leaked_gl_names, release_failed_program  # noqa: F401
+from shaderplay.shaders import ShaderCompileError, ShaderError, display_path
 
 log = logging.getLogger("shaderplay")
 
@@ -445,9 +445,9 @@ class LiveEffect:
                  values: dict[str, Any] | None = None, class_name: str | None = None,
                  watch: bool = True, poll: bool = False, cls: type | None = None,
                  watcher_options: dict[str, Any] | None = None) -> None:
-        from app.params import Schema
-        from app.registry import load_effect_class
-        from app.renderer import EffectRuntime
+        from shaderplay.params import Schema
+        from shaderplay.registry import load_effect_class
+        from shaderplay.renderer import EffectRuntime
 
         self.renderer, self.name = renderer, name
         self.folder = Path(folder).resolve()
@@ -535,7 +535,7 @@ class LiveEffect:
         if presets.is_dir():
             files.extend(sorted(p.resolve() for p in presets.glob("*.json")))
         self._texture_files = {}
-        from app.textures import resolve_texture
+        from shaderplay.textures import resolve_texture
         for p in self.runtime.schema:
             if p.type != "texture":
                 continue
@@ -624,8 +624,8 @@ class LiveEffect:
             rt.effect.on_load()
 
     def _reload_plugin(self, notes: list[str]) -> list[str]:
-        from app.registry import load_effect_class
-        from app.renderer import EffectRuntime
+        from shaderplay.registry import load_effect_class
+        from shaderplay.renderer import EffectRuntime
 
         try:
             cls = load_effect_class(self.name, self.folder, self.class_name)
@@ -768,7 +768,7 @@ class Snapshot:
 
     def __init__(self, live: LiveEffect, mesh: Any, scene: Any = None,
                  size: tuple[int, int] = (256, 256)) -> None:
-        from app.scene import Scene
+        from shaderplay.scene import Scene
 
         self.live, self.mesh, self.scene, self.size = live, mesh, scene or Scene(), tuple(size)
         ctx = live.renderer.ctx

@@ -17,12 +17,12 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-
-from app.effect import Effect, Target
-from app.meshes import Mesh
-from app.params import Schema
-from app.scene import Scene, gl_bytes
-from app.shaders import GLSL_DIR, ProgramBuild, ShaderError, build_program
+from shaderplay.effect import Effect, Target
+from shaderplay.errors import EffectError
+from shaderplay.meshes import Mesh
+from shaderplay.params import Schema
+from shaderplay.scene import Scene, gl_bytes
+from shaderplay.shaders import GLSL_DIR, ProgramBuild, ShaderError, build_program
 
 log = logging.getLogger("shaderplay")
 
@@ -206,7 +206,7 @@ class EffectRuntime:
     def texture(self, name: str) -> Any:
         """A data texture from the effect folder or assets/, loaded once (linear, upright)."""
         if name not in self.textures:
-            from app.textures import load_texture
+            from shaderplay.textures import load_texture
             self.textures[name] = load_texture(self.ctx, name, [self.folder])
         return self.textures[name]
 
@@ -477,8 +477,8 @@ class Renderer:
         rt = self._composed.get(name)
         if rt is None:
             if self.registry is None:
-                from app.registry import discover
-                self.registry = discover()
+                raise EffectError(f"cannot compose effect {name!r}: this renderer was given no "
+                                  "effect registry to load it from")
             cls = self.registry.load(name)
             rt = EffectRuntime(self, cls(), self.registry.entry(name).folder)
             result = rt.build()
@@ -508,7 +508,7 @@ class Renderer:
 
     @staticmethod
     def background_linear(scene: Scene) -> tuple[float, float, float]:
-        from app.color import srgb_to_linear
+        from shaderplay.color import srgb_to_linear
         return tuple(srgb_to_linear(c) for c in scene.background)
 
     def output_target(self, size: tuple[int, int]) -> RenderTarget:

@@ -9,8 +9,7 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-
-from app.errors import UserError
+from shaderplay.errors import UserError
 
 
 def perspective(fov_deg: float, aspect: float, near: float, far: float) -> np.ndarray:

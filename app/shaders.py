@@ -16,9 +16,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from app.errors import UserError
+from shaderplay.errors import UserError
+from shaderplay.paths import GLSL_DIR  # noqa: E402
 
-GLSL_DIR = Path(__file__).resolve().parent / "glsl"
 LINE_BASE = 100_000
 MAX_FILE_BYTES = 2 * 1024 * 1024
 DEFAULT_VERSION = "#version 410 core"
@@ -219,7 +219,7 @@ def build_program(ctx: Any, stages: dict[str, Path], defines: dict[str, Any] | N
     kwargs = {f"{s}_shader": src.text for s, src in sources.items()}
     if varyings:
         kwargs["varyings"] = varyings
-    from app.glnames import gl_name_mark, release_failed_program
+    from shaderplay.glnames import gl_name_mark, release_failed_program
 
     # moderngl 5.13 leaks the program and shaders of a failed link; they are found by GL-name
     # watermarks, which is only safe where names are never reused: Mesa's allocator.

@@ -10,10 +10,8 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-
-from app.errors import UserError
-
-ASSETS_DIR = Path(__file__).resolve().parent.parent / "assets"
+from shaderplay.errors import UserError
+from shaderplay.paths import ASSETS_DIR
 
 
 def resolve_texture(name: str, search: list[Path]) -> Path:

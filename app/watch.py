@@ -14,7 +14,7 @@ import time
 from pathlib import Path
 from typing import Any
 
-from app.errors import UserError
+from shaderplay.errors import UserError
 
 
 def _say(text: str, err: bool = False) -> None:
@@ -24,13 +24,13 @@ def _say(text: str, err: bool = False) -> None:
 
 def run_watch(args: Any) -> int:
     """Watch ``args.effect`` and rewrite ``args.out`` after every change; 0 on Ctrl+C."""
-    from app.cli import output_path, parse_size, resolve_values
-    from app.headless import get_renderer
-    from app.meshes import get_mesh
-    from app.presets import find_preset, read_preset
-    from app.registry import discover
-    from app.reload import LiveEffect
-    from app.scene import Camera, Scene
+    from shaderplay.headless import get_renderer
+    from shaderplay.meshes import get_mesh
+    from shaderplay.options import output_path, parse_size, resolve_values
+    from shaderplay.presets import find_preset, read_preset
+    from shaderplay.registry import discover
+    from shaderplay.reload import LiveEffect
+    from shaderplay.scene import Camera, Scene
 
     size = parse_size(args.size)
     reg = discover(args.effects_dir)
@@ -106,7 +106,7 @@ class _Writer:
 
     def __init__(self, live: Any, mesh: Any, scene: Any, size: tuple[int, int], args: Any,
                  out: Path) -> None:
-        from app.reload import Snapshot
+        from shaderplay.reload import Snapshot
 
         self.live, self.args, self.out = live, args, out
         self.snap = Snapshot(live, mesh, scene, size)
@@ -115,8 +115,7 @@ class _Writer:
     def write(self) -> bool:
         """Render and save; False when the effect could not render (PNG left as it was)."""
         from PIL import Image
-
-        from app.headless import save_png
+        from shaderplay.headless import save_png
 
         self.t_start = time.perf_counter()
         a = self.snap.render(self.args.time)

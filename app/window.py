@@ -2,7 +2,7 @@
 
 ``run_app(args)`` (``shaderplay run``) opens it with the glfw backend by default; ``--window``
 picks any moderngl-window backend, ``headless`` included. The effect is drawn by the very same
-:meth:`app.renderer.Renderer.render` as ``shaderplay render`` — through the hot-reload
+:meth:`shaderplay.renderer.Renderer.render` as ``shaderplay render`` — through the hot-reload
 ``LiveEffect`` (``app/reload.py``), which is the one object owning the running
 ``EffectRuntime`` — into the window's framebuffer, inside the viewport the panels leave free.
 
@@ -23,13 +23,12 @@ from typing import Any
 import moderngl
 import moderngl_window as mglw
 import numpy as np
-
-from app.app_state import AppState
-from app.captures import Capturer, SequenceJob, start_sequence
-from app.errors import EffectError, UserError
-from app.renderer import Renderer
-from app.scene import gl_bytes
-from app.shaders import GLSL_DIR, build_program
+from shaderplay.app_state import AppState
+from shaderplay.captures import Capturer, SequenceJob, start_sequence
+from shaderplay.errors import EffectError, UserError
+from shaderplay.renderer import Renderer
+from shaderplay.scene import gl_bytes
+from shaderplay.shaders import GLSL_DIR, build_program
 
 #: set to a file path (or "-" for stderr) to record the wall-clock time of the first presented
 #: frame, for benchmarks/bench_app.py
@@ -67,8 +66,8 @@ def _import_gui() -> None:
     """Import the imgui stack and the panels (run on the preload thread)."""
     global _gui_preload_error
     try:
-        import app.gui  # noqa: F401  (imgui_bundle, implot, the text editor)
-        import app.imgui_backend  # noqa: F401
+        import shaderplay.gui  # noqa: F401  (imgui_bundle, implot, the text editor)
+        import shaderplay.imgui_backend  # noqa: F401
     except BaseException as e:  # re-raised by the main thread's own import
         _gui_preload_error = e
 
@@ -76,7 +75,7 @@ def _import_gui() -> None:
 def preload_gui() -> None:
     """Start importing the GUI stack on a thread (glfw's window creation releases the GIL)."""
     global _gui_preload
-    if _gui_preload is None and "app.gui" not in sys.modules:
+    if _gui_preload is None and "shaderplay.gui" not in sys.modules:
         _gui_preload = threading.Thread(target=_import_gui, name="shaderplay-gui-import",
                                         daemon=True)
         _gui_preload.start()
@@ -177,7 +176,7 @@ class WireOverlay:
     def draw(self, renderer: Renderer, mesh: Any, scene: Any, size: tuple[int, int],
              color: tuple[float, float, float]) -> None:
         """Draw edges into the renderer's linear output target (depth-tested against it)."""
-        from app.color import srgb_to_linear
+        from shaderplay.color import srgb_to_linear
 
         out = renderer.output_target(size)
         mvp = scene.camera.projection(size[0] / size[1]) @ scene.camera.view() @ scene.model
@@ -214,13 +213,14 @@ class ShaderplayApp(mglw.WindowConfig):
     def __init__(self, ctx: Any = None, wnd: Any = None, timer: Any = None,
                  options: AppOptions | None = None, **kwargs: Any) -> None:
         super().__init__(ctx=ctx, wnd=wnd, timer=timer, **kwargs)
-        from app.registry import discover
+        from shaderplay.registry import discover
 
         self.opts = options or AppOptions(effect="brick")
         self.renderer = Renderer(ctx)
         # only what the first frame needs: the entry-point scan waits for the effect browser
         self.registry = self.opts.registry or discover(self.opts.effects_dirs,
                                                        want=self.opts.effect)
+        self.renderer.registry = self.registry  # where composed effects come from
         self._registry_full = False
         self.state = AppState()
         self.live: Any = None
@@ -242,8 +242,8 @@ class ShaderplayApp(mglw.WindowConfig):
         self.open_effect(self.opts.effect, self.opts.values, self.opts.preset, initial=True)
         self.state.set_mesh(self.opts.mesh or self.live.effect.default_mesh)
         _join_gui_preload()
-        from app.gui import Panels, setup_style
-        from app.imgui_backend import ImguiLayer
+        from shaderplay.gui import Panels, setup_style
+        from shaderplay.imgui_backend import ImguiLayer
 
         self.gui = ImguiLayer.from_window(wnd, ini_filename=None)
         setup_style(self.gui.io)
@@ -253,7 +253,7 @@ class ShaderplayApp(mglw.WindowConfig):
     def open_effect(self, name: str, values: dict[str, Any] | None = None,
                     preset: str | None = None, initial: bool = False) -> bool:
         """Switch to effect ``name`` (the old runtime's GL objects are released)."""
-        from app.reload import LiveEffect
+        from shaderplay.reload import LiveEffect
 
         try:
             if name not in self.registry.entries:
@@ -288,7 +288,7 @@ class ShaderplayApp(mglw.WindowConfig):
         """Turn file watching on or off."""
         self.watching = bool(on)
         if on and self.live.watcher is None:
-            from app.reload import Watcher
+            from shaderplay.reload import Watcher
 
             self.live.watcher = Watcher(self.live.watch_files())
         self.live.enabled = self.watching
@@ -306,9 +306,9 @@ class ShaderplayApp(mglw.WindowConfig):
     def full_registry(self) -> Any:
         """The registry with every source scanned (entry points too; done once, on demand)."""
         if not self._registry_full:
-            from app.registry import discover
+            from shaderplay.registry import discover
 
-            self.registry = discover(self.opts.effects_dirs)
+            self.registry = self.renderer.registry = discover(self.opts.effects_dirs)
             self._registry_full = True
             self._entries = None
         return self.registry
@@ -368,7 +368,7 @@ class ShaderplayApp(mglw.WindowConfig):
     # --- scene -------------------------------------------------------------------------------
     def mesh_names(self) -> list[str]:
         """Built-in and asset meshes (the assets folder is scanned at most once a second)."""
-        from app.meshes import mesh_names
+        from shaderplay.meshes import mesh_names
 
         now = time.monotonic()
         if self._mesh_names is None or now - self._mesh_names[0] > 1.0:
@@ -640,9 +640,9 @@ def has_display() -> bool:
 
 def resolve_options(args: Any) -> AppOptions:
     """Validate ``shaderplay run`` arguments (effect, preset, params, mesh, size) up front."""
-    from app.cli import DEFAULT_EFFECT, parse_size, resolve_values
-    from app.meshes import get_mesh
-    from app.registry import discover
+    from shaderplay.meshes import get_mesh
+    from shaderplay.options import DEFAULT_EFFECT, parse_size, resolve_values
+    from shaderplay.registry import discover
 
     effect = args.effect or DEFAULT_EFFECT
     dirs = list(getattr(args, "effects_dir", []) or [])

@@ -18,7 +18,7 @@ ROOT = Path(__file__).resolve().parents[1]
 if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 
-from app import topology as topo  # noqa: E402
+from shaderplay import topology as topo  # noqa: E402
 
 MODELS = ROOT.parent / "shared" / "models"
 

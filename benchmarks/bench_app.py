@@ -102,7 +102,7 @@ def bench_startup(trees: dict[str, Path], runs: int) -> dict[str, dict[str, list
     cases: dict[str, tuple[list[str], Path]] = {
         "floor (minimal_window.py)": ([sys.executable, str(FLOOR)], ROOT)}
     for name, root in trees.items():
-        cases[name] = ([sys.executable, "-m", "app.cli", "run", "brick"], root)
+        cases[name] = ([sys.executable, "-m", "shaderplay.cli", "run", "brick"], root)
     xvfb, display = _start_xvfb()
     out: dict[str, dict[str, list[float]]] = {}
     pyc = tempfile.mkdtemp(prefix="shaderplay-pyc-")
@@ -131,8 +131,7 @@ def overhead_worker(root: Path, frames: int, editor: bool) -> dict[str, float]:
     """Median per-frame timings (ms) of the app in ``root``, every panel open, headless."""
     sys.path.insert(0, str(root))
     from moderngl_window.context.headless import Window
-
-    from app.window import AppOptions, ShaderplayApp
+    from shaderplay.window import AppOptions, ShaderplayApp
 
     wnd = Window(size=(1280, 800), backend="egl", gl_version=(4, 1))
     app = ShaderplayApp(ctx=wnd.ctx, wnd=wnd, options=AppOptions(

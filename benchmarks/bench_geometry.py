@@ -26,8 +26,7 @@ for p in (ROOT, ROOT / "benchmarks"):
         sys.path.insert(0, str(p))
 
 from bench_adjacency import best_of, torus  # noqa: E402
-
-from app import topology as topo  # noqa: E402
+from shaderplay import topology as topo  # noqa: E402
 
 MODELS = ROOT.parent / "shared" / "models"
 SIZE = (1280, 720)
@@ -50,10 +49,10 @@ def frame_rows(frames: int) -> None:
     if not bunny.is_file():
         print(f"(frame times skipped: {bunny} absent)")
         return
-    from app.headless import Session
-    from app.meshes import load_mesh
-    from app.renderer import Frame
-    from app.scene import Scene
+    from shaderplay.headless import Session
+    from shaderplay.meshes import load_mesh
+    from shaderplay.renderer import Frame
+    from shaderplay.scene import Scene
 
     session = Session()
     renderer, ctx = session.renderer, session.renderer.ctx
@@ -110,7 +109,7 @@ def adjacency_rows() -> None:
     meshes = []
     bunny = MODELS / "stanford-bunny.obj"
     if bunny.is_file():
-        from app.meshes import load_mesh
+        from shaderplay.meshes import load_mesh
         m = load_mesh(bunny)
         meshes.append(("stanford-bunny", m.positions, m.faces))
     pos, faces = torus(1000, 500)

@@ -74,7 +74,7 @@ def build(ctx, frag: Path, noise_file: Path | None, defines: dict, tmp: Path):
         dirs = [tmp]
     vert = preprocess(ROOT / "tests" / "glsl" / "fullscreen.vert")
     try:
-        from app.shaders import preprocess as host_preprocess
+        from shaderplay.shaders import preprocess as host_preprocess
         text = host_preprocess(frag, defines, dirs).text
     except ImportError:
         from glsl_harness import _fallback_preprocess

@@ -63,10 +63,10 @@ def pct(xs: list[float], q: float) -> float:
 
 def in_process(base: Path, edits: int, size: tuple[int, int], poll: bool, fps: float | None,
                name: str) -> dict:
-    from app.headless import get_renderer
-    from app.meshes import get_mesh
-    from app.reload import LiveEffect
-    from app.scene import Scene
+    from shaderplay.headless import get_renderer
+    from shaderplay.meshes import get_mesh
+    from shaderplay.reload import LiveEffect
+    from shaderplay.scene import Scene
 
     d = copy_effect(base, name)
     renderer = get_renderer()
@@ -112,7 +112,7 @@ def in_process(base: Path, edits: int, size: tuple[int, int], poll: bool, fps: f
 def external(base: Path, edits: int, size: tuple[int, int], poll: bool, name: str) -> dict:
     d = copy_effect(base, name)
     out = base / f"{name}.png"
-    cmd = [sys.executable, "-m", "app.cli", "watch", name, "--effects-dir", str(d.parent),
+    cmd = [sys.executable, "-m", "shaderplay.cli", "watch", name, "--effects-dir", str(d.parent),
            "--out", str(out), "--size", f"{size[0]}x{size[1]}"] + (["--poll"] if poll else [])
     proc = subprocess.Popen(cmd, cwd=ROOT, stdout=subprocess.PIPE, text=True)
     lines: list[str] = []
@@ -168,7 +168,7 @@ def main() -> int:
     size = tuple(int(x) for x in a.size.split("x"))
     base = Path(tempfile.mkdtemp(prefix="shaderplay-bench-"))
     rows = []
-    from app.headless import get_context
+    from shaderplay.headless import get_context
     print(f"renderer: {get_context().info['GL_RENDERER']}; {os.cpu_count()} CPUs; "
           f"{a.edits} edits of brick.frag at {size[0]}x{size[1]}, cold shader cache\n")
     for label, poll, fps in (("in-process, 60 Hz frame loop, events", False, 60.0),

@@ -36,9 +36,9 @@ def main() -> None:
     out = Path(tempfile.mkdtemp()) / "x.png"
     cases = {
         "baseline: bare moderngl triangle -> PNG": [sys.executable, str(HERE / "minimal_render.py"), str(out)],
-        "shaderplay render brick (512x512)": [sys.executable, "-m", "app.cli", "render", "brick",
+        "shaderplay render brick (512x512)": [sys.executable, "-m", "shaderplay.cli", "render", "brick",
                                               "--out", str(out)],
-        "shaderplay render gloss (512x512)": [sys.executable, "-m", "app.cli", "render", "gloss",
+        "shaderplay render gloss (512x512)": [sys.executable, "-m", "shaderplay.cli", "render", "gloss",
                                               "--out", str(out)],
     }
     for cmd in cases.values():  # warm the OS file cache, not the shader cache

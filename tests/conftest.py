@@ -32,7 +32,7 @@ def pytest_addoption(parser: pytest.Parser) -> None:
 @pytest.fixture(scope="session")
 def session():
     """One headless Session (EGL context, effects, meshes) for the whole test run."""
-    from app.headless import Session
+    from shaderplay.headless import Session
     return Session()
 
 

@@ -60,7 +60,7 @@ def _fallback_preprocess(path: Path, include_dirs: list[Path]) -> str:
 def preprocess(path: Path, defines: dict | None = None, include_dirs: list[Path] | None = None) -> str:
     """Full GLSL text of ``path`` via app.shaders.preprocess (the host's), else the fallback."""
     try:
-        from app.shaders import preprocess as host_preprocess
+        from shaderplay.shaders import preprocess as host_preprocess
     except ImportError:
         if defines:
             raise

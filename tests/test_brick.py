@@ -7,9 +7,8 @@ import math
 
 import numpy as np
 import pytest
-
-from app.color import srgb_to_linear_np
-from app.scene import Camera, Scene
+from shaderplay.color import srgb_to_linear_np
+from shaderplay.scene import Camera, Scene
 
 FOV = 40.0
 # the plane z=0 seen head-on; the view is exactly 1.8 x 1.8 object units (6 x 6 brick periods)

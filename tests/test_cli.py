@@ -16,7 +16,7 @@ ROOT = Path(__file__).resolve().parents[1]
 
 
 def sp(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-m", "app.cli", *args], capture_output=True,
+    return subprocess.run([sys.executable, "-m", "shaderplay.cli", *args], capture_output=True,
                           text=True, cwd=cwd or ROOT, timeout=120,
                           env={**os.environ, "PYTHONPATH": str(ROOT)})
 
@@ -132,7 +132,7 @@ def test_info_reports_gl_and_backends():
 
 
 def test_render_path_does_not_import_the_gui_stack():
-    code = ("import sys; from app.cli import main; main(['render','brick','--size','16x16',"
+    code = ("import sys; from shaderplay.cli import main; main(['render','brick','--size','16x16',"
             "'--out','/tmp/_sp_lazy.png']); bad=[m for m in ('imgui_bundle','moderngl_window',"
             "'trimesh','glfw') if m in sys.modules]; print(bad); sys.exit(1 if bad else 0)")
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT)

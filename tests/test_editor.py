@@ -14,9 +14,9 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from shaderplay.shaders import display_path
+from shaderplay.window import AppOptions, ShaderplayApp
 
-from app.shaders import display_path
-from app.window import AppOptions, ShaderplayApp
 from tests.gui_input import click, frames, mods, tap
 
 FIXTURE = Path(__file__).resolve().parent / "reload_fixture" / "brickcopy"
@@ -56,7 +56,7 @@ def settle(app: ShaderplayApp, seconds: float = 0.35) -> None:
 
 def pixels(app: ShaderplayApp) -> np.ndarray:
     """The middle of the viewport as shown (below the error strip, above the message toast)."""
-    from app.captures import read_fbo
+    from shaderplay.captures import read_fbo
 
     px = read_fbo(app.wnd.fbo, app.viewport_px).astype(np.int16)
     h, w = px.shape[:2]

@@ -8,13 +8,13 @@ import re
 
 import numpy as np
 import pytest
+from shaderplay import topology as topo
+from shaderplay.meshes import Mesh, get_mesh, vertex_normals
+from shaderplay.registry import discover
+from shaderplay.renderer import Frame
+from shaderplay.scene import Camera, Scene
+from shaderplay.shaders import GLSL_DIR, preprocess
 
-from app import topology as topo
-from app.meshes import Mesh, get_mesh, vertex_normals
-from app.registry import discover
-from app.renderer import Frame
-from app.scene import Camera, Scene
-from app.shaders import GLSL_DIR, preprocess
 from tests.conftest import ROOT, shared_model
 
 SIZE = (64, 64)

@@ -8,9 +8,8 @@ import sys
 
 import numpy as np
 import pytest
-
-from app.color import linear_to_srgb_np, srgb_to_linear_np
-from app.scene import Camera, Scene
+from shaderplay.color import linear_to_srgb_np, srgb_to_linear_np
+from shaderplay.scene import Camera, Scene
 
 FOV = 40.0
 DIST = 0.9 / math.tan(math.radians(FOV / 2))
@@ -77,8 +76,7 @@ def test_texture_is_the_right_way_up(session, tmp_path):
     """uv (0,0) samples the picture's bottom-left: the checker (which a vertical flip inverts)
     lands on the plane exactly as the image shows it."""
     from PIL import Image
-
-    from app.textures import ASSETS_DIR, read_image
+    from shaderplay.textures import ASSETS_DIR, read_image
 
     probe = tmp_path / "top-white.png"
     Image.fromarray(np.r_[np.full((8, 16), 255), np.zeros((8, 16))].astype(np.uint8)).save(probe)
@@ -101,7 +99,7 @@ def test_mesh_without_uvs_is_reported_and_still_rendered(tmp_path):
     teapot = tmp_path / "tri.obj"
     teapot.write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 3\nf 1 3 4\nf 1 4 2\nf 2 4 3\n")
     out = tmp_path / "g.png"
-    r = subprocess.run([sys.executable, "-m", "app.cli", "render", "gloss", "--mesh", str(teapot),
+    r = subprocess.run([sys.executable, "-m", "shaderplay.cli", "render", "gloss", "--mesh", str(teapot),
                         "--out", str(out), "--size", "64x64"], capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
     assert "has no UVs" in r.stderr and "triplanar" in r.stderr or "fallback" in r.stderr

@@ -11,10 +11,10 @@ import json
 import numpy as np
 import pytest
 from PIL import Image
+from shaderplay.params import Param
+from shaderplay.presets import builtin_preset_dir, read_preset
+from shaderplay.registry import discover
 
-from app.params import Param
-from app.presets import builtin_preset_dir, read_preset
-from app.registry import discover
 from tests.golden import (
     GOLDEN_SIZE,
     RENDERER_FILE,

@@ -16,9 +16,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 from PIL import Image
+from shaderplay.presets import user_preset_dir
+from shaderplay.window import AppOptions, ShaderplayApp
 
-from app.presets import user_preset_dir
-from app.window import AppOptions, ShaderplayApp
 from tests.gui_input import center, click, frames, mods, tap, type_text  # noqa: F401
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -86,7 +86,7 @@ def type_into(app: ShaderplayApp, pid: str, text: str, at: float = 0.5) -> None:
 
 
 def viewport_pixels(app: ShaderplayApp) -> np.ndarray:
-    from app.captures import read_fbo
+    from shaderplay.captures import read_fbo
 
     return read_fbo(app.wnd.fbo, app.viewport_px).astype(np.int16)
 
@@ -250,10 +250,10 @@ def test_save_preset_load_back_and_render_identically_with_the_cli(fresh, tmp_pa
     assert st.values == saved and not st.dirty
 
     # pixels: the app's render capture == `shaderplay render brick --preset blue-test`
-    ours = tmp_path / "app.png"
+    ours = tmp_path / "shaderplay.png"
     assert app.capture_render(ours, size=(192, 160)) == ours
     cli = tmp_path / "cli.png"
-    res = subprocess.run([sys.executable, "-m", "app.cli", "render", "brick", "--preset",
+    res = subprocess.run([sys.executable, "-m", "shaderplay.cli", "render", "brick", "--preset",
                           "blue-test", "--size", "192x160", "--out", str(cli)],
                          cwd=ROOT, capture_output=True, text=True, timeout=120)
     assert res.returncode == 0, res.stderr

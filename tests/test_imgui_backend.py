@@ -27,7 +27,8 @@ ROOT = Path(__file__).resolve().parents[1]
 if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 
-from app.imgui_backend import ImguiLayer, SyntheticKeys  # noqa: E402
+from shaderplay.imgui_backend import ImguiLayer, SyntheticKeys  # noqa: E402
+
 from tests.gui_input import center, click, frames, mods, tap, type_text  # noqa: E402
 
 CLEAR = (0.1, 0.2, 0.3)
@@ -173,8 +174,7 @@ def test_headless_window_uses_synthetic_keys(app):
 
 def test_glfw_key_map_covers_everything():
     from moderngl_window.context.glfw.keys import Keys
-
-    from app.imgui_backend import ImguiEvents
+    from shaderplay.imgui_backend import ImguiEvents
 
     ctx = imgui.create_context()
     try:
@@ -614,8 +614,7 @@ def _pyglet_keys_child() -> None:
     """Print which pyglet key codes do not map to the expected imgui keys (pyglet needs X)."""
     from moderngl_window.context.pyglet.keys import Keys
     from pyglet.window import key
-
-    from app.imgui_backend import ImguiEvents
+    from shaderplay.imgui_backend import ImguiEvents
 
     ctx = imgui.create_context()
     km = ImguiEvents(Keys, context=ctx).key_map

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from shaderplay.errors import MeshError
+from shaderplay.meshes import BUILTIN_MESHES, get_mesh, load_mesh
 
-from app.errors import MeshError
-from app.meshes import BUILTIN_MESHES, get_mesh, load_mesh
 from tests.conftest import shared_model
 
 

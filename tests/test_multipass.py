@@ -7,10 +7,9 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-
-from app.headless import Session
-from app.registry import discover
-from app.scene import Camera, Scene
+from shaderplay.headless import Session
+from shaderplay.registry import discover
+from shaderplay.scene import Camera, Scene
 
 FIXTURES = Path(__file__).resolve().parent / "fixtures" / "effects"
 

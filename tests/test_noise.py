@@ -12,8 +12,7 @@ from collections.abc import Iterator
 
 import numpy as np
 import pytest
-
-from app import noise_ref as R
+from shaderplay import noise_ref as R
 
 os.environ.setdefault("MESA_SHADER_CACHE_DIR", tempfile.mkdtemp(prefix="sp-mesa-cache-"))
 

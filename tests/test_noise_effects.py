@@ -11,10 +11,10 @@ import math
 import numpy as np
 import pytest
 from PIL import Image
+from shaderplay import noise_ref as R
+from shaderplay.color import linear_to_srgb_np, srgb_to_linear_np
+from shaderplay.scene import Camera, Scene
 
-from app import noise_ref as R
-from app.color import linear_to_srgb_np, srgb_to_linear_np
-from app.scene import Camera, Scene
 from tests.golden import SCREENSHOTS
 
 ROOT = SCREENSHOTS.parent

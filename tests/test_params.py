@@ -5,10 +5,9 @@ from __future__ import annotations
 import math
 
 import pytest
-
-from app.color import srgb_to_linear
-from app.errors import ParamError
-from app.params import Bool, Color, Enum, Float, Int, Schema, Vec
+from shaderplay.color import srgb_to_linear
+from shaderplay.errors import ParamError
+from shaderplay.params import Bool, Color, Enum, Float, Int, Schema, Vec
 
 SCHEMA = Schema([
     Color("brick_color", (1.0, 0.3, 0.2)),

@@ -8,9 +8,8 @@ from importlib import metadata
 from pathlib import Path
 
 import pytest
-
-from app.errors import EffectError
-from app.registry import BUILTIN_DIR, ENTRY_POINT_GROUP, discover
+from shaderplay.errors import EffectError
+from shaderplay.registry import BUILTIN_DIR, ENTRY_POINT_GROUP, discover
 
 
 def copy_brick(dest: Path, name: str) -> Path:
@@ -87,12 +86,12 @@ def test_entry_points_load_through_the_same_path(tmp_path, monkeypatch):
 
 
 def test_broken_plugin_renders_nothing_but_others_render(session, tmp_path):
-    from app.headless import Session
+    from shaderplay.headless import Session
 
     d = copy_brick(tmp_path, "badglsl")
     (d / "brick.frag").write_text("#version 410 core\nout vec4 f;\nvoid main() { f = 1; }\n")
     s = Session(discover([tmp_path], entry_points=False))
-    from app.shaders import ShaderCompileError
+    from shaderplay.shaders import ShaderCompileError
     with pytest.raises(ShaderCompileError, match=r"brick\.frag:3:"):
         s.runtime("badglsl")
     assert s.render_array("brick", size=(32, 32)).max() > 0

@@ -12,10 +12,9 @@ os.environ.setdefault("MESA_SHADER_CACHE_DIR", tempfile.mkdtemp(prefix="shaderpl
 
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
-
-from app.headless import get_renderer  # noqa: E402
-from app.meshes import get_mesh  # noqa: E402
-from app.reload import (  # noqa: E402
+from shaderplay.headless import get_renderer  # noqa: E402
+from shaderplay.meshes import get_mesh  # noqa: E402
+from shaderplay.reload import (  # noqa: E402
     LiveEffect,
     Snapshot,
     Watcher,

@@ -5,8 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
-
-from app.shaders import (
+from shaderplay.shaders import (
     LINE_BASE,
     ShaderCompileError,
     ShaderError,
@@ -93,7 +92,7 @@ def test_defines_zero_and_false_are_values():
 
 
 def _ctx():
-    from app.headless import get_context
+    from shaderplay.headless import get_context
     return get_context()
 
 
@@ -149,6 +148,6 @@ def test_link_error_is_reported_without_traceback_noise(tmp_path):
 def test_driver_log_formats(tmp_path, log, src, line):
     a = write(tmp_path, "a.frag", "x\n" * 20)
     b = write(tmp_path, "b.glsl", "y\n" * 20)
-    from app.shaders import Preprocessed
+    from shaderplay.shaders import Preprocessed
     err = parse_error("GLSL Compiler failed\n\n" + log, {"fragment": Preprocessed("", [a, b])})
     assert Path(err.file).name == "b.glsl" and err.line == line and err.source_line == "y"

@@ -12,7 +12,7 @@ ROOT = Path(__file__).resolve().parents[1]
 if str(ROOT) not in sys.path:  # plain `pytest` from a clone that is not pip-installed
     sys.path.insert(0, str(ROOT))
 
-from app import topology as topo  # noqa: E402
+from shaderplay import topology as topo  # noqa: E402
 
 MODELS = ROOT.parent / "shared" / "models"
 needs_models = pytest.mark.skipif(

@@ -29,7 +29,7 @@ class Watch:
         env = dict(os.environ)
         env.setdefault("MESA_SHADER_CACHE_DIR", str(fx.parent / "mesa-cache"))
         self.proc = subprocess.Popen(
-            [sys.executable, "-m", "app.cli", "watch", "brickcopy", "--effects-dir", str(fx.parent),
+            [sys.executable, "-m", "shaderplay.cli", "watch", "brickcopy", "--effects-dir", str(fx.parent),
              "--out", str(out), "--size", "64x64", *extra],
             cwd=ROOT, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         self.lines: queue.Queue[str] = queue.Queue()

@@ -16,7 +16,7 @@ ROOT = Path(__file__).resolve().parents[1]
 
 
 def shaderplay(*args: str, env: dict | None = None, timeout: float = 120):
-    return subprocess.run([sys.executable, "-m", "app.cli", *args], cwd=ROOT, env=env,
+    return subprocess.run([sys.executable, "-m", "shaderplay.cli", *args], cwd=ROOT, env=env,
                           capture_output=True, text=True, timeout=timeout)
 
 
@@ -77,7 +77,7 @@ def test_user_mistakes_are_one_message(args, words):
 
 
 def test_render_never_imports_the_gui_stack(tmp_path):
-    code = ("import sys; from app.cli import main; "
+    code = ("import sys; from shaderplay.cli import main; "
             f"rc = main(['render', 'brick', '--size', '32x32', '--out', r'{tmp_path / 'r.png'}']); "
             "bad = [m for m in sys.modules if m.split('.')[0] in "
             "('imgui_bundle', 'moderngl_window', 'glfw', 'pyglet')]; "

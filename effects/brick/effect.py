@@ -1,7 +1,7 @@
 """The lecture's procedural brick (Orange Book ch. 6), with the noisy steps 4-7 as parameters."""
 
-from app.effect import Effect, Program
-from app.params import Bool, Color, Enum, Float, Vec
+from shaderplay.effect import Effect, Program
+from shaderplay.params import Bool, Color, Enum, Float, Vec
 
 
 class Brick(Effect):

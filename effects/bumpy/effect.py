@@ -2,8 +2,8 @@
 
 from __future__ import annotations
 
-from app.effect import Effect, Program
-from app.params import Color, Enum, Float, Int
+from shaderplay.effect import Effect, Program
+from shaderplay.params import Color, Enum, Float, Int
 
 
 class Bumpy(Effect):

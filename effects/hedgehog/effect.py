@@ -3,8 +3,8 @@ normal (for spotting bad normals on real scans)."""
 
 from __future__ import annotations
 
-from app.effect import Effect, Program
-from app.params import Bool, Color, Enum, Float, Int
+from shaderplay.effect import Effect, Program
+from shaderplay.params import Bool, Color, Enum, Float, Int
 
 SURFACES = ("phong", "toon", "flat", "normals", "fill")
 

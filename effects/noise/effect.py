@@ -2,9 +2,9 @@
 
 from __future__ import annotations
 
-from app.effect import Effect, Program
-from app.params import Bool, Enum, Float, Int
-from app.renderer import Frame
+from shaderplay.effect import Effect, Program
+from shaderplay.params import Bool, Enum, Float, Int
+from shaderplay.renderer import Frame
 
 TYPES = ("value", "gradient-cubic", "gradient-quintic", "simplex")
 VIEWS = ("slice", "graph", "mesh")

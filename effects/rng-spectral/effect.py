@@ -5,11 +5,10 @@ from __future__ import annotations
 import math
 
 import numpy as np
-
-from app.effect import Effect, Program
-from app.params import Bool, Color, Enum, Float, Int
-from app.renderer import Frame
-from app.scene import Camera, gl_bytes, look_at
+from shaderplay.effect import Effect, Program
+from shaderplay.params import Bool, Color, Enum, Float, Int
+from shaderplay.renderer import Frame
+from shaderplay.scene import Camera, gl_bytes, look_at
 
 GENERATORS = ("randu", "lcg", "sin-fract", "pcg")
 #: RANDU's triples satisfy 9 x_k - 6 x_{k+1} + x_{k+2} = 0 (mod 2^31): planes with this normal

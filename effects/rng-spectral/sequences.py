@@ -3,8 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
-
-from app.noise_ref import pcg3d
+from shaderplay.noise_ref import pcg3d
 
 MASK31 = np.uint64(0x7FFFFFFF)
 

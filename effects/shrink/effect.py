@@ -2,8 +2,8 @@
 
 from __future__ import annotations
 
-from app.effect import Effect, Program
-from app.params import Bool, Color, Enum, Float
+from shaderplay.effect import Effect, Program
+from shaderplay.params import Bool, Color, Enum, Float
 
 
 class Shrink(Effect):

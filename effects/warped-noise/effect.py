@@ -2,9 +2,9 @@
 
 from __future__ import annotations
 
-from app.effect import Effect, Program
-from app.params import Bool, Color, Enum, Float, Int, Vec
-from app.renderer import Frame
+from shaderplay.effect import Effect, Program
+from shaderplay.params import Bool, Color, Enum, Float, Int, Vec
+from shaderplay.renderer import Frame
 
 NOISE_TYPES = ("value", "gradient-cubic", "gradient-quintic", "simplex")
 

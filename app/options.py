@@ -1,0 +1,45 @@
+"""What a render request is made of, parsed and checked before any GL work: the options that
+``render``, ``watch`` and the window share (below all three, so none imports another)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from shaderplay.errors import UserError
+
+DEFAULT_EFFECT = "brick"
+
+
+def parse_size(text: str) -> tuple[int, int]:
+    try:
+        w, h = (int(x) for x in text.lower().split("x"))
+    except ValueError:
+        raise UserError(f"--size {text!r} is not WxH (for example 512x512).") from None
+    if not (1 <= w <= 8192 and 1 <= h <= 8192):
+        raise UserError(f"--size {text!r}: width and height must be between 1 and 8192.")
+    return w, h
+
+
+def output_path(out: Path | None, effect: str) -> Path:
+    """``--out`` (default EFFECT.png), checked before any rendering is done."""
+    out = Path(out or f"{effect}.png")
+    if out.suffix.lower() != ".png":
+        raise UserError(f"--out {out} must end in .png.")
+    if not (out.parent if str(out.parent) else Path(".")).is_dir():
+        raise UserError(f"cannot write {out}: folder {out.parent} does not exist.")
+    return out
+
+
+def resolve_values(registry, effect: str, params: list[str], preset: str | None) -> dict:
+    """Preset values, then --param on top; everything validated against the schema."""
+    from shaderplay.params import Schema
+    from shaderplay.presets import find_preset, read_preset
+
+    cls = registry.load(effect)
+    schema = Schema(cls.params, owner=f"effect '{effect}'")
+    values = schema.defaults()
+    if preset:
+        values.update(read_preset(find_preset(effect, registry.entry(effect).folder, preset),
+                                  effect, schema))
+    values.update(schema.parse_assignments(params))
+    return values
