@@ -63,7 +63,21 @@ def build_parser() -> argparse.ArgumentParser:
     _add_render_args(p)
     p.add_argument("--poll", action="store_true", help="poll files instead of OS events")
     p.add_argument("--max-reloads", type=int, default=0, help=argparse.SUPPRESS)
+
+    _add_sweep_parsers(sub)
     return ap
+
+
+def _add_sweep_parsers(sub) -> None:
+    """``sweep`` and ``gallery`` (their logic lives in sweep.py and gallery.py)."""
+    from shaderplay.sweep import add_arguments
+
+    p = sub.add_parser("sweep", help="render a grid over one or two parameters as a contact "
+                                     "sheet (--param NAME=FROM:TO:N, NAME=* for choices)")
+    p.add_argument("effect")
+    _add_scene_args(p)
+    _add_render_args(p)
+    add_arguments(p)
 
 
 def cmd_list(args) -> int:
@@ -134,6 +148,11 @@ def cmd_watch(args) -> int:
     return run_watch(args)
 
 
+def cmd_sweep(args) -> int:
+    from shaderplay.sweep import run_sweep
+    return run_sweep(args)
+
+
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     logging.basicConfig(level=logging.INFO if args.verbose else logging.WARNING,
@@ -141,7 +160,7 @@ def main(argv: list[str] | None = None) -> int:
     if args.command is None:
         args = build_parser().parse_args(["run", *(argv or sys.argv[1:])])
     handler = {"list": cmd_list, "render": cmd_render, "info": cmd_info, "run": cmd_run,
-               "watch": cmd_watch}[args.command]
+               "watch": cmd_watch, "sweep": cmd_sweep}[args.command]
     t0 = _time.perf_counter()
     try:
         return handler(args)
