@@ -59,6 +59,27 @@ class Target:
     filter: str = "linear"
 
 
+@dataclass(frozen=True)
+class Bake:
+    """A per-mesh precomputation (ambient occlusion, curvature...) run once and cached on disk.
+
+    ``method`` names a generator method of the effect, ``method(job)``: it yields progress in
+    [0, 1] between chunks of work and returns the result (an ndarray or a dict of arrays).
+    The result is keyed by a hash of the mesh, the values of the ``params`` listed here, the
+    effect's name and ``version`` (bump it when the algorithm changes): a change of a listed
+    parameter restarts the bake, any other parameter does not. With ``attribute``, a
+    per-vertex result is bound as that vertex attribute (``in float in_ao;``) in every program
+    that declares it (ones while the bake runs). See :mod:`shaderplay.bake`.
+    """
+
+    name: str
+    method: str
+    params: tuple[str, ...] = ()
+    attribute: str | None = None
+    version: int = 1
+    label: str = ""
+
+
 class Effect:
     """Base class of every effect plugin (built-in or third-party, loaded the same way)."""
 
@@ -69,6 +90,8 @@ class Effect:
     params: ClassVar[list[Param]] = []
     programs: ClassVar[dict[str, Program]] = {}
     targets: ClassVar[list[Target]] = []
+    #: cached per-mesh precomputations (:class:`Bake`), read in render() with ``frame.bake(name)``
+    bakes: ClassVar[list[Bake]] = []
     #: the effect samples mesh UVs; on a mesh without UVs the host says so
     needs_uvs: ClassVar[bool] = False
     #: uses GL_TRIANGLES_ADJACENCY indices (built once per mesh on request)

@@ -459,6 +459,7 @@ class Panels:
         if self._panel_window("Effect##panel", x, y, w, hgt, True):
             self._effect_section()
             self._reload_section()
+            self._bake_section()
             self._presets_section()
             self._params_section()
             self._splitter("left", x + w, y, hgt)
@@ -547,6 +548,32 @@ class Panels:
             for n in notes:
                 imgui.text_colored(ACCENT, f"{icon('dot', '-')} {n}")
             imgui.pop_text_wrap_pos()
+
+    def _bake_section(self) -> None:
+        """A progress bar with ETA and Cancel for each running bake; Restart after Cancel."""
+        states = getattr(self.host, "bake_states", lambda: [])()
+        for st in states:
+            name = st.spec.name
+            if st.status == "running":
+                eta = st.eta()
+                text = f"{st.label} {100 * st.progress:.0f}%" + \
+                    (f"  ETA {eta:.0f} s" if eta is not None else "")
+                imgui.progress_bar(st.progress, imgui.ImVec2(-90, 0), text)
+                self.rects[f"bake.progress.{name}"] = _rect()
+                imgui.same_line()
+                if imgui.button(f"Cancel##bake.cancel.{name}", imgui.ImVec2(-_FLT_MIN_WIDTH, 0)):
+                    self.host.cancel_bake(name)
+                self.rects[f"bake.cancel.{name}"] = _rect()
+                imgui.set_item_tooltip("Stop this bake (the effect shows its fallback)")
+            elif st.status == "cancelled":
+                imgui.text_disabled(f"{st.label}: bake cancelled")
+                imgui.same_line()
+                if imgui.button(f"Restart##bake.restart.{name}"):
+                    self.host.restart_bake(name)
+                self.rects[f"bake.restart.{name}"] = _rect()
+            else:
+                self.rects.pop(f"bake.progress.{name}", None)
+                self.rects.pop(f"bake.cancel.{name}", None)
 
     def _errors_box(self, errors: list[Any]) -> None:
         """The located errors: file:line, message, the source line, a traceback on demand."""

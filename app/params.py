@@ -413,14 +413,16 @@ class Schema:
         """uniform name -> value ready for upload (textures excluded: the host binds them)."""
         return {p.uniform: p.uniform_value(values[p.id]) for p in self if p.type != "texture"}
 
-    def check_program(self, active: Mapping[str, str]) -> list[str]:
+    def check_program(self, active: Mapping[str, str], skip: Iterable[str] = ()) -> list[str]:
         """Warnings for declared parameters with no active uniform or a different GLSL type.
 
-        ``active`` maps each active uniform's name to its GLSL type name.
+        ``active`` maps each active uniform's name to its GLSL type name; parameters in
+        ``skip`` (read by the host, e.g. a bake's listed parameters) need no uniform.
         """
         warnings = []
+        skip = set(skip)
         for p in self:
-            if p.extra.get("host_only"):
+            if p.extra.get("host_only") or (p.id in skip and p.uniform not in active):
                 continue
             if p.uniform not in active:
                 warnings.append(

@@ -43,6 +43,30 @@ class GpuMesh:
         self.ibo = ctx.buffer(mesh.faces.astype(np.uint32).tobytes())
         self.ibo_adj = None
         self._vaos: dict[tuple[int, str], Any] = {}
+        #: extra per-vertex attributes by name: (buffer, format, what it was made from)
+        self.extra: dict[str, tuple[Any, str, Any]] = {}
+
+    def set_attribute(self, name: str, data: np.ndarray, source: Any = None) -> None:
+        """Bind ``data`` (V,) or (V, 1..4) float32 as vertex attribute ``name`` in every
+        program that declares it (VAOs are rebuilt)."""
+        a = np.ascontiguousarray(data, dtype=np.float32)
+        if a.ndim == 1:
+            a = a[:, None]
+        if a.ndim != 2 or len(a) != self.mesh.vertex_count or not 1 <= a.shape[1] <= 4:
+            raise ValueError(f"attribute {name!r}: expected ({self.mesh.vertex_count}, 1..4) "
+                             f"floats, got shape {np.shape(data)}")
+        old = self.extra.pop(name, None)
+        if old is not None:
+            old[0].release()
+        self.extra[name] = (self.ctx.buffer(a.tobytes()), f"{a.shape[1]}f", source)
+        for _, v in self._vaos.values():
+            v.release()
+        self._vaos.clear()
+
+    def attribute_source(self, name: str) -> Any:
+        """What attribute ``name`` was last made from (``source`` of :meth:`set_attribute`)."""
+        e = self.extra.get(name)
+        return None if e is None else e[2]
 
     def vao(self, program: Any, mode: str) -> Any:
         # keyed by the Python object, which the cache keeps alive: a GL name (glo) is reused
@@ -53,6 +77,7 @@ class GpuMesh:
                 self.ibo_adj = self.ctx.buffer(self.mesh.adjacency().astype(np.uint32).tobytes())
             fmt = {"in_position": "3f", "in_normal": "3f", "in_uv": "2f"}
             content = [(self.vbos[n], fmt[n], n) for n in fmt if n in program]
+            content += [(buf, f, n) for n, (buf, f, _) in self.extra.items() if n in program]
             index = {"triangles": self.ibo, "adjacency": self.ibo_adj}.get(mode)
             self._vaos[key] = (program, self.ctx.vertex_array(program, content,
                                                               index_buffer=index,
@@ -67,7 +92,8 @@ class GpuMesh:
         for _, v in self._vaos.values():
             v.release()
         self._vaos.clear()
-        for b in [*self.vbos.values(), self.ibo, self.ibo_adj]:
+        for b in [*self.vbos.values(), self.ibo, self.ibo_adj,
+                  *(e[0] for e in self.extra.values())]:
             if b is not None:
                 b.release()
 
@@ -138,6 +164,8 @@ class EffectRuntime:
         self.warnings: list[str] = []
         self.textures: dict[str, Any] = {}
         self.targets: dict[str, RenderTarget] = {}
+        from shaderplay.bake import Bakes
+        self.bakes = Bakes(self)
 
     # --- programs --------------------------------------------------------------------------
     def shader_path(self, name: str) -> Path:
@@ -187,7 +215,8 @@ class EffectRuntime:
                     active[name] = _GL_TYPE_NAMES.get(gl_type, str(gl_type))
         if not self.programs:
             return []
-        return self.schema.check_program(active)
+        baked = {p for b in getattr(self.effect, "bakes", []) for p in b.params}
+        return self.schema.check_program(active, skip=baked)
 
     @property
     def files(self) -> list[Path]:
@@ -225,6 +254,7 @@ class EffectRuntime:
         return rt
 
     def release(self) -> None:
+        self.bakes.release()
         for p in self.programs.values():
             self.renderer.forget_program(p)
             p.release()
@@ -319,6 +349,12 @@ class Frame:
 
     def texture(self, name: str) -> Any:
         return self.runtime.texture(name)
+
+    def bake(self, name: str) -> Any:
+        """The result of the effect's :class:`~shaderplay.effect.Bake` ``name`` for this mesh
+        and the bake's listed values (see :mod:`shaderplay.bake`): headless it is computed (or
+        loaded from the cache) before this returns; in the window it is None until done."""
+        return self.runtime.bakes.get(self, name)
 
     # --- drawing -------------------------------------------------------------------------
     def use(self, target: RenderTarget | None = None) -> RenderTarget:
@@ -462,6 +498,9 @@ class Renderer:
         #: where composed effects (:meth:`Frame.draw_effect`) come from; discovered when unset
         self.registry: Any = None
         self._composed: dict[str, EffectRuntime] = {}
+        #: "block": a bake runs to the end when asked for (headless); "chunked": a little
+        #: each frame (the window sets this), see shaderplay.bake
+        self.bake_mode = "block"
         self.present = build_program(ctx, {"vertex": GLSL_DIR / "fullscreen.vert",
                                            "fragment": GLSL_DIR / "present.frag"}).program
 
@@ -524,6 +563,7 @@ class Renderer:
         """Run the effect into the linear output, then encode to sRGB into ``dest_fbo``."""
         out = self.output_target(size)
         frame = Frame(self, runtime, values, self.gpu_mesh(mesh), scene, tuple(size), time, out)
+        runtime.bakes.bind_attributes(frame)
         runtime.effect.render(frame)
         self.present_to(dest_fbo, dest_viewport or (0, 0, *size))
         return frame

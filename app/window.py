@@ -217,6 +217,7 @@ class ShaderplayApp(mglw.WindowConfig):
 
         self.opts = options or AppOptions(effect="brick")
         self.renderer = Renderer(ctx)
+        self.renderer.bake_mode = "chunked"  # bakes advance between frames (shaderplay.bake)
         # only what the first frame needs: the entry-point scan waits for the effect browser
         self.registry = self.opts.registry or discover(self.opts.effects_dirs,
                                                        want=self.opts.effect)
@@ -337,6 +338,17 @@ class ShaderplayApp(mglw.WindowConfig):
     def effect_description(self) -> str:
         """Description of the running effect."""
         return self.live.effect.description
+
+    def bake_states(self) -> list[Any]:
+        """The running effect's bakes (running, done, cancelled), for the GUI's progress bars."""
+        rt = getattr(self.live, "runtime", None)
+        return list(rt.bakes.states.values()) if rt is not None else []
+
+    def cancel_bake(self, name: str) -> None:
+        self.live.runtime.bakes.cancel(name)
+
+    def restart_bake(self, name: str) -> None:
+        self.live.runtime.bakes.restart(name)
 
     def effect_animated(self) -> bool:
         """Whether the running effect uses time."""

@@ -17,6 +17,8 @@ _CACHE = tempfile.mkdtemp(prefix="shaderplay-mesa-cache-")
 os.environ["MESA_SHADER_CACHE_DIR"] = _CACHE
 # never read or write the user's real presets
 os.environ["XDG_CONFIG_HOME"] = tempfile.mkdtemp(prefix="shaderplay-config-")
+# bakes (shaderplay.bake) cache into a private folder, never the user's ~/.cache
+os.environ["XDG_CACHE_HOME"] = tempfile.mkdtemp(prefix="shaderplay-cache-")
 
 import pytest  # noqa: E402
 
