@@ -79,6 +79,12 @@ def _add_sweep_parsers(sub) -> None:
     _add_render_args(p)
     add_arguments(p)
 
+    from shaderplay.gallery import add_arguments as add_gallery_arguments
+
+    p = sub.add_parser("gallery", help="every effect x preset as PNGs, a contact sheet per "
+                                       "effect and an index.html")
+    add_gallery_arguments(p)
+
 
 def cmd_list(args) -> int:
     from shaderplay.params import Schema
@@ -153,6 +159,11 @@ def cmd_sweep(args) -> int:
     return run_sweep(args)
 
 
+def cmd_gallery(args) -> int:
+    from shaderplay.gallery import run_gallery
+    return run_gallery(args)
+
+
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     logging.basicConfig(level=logging.INFO if args.verbose else logging.WARNING,
@@ -160,7 +171,8 @@ def main(argv: list[str] | None = None) -> int:
     if args.command is None:
         args = build_parser().parse_args(["run", *(argv or sys.argv[1:])])
     handler = {"list": cmd_list, "render": cmd_render, "info": cmd_info, "run": cmd_run,
-               "watch": cmd_watch, "sweep": cmd_sweep}[args.command]
+               "watch": cmd_watch, "sweep": cmd_sweep,
+               "gallery": cmd_gallery}[args.command]
     t0 = _time.perf_counter()
     try:
         return handler(args)

@@ -1,0 +1,92 @@
+"""`shaderplay gallery`: every effect x preset as PNGs, a sheet per effect and an index.html
+whose commands reproduce each image pixel for pixel."""
+
+from __future__ import annotations
+
+import html
+import json
+import re
+import shlex
+from pathlib import Path
+
+import numpy as np
+import pytest
+from PIL import Image
+from shaderplay.cli import main
+
+ROOT = Path(__file__).resolve().parents[1]
+EFFECTS = ("brick", "shrink")
+
+
+def presets(effect: str) -> list[str]:
+    return sorted(p.stem for p in (ROOT / "effects" / effect / "presets").glob("*.json"))
+
+
+@pytest.fixture(scope="module")
+def gallery(tmp_path_factory):
+    out = tmp_path_factory.mktemp("gallery") / "g"
+    argv = ["gallery", "--out", str(out), "--size", "48x48"]
+    for e in EFFECTS:
+        argv += ["--effect", e]
+    assert main(argv) == 0
+    return out
+
+
+def commands(index: str) -> dict[str, str]:
+    """image path -> the command printed under it."""
+    figs = re.findall(r'<figure><a href="([^"]+)">.*?<pre>(.*?)</pre>', index, re.S)
+    return {html.unescape(src): html.unescape(cmd) for src, cmd in figs}
+
+
+def test_every_effect_and_preset_has_an_image_with_metadata(gallery):
+    for e in EFFECTS:
+        for p in presets(e):
+            im = Image.open(gallery / e / f"{p}.png")
+            assert im.size == (48, 48)
+            assert im.text["shaderplay:effect"] == e and im.text["shaderplay:preset"] == p
+            params = json.loads(im.text["shaderplay:params"])
+            assert ("brick_color" in params) == (e == "brick")
+        sheet = Image.open(gallery / f"{e}.png")
+        assert sheet.size[0] >= len(presets(e)) * 48
+    assert Image.open(gallery / "gallery.png").size[0] == 2 * 48  # one tile per effect
+
+
+def test_index_lists_parameters_and_reproducing_commands(gallery, tmp_path):
+    index = (gallery / "index.html").read_text()
+    for pid in ("brick_color", "color_noise_frequency", "shrink"):
+        assert f"<code>{pid}</code>" in index
+    cmds = commands(index)
+    assert sorted(cmds) == sorted(f"{e}/{p}.png" for e in EFFECTS for p in presets(e))
+    for rel in ("brick/old-wall.png", "shrink/confetti.png"):
+        argv = shlex.split(cmds[rel])
+        assert argv[:2] == ["shaderplay", "render"]
+        out = tmp_path / Path(rel).name
+        i = argv.index("--out")
+        argv[i + 1] = str(out)
+        assert main(argv[1:]) == 0
+        assert np.array_equal(np.asarray(Image.open(out).convert("RGB")),
+                              np.asarray(Image.open(gallery / rel).convert("RGB")))
+
+
+def test_gallery_shards_cover_every_image_once(tmp_path):
+    out = tmp_path / "g"
+    argv = ["gallery", "--out", str(out), "--size", "16x16", "--effect", "brick",
+            "--mesh", "sphere", "--mesh", "cube"]
+    parts = []
+    for i in (1, 2, 3):
+        before = set(out.rglob("*.png")) if out.exists() else set()
+        assert main([*argv, "--shard", f"{i}/3"]) == 0
+        parts.append(set(out.rglob("*.png")) - before)
+    n = 2 * len(presets("brick"))
+    assert sum(len(p) for p in parts) == n and len(set().union(*parts)) == n
+    assert not (out / "index.html").exists()
+    stamps = {p: p.stat().st_mtime_ns for p in out.rglob("*.png")}
+    assert main(argv) == 0
+    assert (out / "index.html").is_file() and (out / "brick.png").is_file()
+    assert all(p.stat().st_mtime_ns == t for p, t in stamps.items())  # reused
+
+
+def test_unknown_effect_is_one_line_error(tmp_path, capsys):
+    assert main(["gallery", "--out", str(tmp_path / "g"), "--effect", "nope"]) == 2
+    err = capsys.readouterr().err
+    assert "nope" in err and len(err.strip().splitlines()) == 1
