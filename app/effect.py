@@ -46,6 +46,9 @@ class Target:
     depth-only target); ``layers`` > 0 makes each attachment a 2D texture array for layered
     rendering (``gl_Layer`` in a geometry shader); ``scale`` is relative to the output size
     unless ``size`` fixes it. Depth is a depth *texture* with comparison off, so it can be sampled.
+    ``cube=True`` makes a cube map (square ``size``): ``color`` is a ``samplerCube``, ``depth`` a
+    depth cube map; a geometry shader draws all six faces in one pass (``gl_Layer``), or
+    ``rt.face(i)`` one. Layered targets with depth get a depth 2D array (``sampler2DArray``).
     """
 
     name: str
@@ -57,6 +60,14 @@ class Target:
     scale: float = 1.0
     size: tuple[int, int] | None = None
     filter: str = "linear"
+    cube: bool = False
+
+    def __post_init__(self) -> None:
+        if self.cube and (self.size is None or self.size[0] != self.size[1]):
+            raise ValueError(f"cube-map Target {self.name!r} needs a square size=(S, S), "
+                             f"not {self.size}")
+        if self.cube and self.layers:
+            raise ValueError(f"Target {self.name!r}: cube=True has six layers; drop layers=")
 
 
 @dataclass(frozen=True)

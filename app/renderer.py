@@ -121,6 +121,9 @@ class RenderTarget:
 
 def make_target(ctx: Any, spec: Target, size: tuple[int, int]) -> RenderTarget:
     """Allocate a target's textures and framebuffer."""
+    if spec.cube or (spec.layers and spec.depth):  # raw-GL framebuffers (app/cubemaps.py)
+        from shaderplay.cubemaps import make_layered_target
+        return make_layered_target(ctx, spec, size)
     w, h = size
     colors = []
     for _ in range(spec.count):
@@ -355,6 +358,18 @@ class Frame:
         and the bake's listed values (see :mod:`shaderplay.bake`): headless it is computed (or
         loaded from the cache) before this returns; in the window it is None until done."""
         return self.runtime.bakes.get(self, name)
+
+    def cubemap(self, source: Any, size: int = 256) -> Any:
+        """An environment cube map: "sky" | "studio" | "checker" | an equirectangular image |
+        six face images (+X -X +Y -Y +Z -Z); cached, released with the effect (app/cubemaps.py)."""
+        from shaderplay.cubemaps import environment
+        return environment(self.runtime, source, size)
+
+    def cube_views(self, center: Any = (0.0, 0.0, 0.0), near: float = 0.05,
+                   far: float = 50.0) -> tuple[list[np.ndarray], np.ndarray]:
+        """Six view matrices out of ``center`` (+X -X +Y -Y +Z -Z) and their 90° projection."""
+        from shaderplay.cubemaps import cube_views
+        return cube_views(center, near, far)
 
     # --- drawing -------------------------------------------------------------------------
     def use(self, target: RenderTarget | None = None) -> RenderTarget:
