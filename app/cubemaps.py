@@ -206,16 +206,9 @@ def _bake(ctx: Any, defines: dict[str, Any], size: int, equirect: np.ndarray | N
 
 def _resolve(name: str, folder: Path) -> Path:
     from shaderplay.paths import ASSETS_DIR
+    from shaderplay.textures import resolve_texture
 
-    for base in (folder, ASSETS_DIR / "environments", ASSETS_DIR):
-        p = Path(base) / name
-        if p.is_file():
-            return p
-    p = Path(name).expanduser()
-    if p.is_file():
-        return p
-    raise UserError(f"environment image '{name}' not found in {folder}, "
-                    f"{ASSETS_DIR / 'environments'} or {ASSETS_DIR}.")
+    return resolve_texture(name, [folder, ASSETS_DIR / "environments"])
 
 
 def _read_linear(path: Path) -> np.ndarray:
