@@ -5,6 +5,7 @@ the shared headless session."""
 from __future__ import annotations
 
 import os
+import select
 import shutil
 import subprocess
 import tempfile
@@ -51,33 +52,40 @@ def shared_model(name: str) -> Path:
     return p
 
 
-def _free_display() -> int:
-    for n in range(120, 260):
-        if not Path(f"/tmp/.X{n}-lock").exists() and not Path(f"/tmp/.X11-unix/X{n}").exists():
-            return n
-    raise RuntimeError("no free X display number")
-
-
 @pytest.fixture
 def xvfb():
-    """A private Xvfb display (CI installs Xvfb: there a missing Xvfb is a failure, not a skip)."""
+    """A private Xvfb display (CI installs Xvfb: there a missing Xvfb is a failure, not a skip).
+
+    Xvfb picks a free display number itself and writes it to a pipe (``-displayfd``) once it
+    accepts connections, so parallel test workers (pytest-xdist) never race for one number.
+    """
     if shutil.which("Xvfb") is None:
         if os.environ.get("CI"):
             pytest.fail("Xvfb is not installed but CI is set: .ci/run must apt-get install xvfb")
         pytest.skip("Xvfb is not installed (apt-get install -y xvfb xdotool) - the real-window "
                     "tests need an X server")
-    n = _free_display()
-    proc = subprocess.Popen(["Xvfb", f":{n}", "-screen", "0", "1400x900x24", "-nolisten", "tcp"],
+    read_fd, write_fd = os.pipe()
+    proc = subprocess.Popen(["Xvfb", "-displayfd", str(write_fd), "-screen", "0", "1400x900x24",
+                             "-nolisten", "tcp"], pass_fds=(write_fd,),
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    sock = Path(f"/tmp/.X11-unix/X{n}")
-    for _ in range(200):
-        if sock.exists() or proc.poll() is not None:
-            break
-        time.sleep(0.05)
-    if proc.poll() is not None or not sock.exists():
+    os.close(write_fd)
+    number = b""
+    deadline = time.monotonic() + 15
+    with os.fdopen(read_fd, "rb", buffering=0) as pipe:
+        while not number.endswith(b"\n") and time.monotonic() < deadline:
+            if not select.select([pipe], [], [], 0.1)[0]:
+                if proc.poll() is not None:
+                    break
+                continue
+            chunk = pipe.read(16)
+            if not chunk:
+                break
+            number += chunk
+    if not number.strip().isdigit():
         proc.kill()
-        pytest.fail(f"Xvfb :{n} did not start")
-    yield f":{n}"
+        proc.wait()
+        pytest.fail("Xvfb did not start (it reported no display number)")
+    yield f":{int(number)}"
     proc.terminate()
     try:
         proc.wait(5)

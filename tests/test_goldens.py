@@ -7,6 +7,7 @@ every image that changed before committing it).
 from __future__ import annotations
 
 import json
+import os
 
 import numpy as np
 import pytest
@@ -81,7 +82,10 @@ def test_golden(session, regen, name, preset):
     if regen:
         path.parent.mkdir(parents=True, exist_ok=True)
         Image.fromarray(img).save(path)
-        RENDERER_FILE.write_text(json.dumps(current_renderer(session.renderer.ctx), indent=2) + "\n")
+        # atomically: parallel workers (pytest-xdist) regenerate at the same time
+        tmp = RENDERER_FILE.with_name(f".{RENDERER_FILE.name}.{os.getpid()}.tmp")
+        tmp.write_text(json.dumps(current_renderer(session.renderer.ctx), indent=2) + "\n")
+        os.replace(tmp, RENDERER_FILE)
         return
     ok, why = same_renderer(session.renderer.ctx)
     if not ok:
