@@ -354,21 +354,21 @@ class Bakes:
 
     # --- attributes ------------------------------------------------------------------------
     def _bind(self, frame: Any, st: BakeState) -> None:
-        gm = frame.mesh
+        store = frame._attrs  # the runtime's vertex data for this mesh
+        n = store.mesh.vertex_count
         name = st.spec.attribute
         data = st.result if st.status == "done" else None
         if isinstance(data, dict):
             data = data.get(name, next(iter(data.values()), None))
-        if data is not None and len(data) != gm.mesh.vertex_count:
+        if data is not None and len(data) != n:
             raise EffectError(f"bake {st.spec.name!r}: a result of {len(data)} rows cannot be "
-                              f"attribute {name!r} of a mesh with {gm.mesh.vertex_count} "
-                              "vertices")
+                              f"attribute {name!r} of a mesh with {n} vertices")
         source = data if data is not None else "placeholder"
-        if gm.attribute_source(name) is source:
+        if name in store.arrays and store.sources.get(name) is source:
             return
         if data is None:
-            data = np.ones(gm.mesh.vertex_count, np.float32)
-        gm.set_attribute(name, np.asarray(data, np.float32), source=source)
+            data = np.ones(n, np.float32)
+        store.set(name, np.asarray(data, np.float32), source=source)
 
     def release(self) -> None:
         for st in self.states.values():

@@ -111,6 +111,8 @@ def cmd_list(args) -> int:
         print(f"{name:<{width}}  {desc}")
     for prob in reg.problems:
         print(f"warning: {prob}", file=sys.stderr)
+    for note in reg.notes:
+        print(f"note: {note}", file=sys.stderr)
     return 0
 
 
@@ -124,6 +126,8 @@ def cmd_render(args) -> int:
     reg = discover(args.effects_dir, want=args.effect)
     for prob in reg.problems:
         print(f"warning: {prob}", file=sys.stderr)
+    for note in reg.notes:
+        print(f"note: {note}", file=sys.stderr)
     values = resolve_values(reg, args.effect, args.param, args.preset)
     out = output_path(args.out, args.effect)
     session = Session(reg)

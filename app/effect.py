@@ -19,23 +19,33 @@ from typing import TYPE_CHECKING, Any, ClassVar
 from shaderplay.params import Param
 
 if TYPE_CHECKING:  # pragma: no cover
-    from shaderplay.renderer import Frame  # noqa: F401
+    from shaderplay.attributes import MeshData
+    from shaderplay.renderer import Frame
 
 
 @dataclass(frozen=True)
 class Program:
     """Shader files of one program, relative to the effect's folder (or ``app/glsl/``)."""
 
-    vertex: str
+    vertex: str | None = None
     fragment: str | None = None
     geometry: str | None = None
     defines: Mapping[str, Any] = field(default_factory=dict)
     #: transform-feedback outputs (for tests that capture geometry-shader output)
     varyings: tuple[str, ...] = ()
+    #: a compute shader (alone: ``Program(compute="bake.comp")``), run with ``frame.dispatch``
+    compute: str | None = None
+
+    def __post_init__(self) -> None:
+        if self.compute and (self.vertex or self.fragment or self.geometry):
+            raise ValueError("a Program is either a compute shader or vertex/geometry/fragment "
+                             "stages, not both")
+        if not self.compute and not self.vertex:
+            raise ValueError("a Program needs a vertex shader (or compute=...)")
 
     def stages(self) -> dict[str, str]:
         return {s: f for s, f in (("vertex", self.vertex), ("geometry", self.geometry),
-                                  ("fragment", self.fragment)) if f}
+                                  ("fragment", self.fragment), ("compute", self.compute)) if f}
 
 
 @dataclass(frozen=True)
@@ -121,3 +131,7 @@ class Effect:
 
     def on_load(self) -> None:
         """Called once after the programs are built (cache CPU-side data here)."""
+
+    def on_mesh(self, mesh: MeshData) -> None:
+        """Called when the effect meets a mesh (the first frame, and every mesh change), before
+        it draws on it: attach per-vertex data here with ``mesh.set_attribute(name, array)``."""

@@ -125,7 +125,19 @@ class Session:
         from shaderplay.scene import Camera
 
         scene = scene or Scene(camera=Camera.of(rt.effect, m))
-        self.renderer.render(rt, vals, m, scene, size, time, dest)
+        try:
+            self.renderer.render(rt, vals, m, scene, size, time, dest)
+        except UserError:
+            raise
+        except Exception as e:  # the plugin's render() raised: one located message, no traceback
+            from shaderplay.errors import EffectError
+            from shaderplay.reload import python_error
+
+            err = python_error(e, rt.folder, "render", f"render raised {type(e).__name__}: {e}")
+            text = err.headline()
+            if err.source_line:
+                text += f"\n    {err.line} | {err.source_line.strip()}"
+            raise EffectError(text) from None
         if linear:
             out = self.renderer.output_target(size)
             data = out.color.read()

@@ -48,9 +48,18 @@ class Registry:
 
     entries: dict[str, PluginEntry] = field(default_factory=dict)
     problems: list[str] = field(default_factory=list)
+    #: choices made that the user should know of (an explicit folder replacing an installed copy)
+    notes: list[str] = field(default_factory=list)
 
     def add(self, entry: PluginEntry) -> None:
         other = self.entries.get(entry.name)
+        explicit = entry.origin.startswith(("--effects-dir", "$"))
+        if other is not None and explicit and other.origin.startswith("entry point"):
+            # the folder the user named beats an installed copy of the same plugin
+            self.notes.append(f"effect '{entry.name}': using {entry.location()} instead of the "
+                              f"installed {other.location()}.")
+            self.entries[entry.name] = entry
+            return
         if other is not None:
             self.problems.append(f"effect '{entry.name}' is defined twice: {other.location()} "
                                  f"and {entry.location()}; the second was refused.")
@@ -141,10 +150,35 @@ def _add_entry_point(reg: Registry, ep: Any) -> None:
     reg.add(PluginEntry(ep.name, folder, f"entry point {ep.value}", class_name=attr or None))
 
 
+PLUGIN_PACKAGE = "shaderplay_plugins"
+
+
+def _plugin_package(name: str, folder: Path) -> str:
+    """Make ``folder`` an importable package ``shaderplay_plugins.<name>`` (fresh: its modules
+    are dropped first), so ``effect.py`` can ``from .helpers import f``."""
+    import types
+
+    if PLUGIN_PACKAGE not in sys.modules:
+        root = types.ModuleType(PLUGIN_PACKAGE, "Effect plugin folders, one package each.")
+        root.__path__ = []
+        sys.modules[PLUGIN_PACKAGE] = root
+    pkg_name = f"{PLUGIN_PACKAGE}.{name.replace('-', '_').replace('.', '_')}"
+    for m in [m for m in sys.modules if m == pkg_name or m.startswith(pkg_name + ".")]:
+        del sys.modules[m]
+    pkg = types.ModuleType(pkg_name, f"The effect plugin folder {folder}.")
+    pkg.__path__ = [str(folder)]
+    pkg.__package__ = pkg_name
+    pkg.__file__ = None
+    sys.modules[pkg_name] = pkg
+    return pkg_name
+
+
 def load_effect_class(name: str, folder: Path, class_name: str | None = None) -> type[Effect]:
-    """Import ``folder/effect.py`` by path (fresh each call) and return its Effect subclass."""
+    """Import ``folder/effect.py`` (fresh each call, with the folder as its package) and return
+    its Effect subclass."""
     path = folder / "effect.py"
-    mod_name = "shaderplay_effects." + name.replace("-", "_")
+    pkg_name = _plugin_package(name, folder)
+    mod_name = pkg_name + ".effect"
     try:
         spec = importlib.util.spec_from_file_location(mod_name, path)
         module = importlib.util.module_from_spec(spec)

@@ -12,15 +12,19 @@
 from __future__ import annotations
 
 import logging
+from collections.abc import Callable, Hashable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 import numpy as np
+from shaderplay import drawstate
+from shaderplay.attributes import AttributeStore, MeshData, mesh_key
 from shaderplay.effect import Effect, Target
 from shaderplay.errors import EffectError
 from shaderplay.meshes import Mesh
 from shaderplay.params import Schema
+from shaderplay.resources import ResourceCache, Sampler
 from shaderplay.scene import Scene, gl_bytes
 from shaderplay.shaders import GLSL_DIR, ProgramBuild, ShaderError, build_program
 
@@ -43,46 +47,42 @@ class GpuMesh:
         self.ibo = ctx.buffer(mesh.faces.astype(np.uint32).tobytes())
         self.ibo_adj = None
         self._vaos: dict[tuple[int, str], Any] = {}
-        #: extra per-vertex attributes by name: (buffer, format, what it was made from)
-        self.extra: dict[str, tuple[Any, str, Any]] = {}
 
-    def set_attribute(self, name: str, data: np.ndarray, source: Any = None) -> None:
-        """Bind ``data`` (V,) or (V, 1..4) float32 as vertex attribute ``name`` in every
-        program that declares it (VAOs are rebuilt)."""
-        a = np.ascontiguousarray(data, dtype=np.float32)
-        if a.ndim == 1:
-            a = a[:, None]
-        if a.ndim != 2 or len(a) != self.mesh.vertex_count or not 1 <= a.shape[1] <= 4:
-            raise ValueError(f"attribute {name!r}: expected ({self.mesh.vertex_count}, 1..4) "
-                             f"floats, got shape {np.shape(data)}")
-        old = self.extra.pop(name, None)
-        if old is not None:
-            old[0].release()
-        self.extra[name] = (self.ctx.buffer(a.tobytes()), f"{a.shape[1]}f", source)
-        for _, v in self._vaos.values():
-            v.release()
-        self._vaos.clear()
-
-    def attribute_source(self, name: str) -> Any:
-        """What attribute ``name`` was last made from (``source`` of :meth:`set_attribute`)."""
-        e = self.extra.get(name)
-        return None if e is None else e[2]
-
-    def vao(self, program: Any, mode: str) -> Any:
-        # keyed by the Python object, which the cache keeps alive: a GL name (glo) is reused
+    def vao(self, program: Any, mode: str, extra: AttributeStore | None = None) -> Any:
+        """The VAO of ``program`` for ``mode`` with the mesh's and ``extra``'s attributes bound
+        by name (an input the program doesn't declare is skipped). Unindexed — three vertices a
+        face — when the program declares a per-face attribute."""
+        names = extra.declared(program) if extra is not None else []
+        unindexed = extra is not None and extra.needs_unindexed(names)
+        if unindexed and mode != "triangles":
+            raise EffectError(f"per-face attributes ({', '.join(names)}) can only be drawn with "
+                              f"mode='triangles', not {mode!r}")
+        # keyed by the Python objects, which the cache keeps alive: a GL name (glo) is reused
         # after a release, and a stale VAO would silently bind the wrong program
-        key = (id(program), mode)
+        key = (id(program), mode, id(extra) if names else 0,
+               extra.version if names else 0)
         if key not in self._vaos:
+            for k in [k for k in self._vaos if k[:3] == key[:3]]:  # an older attribute version
+                self._vaos.pop(k)[1].release()
             if mode == "adjacency" and self.ibo_adj is None:
                 self.ibo_adj = self.ctx.buffer(self.mesh.adjacency().astype(np.uint32).tobytes())
             fmt = {"in_position": "3f", "in_normal": "3f", "in_uv": "2f"}
-            content = [(self.vbos[n], fmt[n], n) for n in fmt if n in program]
-            content += [(buf, f, n) for n, (buf, f, _) in self.extra.items() if n in program]
-            index = {"triangles": self.ibo, "adjacency": self.ibo_adj}.get(mode)
-            self._vaos[key] = (program, self.ctx.vertex_array(program, content,
-                                                              index_buffer=index,
-                                                              index_element_size=4))
+            if unindexed:
+                content = [(*extra.vbo(self.ctx, n, True), n)
+                           for n in [*fmt, *names] if n in program]
+                index = None
+            else:
+                content = [(self.vbos[n], fmt[n], n) for n in fmt if n in program]
+                content += [(*extra.vbo(self.ctx, n, False), n) for n in names]
+                index = {"triangles": self.ibo, "adjacency": self.ibo_adj}.get(mode)
+            vao = self.ctx.vertex_array(program, content, index_buffer=index,
+                                        index_element_size=4)
+            self._vaos[key] = (program, vao)
         return self._vaos[key][1]
+
+    def forget_store(self, store: AttributeStore) -> None:
+        for key in [k for k in self._vaos if k[2] == id(store)]:
+            self._vaos.pop(key)[1].release()
 
     def forget_program(self, program: Any) -> None:
         for key in [k for k in self._vaos if k[0] == id(program)]:
@@ -92,8 +92,7 @@ class GpuMesh:
         for _, v in self._vaos.values():
             v.release()
         self._vaos.clear()
-        for b in [*self.vbos.values(), self.ibo, self.ibo_adj,
-                  *(e[0] for e in self.extra.values())]:
+        for b in [*self.vbos.values(), self.ibo, self.ibo_adj]:
             if b is not None:
                 b.release()
 
@@ -169,6 +168,11 @@ class EffectRuntime:
         self.targets: dict[str, RenderTarget] = {}
         from shaderplay.bake import Bakes
         self.bakes = Bakes(self)
+        #: textures and buffers the effect made from arrays (by key; released with the runtime)
+        self.resources = ResourceCache(self.ctx, effect.name)
+        #: the mesh the effect last drew and the vertex data it attached to it
+        self._mesh: Mesh | None = None
+        self._store: AttributeStore | None = None
 
     # --- programs --------------------------------------------------------------------------
     def shader_path(self, name: str) -> Path:
@@ -256,6 +260,24 @@ class EffectRuntime:
             rt = self.targets[name] = make_target(self.ctx, spec, size)
         return rt
 
+    # --- the current mesh ------------------------------------------------------------------
+    def bind_mesh(self, mesh: Mesh) -> AttributeStore:
+        """The effect's vertex data for ``mesh``; on a new mesh the old one's data and per-mesh
+        resources are released and ``Effect.on_mesh`` runs."""
+        if self._mesh is not mesh or self._store is None:
+            self.release_mesh()
+            self._mesh, self._store = mesh, AttributeStore(mesh)
+            self.effect.on_mesh(MeshData(mesh, self._store))
+        return self._store
+
+    def release_mesh(self) -> None:
+        """Forget the current mesh's attributes and per-mesh resources (mesh change, reload)."""
+        if self._store is not None:
+            self.renderer.forget_store(self._store)
+            self._store.release()
+            self.resources.release_mesh(mesh_key(self._mesh))
+        self._mesh = self._store = None
+
     def release(self) -> None:
         self.bakes.release()
         for p in self.programs.values():
@@ -268,6 +290,8 @@ class EffectRuntime:
         for rt in self.targets.values():
             rt.release()
         self.targets.clear()
+        self.release_mesh()
+        self.resources.release()
 
 
 _GL_TYPE_NAMES = {0x1406: "float", 0x8B50: "vec2", 0x8B51: "vec3", 0x8B52: "vec4",
@@ -277,20 +301,30 @@ _GL_TYPE_NAMES = {0x1406: "float", 0x8B50: "vec2", 0x8B51: "vec3", 0x8B52: "vec4
 
 
 class Frame:
-    """What an effect draws with: its programs, targets, the mesh and standard uniforms."""
+    """What :meth:`Effect.render` draws with: the effect's programs and targets, the mesh, the
+    standard uniforms, host-owned resources made from arrays, and per-draw state.
+
+    Every draw takes its state as keywords (see :class:`~shaderplay.drawstate.DrawState`) and
+    restores the default afterwards, so nothing one draw sets leaks into the next.
+    """
 
     def __init__(self, renderer: Renderer, runtime: EffectRuntime, values: dict[str, Any],
                  mesh: GpuMesh, scene: Scene, size: tuple[int, int], time: float,
                  output: RenderTarget) -> None:
         self.renderer, self.runtime = renderer, runtime
+        #: the raw moderngl context: for reading, never for creating objects (they would leak)
         self.ctx = renderer.ctx
         self.values, self.mesh, self.scene = values, mesh, scene
         self.size, self.time, self.output = size, time, output
         self.effect = runtime.effect
+        self._attrs = runtime.bind_mesh(mesh.mesh)
+        #: the current mesh as the effect sees it (positions, faces, attached vertex data...)
+        self.mesh_data = MeshData(mesh.mesh, self._attrs)
         aspect = size[0] / size[1]
         self.model = scene.model
         self.view = scene.camera.view()
         self.proj = scene.camera.projection(aspect)
+        self.near, self.far = float(scene.camera.near), float(scene.camera.far)
         self.eye_world = scene.camera.eye()
         self._std = self._standard_uniforms()
         self._param_uniforms = runtime.schema.uniforms(values)
@@ -299,30 +333,38 @@ class Frame:
         m, v, p = self.model, self.view, self.proj
         mv = v @ m
         inv_m = np.linalg.inv(m)
+        inv_v, inv_p = np.linalg.inv(v), np.linalg.inv(p)
         eye_obj = (inv_m @ np.append(self.eye_world, 1.0))[:3]
         light = self.scene.light.dir_normalised()
         if self.scene.headlight:
-            light = (np.linalg.inv(v)[:3, :3] @ np.array([0.0, 0.0, 1.0]))
+            light = (inv_v[:3, :3] @ np.array([0.0, 0.0, 1.0]))
         light_obj = inv_m[:3, :3] @ light
         light_obj = light_obj / max(np.linalg.norm(light_obj), 1e-12)
         normal_m = np.linalg.inv(m[:3, :3]).T
+        w, h = self.size
         return {
             "u_model": gl_bytes(m), "u_view": gl_bytes(v), "u_proj": gl_bytes(p),
             "u_model_view": gl_bytes(mv), "u_mvp": gl_bytes(p @ mv),
             "u_normal_matrix": gl_bytes(normal_m),
+            "u_inv_view": gl_bytes(inv_v), "u_inv_proj": gl_bytes(inv_p),
+            "u_view_proj": gl_bytes(p @ v), "u_inv_view_proj": gl_bytes(inv_v @ inv_p),
+            "u_near": self.near, "u_far": self.far,
+            "u_viewport": (float(w), float(h)), "u_pixel_size": (1.0 / w, 1.0 / h),
             "u_eye_world": tuple(self.eye_world), "u_eye_obj": tuple(eye_obj),
             "u_light_dir": tuple(light), "u_light_dir_obj": tuple(light_obj),
             "u_light_color": tuple(float(c) for c in self.scene.light.color),
             "u_ambient": float(self.scene.light.ambient),
-            "u_time": float(self.time), "u_resolution": (float(self.size[0]), float(self.size[1])),
+            "u_time": float(self.time), "u_resolution": (float(w), float(h)),
             "u_has_uvs": int(self.mesh.mesh.has_uvs),
             "u_mesh_radius": float(self.mesh.mesh.radius()),
         }
 
     # --- resources -----------------------------------------------------------------------
-    def program(self, name: str, uniforms: dict[str, Any] | None = None,
-                textures: dict[str, Any] | None = None) -> Any:
-        """The effect's program ``name`` with standard, parameter and given uniforms set."""
+    def program(self, name: str, uniforms: Mapping[str, Any] | None = None,
+                textures: Mapping[str, Any] | None = None,
+                buffers: Mapping[str, Any] | None = None) -> Any:
+        """The effect's program ``name`` with standard, parameter and given uniforms set, the
+        parameter textures and ``textures`` bound to units, ``buffers`` bound to their blocks."""
         try:
             prog = self.runtime.programs[name]
         except KeyError:
@@ -340,6 +382,15 @@ class Frame:
                 tex.use(unit)
                 prog[uname].value = unit
                 unit += 1
+        for binding, (bname, buf) in enumerate((buffers or {}).items()):
+            if bname not in prog:
+                continue
+            block = prog[bname]
+            if type(block).__name__ == "StorageBlock":
+                buf.bind_to_storage_buffer(binding)
+            else:
+                buf.bind_to_uniform_block(binding)
+            block.binding = binding
         for src in (self._std, self._param_uniforms, uniforms or {}):
             for uname, value in src.items():
                 if uname in prog:
@@ -351,6 +402,8 @@ class Frame:
         return self.runtime.target(name, self.size)
 
     def texture(self, name: str) -> Any:
+        """A texture file of the effect's folder or ``assets/`` (8-bit, 16-bit or float,
+        loaded at its full precision as linear data, upright), loaded once."""
         return self.runtime.texture(name)
 
     def bake(self, name: str) -> Any:
@@ -371,7 +424,46 @@ class Frame:
         from shaderplay.cubemaps import cube_views
         return cube_views(center, near, far)
 
+    def texture_from_array(self, key: str, data: np.ndarray | Callable[[], np.ndarray], *,
+                           kind: str = "2d", sampler: Sampler | None = None,
+                           version: Hashable = None, per_mesh: bool = False) -> Any:
+        """A host-owned texture made from ``data`` (an array, or a callable returning one, called
+        only when the texture is (re)built). ``kind``: ``2d`` (H, W[, C]), ``2d_array`` and ``3d``
+        (L, H, W[, C]), ``cube`` (6, S, S[, C], faces +X -X +Y -Y +Z -Z). uint8 and uint16 are
+        normalised, float16/float32 kept. Built once per ``key``; rebuilt when ``version``
+        changes; ``per_mesh`` ties it to the current mesh (released when the mesh changes)."""
+        mk = self.mesh_data.key if per_mesh else None
+        return self.runtime.resources.texture(key, data, kind, sampler or Sampler(), version, mk)
+
+    def buffer(self, key: str, data: np.ndarray | Callable[[], np.ndarray], *,
+               version: Hashable = None, per_mesh: bool = False) -> Any:
+        """A host-owned GPU buffer with ``data``'s bytes (uniform or storage block contents;
+        the std140/std430 layout is the caller's), bound by block name with ``buffers=``."""
+        mk = self.mesh_data.key if per_mesh else None
+        return self.runtime.resources.buffer(key, data, version, mk)
+
+    def set_attribute(self, name: str, array: Any, per: str = "vertex") -> None:
+        """Attach a per-vertex (or per-face) array to the current mesh as input ``name``."""
+        self.mesh_data.set_attribute(name, array, per)
+
+    def read(self, target: RenderTarget | None = None, attachment: int = 0,
+             dtype: str = "f4") -> np.ndarray:
+        """A target's colour attachment as an (H, W, C) array, row 0 at the bottom."""
+        rt = target or self.output
+        tex = rt.colors[attachment]
+        comps = tex.components
+        raw = tex.read() if dtype == tex.dtype else rt.fbo.read(
+            components=comps, attachment=attachment, dtype=dtype)
+        np_dtype = {"f4": np.float32, "f2": np.float16, "f1": np.uint8}[dtype]
+        w, h = rt.size
+        return np.frombuffer(raw, np_dtype).reshape(h, w, comps).copy()
+
     # --- drawing -------------------------------------------------------------------------
+    @property
+    def draw_count(self) -> int:
+        """Draw calls (and dispatches) issued since this frame began."""
+        return self.renderer.draw_count
+
     def use(self, target: RenderTarget | None = None) -> RenderTarget:
         rt = target or self.output
         rt.fbo.use()
@@ -382,35 +474,52 @@ class Frame:
               depth: float = 1.0) -> None:
         """Clear a target (default: the output, to the scene background in linear light)."""
         rt = self.use(target)
+        drawstate.restore(self.ctx, rt.fbo)  # masks on: a clear always clears everything
         if color is None:
             color = (*self.renderer.background_linear(self.scene), 1.0)
         rt.fbo.clear(*(tuple(color) + (1.0,) * (4 - len(color))), depth=depth)
 
+    def _begin(self, target: RenderTarget | None, state: dict[str, Any],
+               depth_default: bool = True) -> RenderTarget:
+        st = drawstate.make_state(**{"depth_test": depth_default, **state})
+        rt = self.use(target)
+        drawstate.apply(self.ctx, rt.fbo, st)
+        self.renderer.draw_count += 1
+        return rt
+
+    def _end(self, rt: RenderTarget) -> None:
+        drawstate.restore(self.ctx, rt.fbo)
+
     def draw_mesh(self, program: str, target: RenderTarget | None = None, mode: str = "triangles",
-                  uniforms: dict[str, Any] | None = None, textures: dict[str, Any] | None = None,
-                  depth_test: bool = True, cull: bool = False, blend: bool = False,
-                  instances: int = 1, stride: int = 1) -> None:
+                  uniforms: Mapping[str, Any] | None = None,
+                  textures: Mapping[str, Any] | None = None,
+                  buffers: Mapping[str, Any] | None = None, instances: int = 1,
+                  stride: int = 1, **state: Any) -> None:
         """Draw the scene's mesh with one of the effect's programs.
 
         ``mode``: ``triangles``; ``adjacency`` (GL_TRIANGLES_ADJACENCY, six indices a face, for
-        geometry shaders); ``points`` (one point per vertex).
+        geometry shaders); ``points`` (one point per vertex). ``instances`` > 1 draws the mesh
+        that many times in one call (``gl_InstanceID``). ``state``: ``cull``, ``depth_test``,
+        ``depth_func``, ``depth_write``, ``blend``, ``color_mask``, ``polygon_offset`` — for this
+        draw only.
         """
         import moderngl
 
         if mode not in _MODES:
             raise ValueError(f"draw mode {mode!r} is not one of {sorted(_MODES)}")
-        prog = self.program(program, uniforms, textures)
-        self.use(target)
-        self._state(depth_test, cull, blend)
-        vao = self.mesh.vao(prog, mode)
+        prog = self.program(program, uniforms, textures, buffers)
+        rt = self._begin(target, state)
+        vao = self.mesh.vao(prog, mode, self._attrs)
         gl_mode = {"triangles": moderngl.TRIANGLES, "adjacency": moderngl.TRIANGLES_ADJACENCY,
                    "points": moderngl.POINTS, "lines": moderngl.LINES}[mode]
-        vao.render(gl_mode, instances=instances)
-        self._state(True, False, False)
+        try:
+            vao.render(gl_mode, instances=instances)
+        finally:
+            self._end(rt)
 
     def capture_mesh(self, program: str, mode: str = "adjacency", record_bytes: int = 16,
                      max_records: int | None = None,
-                     uniforms: dict[str, Any] | None = None) -> tuple[bytes, int]:
+                     uniforms: Mapping[str, Any] | None = None) -> tuple[bytes, int]:
         """Run the mesh through a program with transform-feedback ``varyings`` (no rasterising).
 
         Returns the captured bytes (``record_bytes`` per output vertex) and the number of
@@ -423,7 +532,7 @@ class Frame:
             raise ValueError(f"draw mode {mode!r} is not one of {sorted(_MODES)}")
         prog = self.program(program, uniforms)
         self.use()
-        vao = self.mesh.vao(prog, mode)
+        vao = self.mesh.vao(prog, mode, self._attrs)
         m = self.mesh.mesh
         count = {"triangles": 3 * m.face_count, "adjacency": 6 * m.face_count,
                  "points": m.vertex_count, "lines": m.vertex_count}[mode]
@@ -445,7 +554,7 @@ class Frame:
         """Copy colour and depth of ``src`` (default: the output) into ``dst`` (same sizes)."""
         self.ctx.copy_framebuffer((dst or self.output).fbo, (src or self.output).fbo)
 
-    def draw_effect(self, name: str, values: dict[str, Any] | None = None) -> None:
+    def draw_effect(self, name: str, values: Mapping[str, Any] | None = None) -> None:
         """Render another effect's look into this frame's output (a base pass to draw over).
 
         ``values`` override that effect's defaults; its programs are built once per renderer.
@@ -458,39 +567,49 @@ class Frame:
         sub = Frame(self.renderer, rt, vals, self.mesh, self.scene, self.size, self.time,
                     self.output)
         rt.effect.render(sub)
-        self.use()
-        self._state(True, False, False)
+        drawstate.restore(self.ctx, self.use().fbo)
 
     def draw_fullscreen(self, program: str, target: RenderTarget | None = None,
-                        uniforms: dict[str, Any] | None = None,
-                        textures: dict[str, Any] | None = None, blend: bool = False) -> None:
-        """One full-screen triangle (the vertex shader makes it from gl_VertexID)."""
-        prog = self.program(program, uniforms, textures)
-        self.use(target)
-        self._state(False, False, blend)
-        self.renderer.empty_vao(prog).render(vertices=3)
-        self._state(True, False, False)
+                        uniforms: Mapping[str, Any] | None = None,
+                        textures: Mapping[str, Any] | None = None,
+                        buffers: Mapping[str, Any] | None = None, **state: Any) -> None:
+        """One full-screen triangle (the vertex shader makes it from gl_VertexID); no depth
+        test unless ``depth_test=True``."""
+        prog = self.program(program, uniforms, textures, buffers)
+        rt = self._begin(target, state, depth_default=False)
+        try:
+            self.renderer.empty_vao(prog).render(vertices=3)
+        finally:
+            self._end(rt)
 
     def draw_points(self, program: str, count: int, target: RenderTarget | None = None,
-                    uniforms: dict[str, Any] | None = None, blend: bool = False,
-                    depth_test: bool = True) -> None:
+                    uniforms: Mapping[str, Any] | None = None,
+                    textures: Mapping[str, Any] | None = None,
+                    buffers: Mapping[str, Any] | None = None, **state: Any) -> None:
         """``count`` attribute-less points (positions computed from gl_VertexID)."""
         import moderngl
 
-        prog = self.program(program, uniforms)
-        self.use(target)
-        self._state(depth_test, False, blend)
-        self.renderer.empty_vao(prog).render(moderngl.POINTS, vertices=count)
-        self._state(True, False, False)
+        prog = self.program(program, uniforms, textures, buffers)
+        rt = self._begin(target, state)
+        try:
+            self.renderer.empty_vao(prog).render(moderngl.POINTS, vertices=count)
+        finally:
+            self._end(rt)
 
-    def _state(self, depth: bool, cull: bool, blend: bool) -> None:
-        import moderngl
-
-        flags = (moderngl.DEPTH_TEST if depth else 0) | (moderngl.CULL_FACE if cull else 0) | \
-            (moderngl.BLEND if blend else 0)
-        self.ctx.enable_only(flags | moderngl.PROGRAM_POINT_SIZE)
-        if blend:
-            self.ctx.blend_func = moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA
+    def dispatch(self, program: str, groups: tuple[int, int, int] | int,
+                 uniforms: Mapping[str, Any] | None = None,
+                 textures: Mapping[str, Any] | None = None,
+                 buffers: Mapping[str, Any] | None = None) -> None:
+        """Run a compute program (``Program(compute=...)``) over ``groups`` work groups, then
+        make its writes visible to everything after it (a full memory barrier)."""
+        prog = self.program(program, uniforms, textures, buffers)
+        if not hasattr(prog, "run"):
+            raise ShaderError(f"effect {self.effect.name!r}: program {program!r} is not a "
+                              "compute shader (declare it as Program(compute=...))")
+        g = (groups, 1, 1) if isinstance(groups, int) else tuple(groups) + (1,) * (3 - len(groups))
+        self.renderer.draw_count += 1
+        prog.run(*g)
+        self.ctx.memory_barrier()
 
 
 def _set_uniform(member: Any, value: Any) -> None:
@@ -516,6 +635,8 @@ class Renderer:
         #: "block": a bake runs to the end when asked for (headless); "chunked": a little
         #: each frame (the window sets this), see shaderplay.bake
         self.bake_mode = "block"
+        #: draw calls issued in the current frame (reset by :meth:`render`)
+        self.draw_count = 0
         self.present = build_program(ctx, {"vertex": GLSL_DIR / "fullscreen.vert",
                                            "fragment": GLSL_DIR / "present.frag"}).program
 
@@ -525,6 +646,10 @@ class Renderer:
         entry = self._empty.pop(id(program), None)
         if entry is not None:
             entry[1].release()
+
+    def forget_store(self, store: AttributeStore) -> None:
+        for gm in self._meshes.values():
+            gm.forget_store(store)
 
     def effect_runtime(self, name: str) -> EffectRuntime:
         """Another effect's runtime for composing (built once; a build error raises)."""
@@ -577,6 +702,9 @@ class Renderer:
                dest_viewport: tuple[int, int, int, int] | None = None) -> Frame:
         """Run the effect into the linear output, then encode to sRGB into ``dest_fbo``."""
         out = self.output_target(size)
+        self.draw_count = 0
+        # every frame starts from the default state, whatever the last one (or a plugin) left
+        drawstate.restore(self.ctx, out.fbo)
         frame = Frame(self, runtime, values, self.gpu_mesh(mesh), scene, tuple(size), time, out)
         runtime.bakes.bind_attributes(frame)
         runtime.effect.render(frame)

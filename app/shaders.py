@@ -225,7 +225,10 @@ def build_program(ctx: Any, stages: dict[str, Path], defines: dict[str, Any] | N
     # watermarks, which is only safe where names are never reused: Mesa's allocator.
     mark = gl_name_mark() if _names_monotonic(ctx) else None
     try:
-        prog = ctx.program(**kwargs)
+        if "compute" in sources:
+            prog = ctx.compute_shader(sources["compute"].text)
+        else:
+            prog = ctx.program(**kwargs)
     except moderngl.Error as e:
         release_failed_program(mark)
         raise parse_error(str(e), sources) from None

@@ -36,6 +36,8 @@ def run_watch(args: Any) -> int:
     reg = discover(args.effects_dir)
     for prob in reg.problems:
         _say(f"warning: {prob}", err=True)
+    for note in reg.notes:
+        _say(f"note: {note}", err=True)
     values = resolve_values(reg, args.effect, args.param, args.preset)
     entry = reg.entry(args.effect)
     out = output_path(args.out, args.effect)

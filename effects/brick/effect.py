@@ -1,7 +1,6 @@
 """The lecture's procedural brick (Orange Book ch. 6), with the noisy steps 4-7 as parameters."""
 
-from shaderplay.effect import Effect, Program
-from shaderplay.params import Bool, Color, Enum, Float, Vec
+from shaderplay import Bool, Color, Effect, Enum, Float, Program, Vec
 
 
 class Brick(Effect):

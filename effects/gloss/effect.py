@@ -1,7 +1,6 @@
 """The lecture's gloss texture: Phong lighting with a specular coefficient r_s(u,v) from a map."""
 
-from shaderplay.effect import Effect, Program
-from shaderplay.params import Bool, Color, Enum, Float, Texture, Vec
+from shaderplay import Bool, Color, Effect, Enum, Float, Program, Texture, Vec
 
 MAPS = tuple(f"gloss/{n}.png" for n in (
     "splotches", "stripes", "checker", "scratches", "constant-white", "constant-grey",

@@ -3,8 +3,7 @@ normal (for spotting bad normals on real scans)."""
 
 from __future__ import annotations
 
-from shaderplay.effect import Effect, Program
-from shaderplay.params import Bool, Color, Enum, Float, Int
+from shaderplay import Bool, Color, Effect, Enum, Float, Int, Program
 
 SURFACES = ("phong", "toon", "flat", "normals", "fill")
 

@@ -2,8 +2,7 @@
 
 from __future__ import annotations
 
-from shaderplay.effect import Effect, Program
-from shaderplay.params import Color, Enum, Float, Int
+from shaderplay import Color, Effect, Enum, Float, Int, Program
 
 NOISE_TYPES = ("value", "gradient-cubic", "gradient-quintic", "simplex")
 

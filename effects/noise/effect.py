@@ -2,9 +2,7 @@
 
 from __future__ import annotations
 
-from shaderplay.effect import Effect, Program
-from shaderplay.params import Bool, Enum, Float, Int
-from shaderplay.renderer import Frame
+from shaderplay import Bool, Effect, Enum, Float, Frame, Int, Program
 
 TYPES = ("value", "gradient-cubic", "gradient-quintic", "simplex")
 VIEWS = ("slice", "graph", "mesh")

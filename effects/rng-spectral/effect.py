@@ -5,9 +5,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from shaderplay.effect import Effect, Program
-from shaderplay.params import Bool, Color, Enum, Float, Int
-from shaderplay.renderer import Frame
+from shaderplay import Bool, Color, Effect, Enum, Float, Frame, Int, Program
 from shaderplay.scene import Camera, gl_bytes, look_at
 
 GENERATORS = ("randu", "lcg", "sin-fract", "pcg")

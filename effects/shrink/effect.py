@@ -2,8 +2,7 @@
 
 from __future__ import annotations
 
-from shaderplay.effect import Effect, Program
-from shaderplay.params import Bool, Color, Enum, Float
+from shaderplay import Bool, Color, Effect, Enum, Float, Program
 
 
 class Shrink(Effect):

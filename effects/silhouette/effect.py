@@ -3,8 +3,7 @@ GL_TRIANGLES_ADJACENCY that draws the edges between front- and back-facing trian
 
 from __future__ import annotations
 
-from shaderplay.effect import Effect, Program, Target
-from shaderplay.params import Bool, Color, Enum, Float, Int
+from shaderplay import Bool, Color, Effect, Enum, Float, Int, Program, Target
 
 #: base passes drawn by this effect's own surface shader (index = u_surface_mode)
 SURFACES = ("phong", "toon", "flat", "normals", "fill")

@@ -2,9 +2,7 @@
 
 from __future__ import annotations
 
-from shaderplay.effect import Effect, Program
-from shaderplay.params import Bool, Color, Enum, Float, Int, Vec
-from shaderplay.renderer import Frame
+from shaderplay import Bool, Color, Effect, Enum, Float, Frame, Int, Program, Vec
 
 NOISE_TYPES = ("value", "gradient-cubic", "gradient-quintic", "simplex")
 

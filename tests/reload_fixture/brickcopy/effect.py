@@ -1,7 +1,6 @@
 """The lecture's procedural brick (Orange Book ch. 6): brick or mortar from object-space x/y."""
 
-from shaderplay.effect import Effect, Program
-from shaderplay.params import Bool, Color, Enum, Float, Vec
+from shaderplay import Bool, Color, Effect, Enum, Float, Program, Vec
 
 
 class Brick(Effect):

@@ -1,0 +1,206 @@
+"""GPU resources an effect makes from Python data, owned by the host.
+
+An effect asks for a texture or buffer by *key* and description (Godot's RIDs, bgfx handles);
+the host creates it once, re-uploads it only when the effect's ``version`` changes, and releases
+it on reload, effect switch and (for ``per_mesh`` resources) mesh change. Effects never create
+or release GL objects themselves, so nothing leaks however often a plugin is reloaded.
+
+Array conventions: row 0 of an array is texel row 0 (v = 0), GL order, nothing flipped.
+``uint8`` → normalised 8-bit, ``uint16`` → normalised 16-bit (all 65,536 levels),
+``float16`` → half float, ``float32`` → float.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Hashable
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from shaderplay.errors import EffectError
+
+KINDS = ("2d", "2d_array", "3d", "cube")
+_DTYPES = {np.dtype(np.uint8): "f1", np.dtype(np.uint16): "nu2",
+           np.dtype(np.float16): "f2", np.dtype(np.float32): "f4"}
+_WRAPS = ("repeat", "clamp", "mirror")
+
+ArrayData = np.ndarray | Callable[[], np.ndarray]
+
+
+@dataclass(frozen=True)
+class Sampler:
+    """How a texture is sampled: wrap (one mode, or one per axis), filter, mipmaps, anisotropy.
+
+    ``anisotropy`` > 1 is honoured where the driver has it; on llvmpipe it multiplies a
+    frame's cost several times, so the default is off.
+    """
+
+    wrap: str | tuple[str, ...] = "repeat"
+    filter: str = "linear"
+    mipmaps: bool = False
+    anisotropy: float = 1.0
+
+    def __post_init__(self) -> None:
+        for w in (self.wrap,) if isinstance(self.wrap, str) else self.wrap:
+            if w not in _WRAPS:
+                raise ValueError(f"Sampler wrap {w!r}: use one of {', '.join(_WRAPS)}")
+        if self.filter not in ("linear", "nearest"):
+            raise ValueError(f"Sampler filter {self.filter!r}: use 'linear' or 'nearest'")
+        if not self.anisotropy >= 1.0:
+            raise ValueError(f"Sampler anisotropy {self.anisotropy!r} must be >= 1")
+
+    def apply(self, tex: Any, axes: int = 2) -> None:
+        import moderngl
+
+        wraps = (self.wrap,) * 3 if isinstance(self.wrap, str) else tuple(self.wrap) * 3
+        # moderngl has repeat on/off per axis; mirrored repeat needs the GL enum on the object
+        for attr, w in zip(("repeat_x", "repeat_y", "repeat_z")[:axes], wraps, strict=False):
+            if hasattr(tex, attr):
+                setattr(tex, attr, w != "clamp")
+        if any(w == "mirror" for w in wraps[:axes]):
+            _mirror(tex, [w == "mirror" for w in wraps[:axes]])
+        lin = self.filter == "linear"
+        if self.mipmaps:
+            tex.build_mipmaps()
+            tex.filter = ((moderngl.LINEAR_MIPMAP_LINEAR if lin else moderngl.NEAREST_MIPMAP_NEAREST),
+                          moderngl.LINEAR if lin else moderngl.NEAREST)
+        else:
+            tex.filter = (moderngl.LINEAR, moderngl.LINEAR) if lin else \
+                (moderngl.NEAREST, moderngl.NEAREST)
+        if self.anisotropy > 1.0 and hasattr(tex, "anisotropy"):
+            tex.anisotropy = self.anisotropy
+
+
+_GL_TARGETS = {"Texture": 0x0DE1, "TextureArray": 0x8C1A, "Texture3D": 0x806F,
+               "TextureCube": 0x8513}
+
+
+def _mirror(tex: Any, axes: list[bool]) -> None:
+    """GL_MIRRORED_REPEAT on the chosen axes (moderngl only knows repeat and clamp)."""
+    import ctypes
+
+    gl = _libgl()
+    target = _GL_TARGETS[type(tex).__name__]
+    tex.use(0)
+    for pname, on in zip((0x2802, 0x2803, 0x8072), axes, strict=False):  # WRAP_S, _T, _R
+        if on:
+            gl.glTexParameteri(ctypes.c_uint(target), ctypes.c_uint(pname), ctypes.c_int(0x8370))
+
+
+_GL: Any = None
+
+
+def _libgl() -> Any:
+    """The GL entry points of the current context (GLVND dispatches to EGL and GLX alike)."""
+    global _GL
+    if _GL is None:
+        import ctypes
+
+        for name in ("libOpenGL.so.0", "libGL.so.1"):
+            try:
+                _GL = ctypes.CDLL(name)
+                break
+            except OSError:
+                continue
+        else:  # pragma: no cover - every Mesa/NVIDIA install has one of them
+            raise EffectError("mirrored texture wrapping needs libOpenGL.so.0 or libGL.so.1")
+    return _GL
+
+
+def _array(data: ArrayData, what: str) -> np.ndarray:
+    arr = data() if callable(data) else data
+    if not isinstance(arr, np.ndarray):
+        raise EffectError(f"{what}: expected a numpy array, got {type(arr).__name__}")
+    return arr
+
+
+def upload_texture(ctx: Any, data: np.ndarray, kind: str, sampler: Sampler,
+                   what: str = "texture") -> Any:
+    """A texture of ``kind`` from an array (see the module docstring for shapes and dtypes)."""
+    if kind not in KINDS:
+        raise EffectError(f"{what}: kind {kind!r} is not one of {', '.join(KINDS)}")
+    dt = _DTYPES.get(data.dtype)
+    if dt is None:
+        raise EffectError(f"{what}: dtype {data.dtype} is not supported; use uint8, uint16 "
+                          "(both normalised to [0, 1]), float16 or float32")
+    spatial = 2 if kind == "2d" else 3
+    if data.ndim == spatial:
+        data = data[..., None]
+    if data.ndim != spatial + 1 or not 1 <= data.shape[-1] <= 4:
+        shape = {"2d": "(H, W) or (H, W, C)", "2d_array": "(L, H, W) or (L, H, W, C)",
+                 "3d": "(D, H, W) or (D, H, W, C)", "cube": "(6, S, S) or (6, S, S, C)"}[kind]
+        raise EffectError(f"{what}: a {kind} texture takes an array of shape {shape} with "
+                          f"C = 1..4 channels; got {data.shape}")
+    comps = int(data.shape[-1])
+    raw = np.ascontiguousarray(data).tobytes()
+    if kind == "2d":
+        h, w = data.shape[:2]
+        tex = ctx.texture((w, h), comps, raw, dtype=dt)
+    elif kind == "2d_array":
+        n, h, w = data.shape[:3]
+        tex = ctx.texture_array((w, h, n), comps, raw, dtype=dt)
+    elif kind == "3d":
+        d, h, w = data.shape[:3]
+        tex = ctx.texture3d((w, h, d), comps, raw, dtype=dt)
+    else:
+        n, h, w = data.shape[:3]
+        if n != 6 or h != w:
+            raise EffectError(f"{what}: a cube map takes 6 square faces (+X -X +Y -Y +Z -Z); "
+                              f"got {n} faces of {w}x{h}")
+        tex = ctx.texture_cube((w, h), comps, raw, dtype=dt)
+    sampler.apply(tex, axes=3 if kind == "3d" else 2)
+    return tex
+
+
+@dataclass
+class _Entry:
+    version: Hashable
+    obj: Any
+    mesh_key: str | None
+
+
+class ResourceCache:
+    """One effect's textures and buffers made from arrays, by key (and mesh for per-mesh ones)."""
+
+    def __init__(self, ctx: Any, owner: str) -> None:
+        self.ctx, self.owner = ctx, owner
+        self._items: dict[tuple[str, str, str | None], _Entry] = {}
+
+    def _get(self, kind: str, key: str, version: Hashable, mesh_key: str | None,
+             make: Callable[[], Any]) -> Any:
+        k = (kind, key, mesh_key)
+        e = self._items.get(k)
+        if e is not None and e.version == version:
+            return e.obj
+        obj = make()
+        if e is not None:
+            e.obj.release()
+        self._items[k] = _Entry(version, obj, mesh_key)
+        return obj
+
+    def texture(self, key: str, data: ArrayData, kind: str, sampler: Sampler,
+                version: Hashable, mesh_key: str | None) -> Any:
+        what = f"effect '{self.owner}': texture_from_array({key!r})"
+        return self._get(f"tex:{kind}:{sampler!r}", key, version, mesh_key,
+                         lambda: upload_texture(self.ctx, _array(data, what), kind, sampler, what))
+
+    def buffer(self, key: str, data: ArrayData, version: Hashable, mesh_key: str | None) -> Any:
+        what = f"effect '{self.owner}': buffer({key!r})"
+
+        def make() -> Any:
+            arr = np.ascontiguousarray(_array(data, what))
+            return self.ctx.buffer(arr.tobytes() if arr.nbytes else b"\0" * 4)
+        return self._get("buf", key, version, mesh_key, make)
+
+    def release_mesh(self, mesh_key: str) -> None:
+        """Drop the resources tied to one mesh (its data changed or it was unloaded)."""
+        for k in [k for k, e in self._items.items() if e.mesh_key == mesh_key]:
+            self._items.pop(k).obj.release()
+
+    def release(self) -> None:
+        for e in self._items.values():
+            e.obj.release()
+        self._items.clear()
+
+    def __len__(self) -> int:
+        return len(self._items)
