@@ -104,7 +104,8 @@ def apply(ctx: Any, fbo: Any, state: DrawState) -> None:
             ctx.blend_func = tuple(state.blend)
     # moderngl keeps the masks per framebuffer and applies them when it is bound
     fbo.depth_mask = state.depth_write
-    n = len(fbo.color_attachments)
+    # a framebuffer made with raw GL (cube maps, layered depth) reports no attachments
+    n = len(fbo.color_attachments or ())
     if n == 1:
         fbo.color_mask = state.color_mask
     elif n > 1:
