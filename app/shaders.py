@@ -1,8 +1,17 @@
 """GLSL preprocessing (#include, #line, defines) and compile errors mapped back to file:line.
 
 ``#include "name"`` is resolved relative to the including file, then in ``app/glsl/`` (and any
-extra include dirs); each file is included once; a cycle or a missing file is reported with the
-chain of includes. Each file gets a ``#line`` directive so the driver's line numbers map back.
+extra include dirs); each file is included once; a cycle, a missing file, nesting deeper than
+:data:`MAX_INCLUDE_DEPTH` or a name the OS refuses is reported at file:line with the chain of
+includes. Each file gets a ``#line`` directive so the driver's line numbers map back.
+
+The text is read the way the driver reads it: lines end at ``\n``, ``\r\n``, ``\n\r`` or
+``\r`` only (a form feed, a vertical tab or U+2028 is not a line break), and comments --
+``//`` to the end of the line, continued by a trailing backslash, and ``/* */`` -- are blanked
+(every character but the line breaks becomes a space) *before* directives are looked for, so an
+``#include`` mentioned in a comment is neither resolved nor passed on, and a comment after a
+directive is allowed. What reaches the driver is that blanked text: line and column numbers are
+unchanged, and no ``#include`` is left for moderngl's own resolver to trip over.
 
 Mesa reports the source-string number of ``#line N S`` only for syntax errors (semantic errors
 say ``0:``), so we also encode the file in the line number itself: line ``S*LINE_BASE + n``.
@@ -21,11 +30,24 @@ from shaderplay.paths import GLSL_DIR  # noqa: E402
 
 LINE_BASE = 100_000
 MAX_FILE_BYTES = 2 * 1024 * 1024
+#: nesting depth of #include (the longest chain of files, each including the next)
+MAX_INCLUDE_DEPTH = 64
 DEFAULT_VERSION = "#version 410 core"
 STAGES = ("vertex", "geometry", "fragment")
 
-_INCLUDE_RE = re.compile(r'^\s*#\s*include\s+[<"]([^">]+)[">]\s*(//.*)?$')
-_VERSION_RE = re.compile(r"^\s*#\s*version\b")
+#: the driver's line breaks (Mesa's glcpp: ``\r\n``, ``\n\r``, ``\r``, ``\n``)
+LINE_BREAK_RE = re.compile(r"\r\n|\n\r|\r|\n")
+# a comment, or a quoted name (kept: `#include "a//b"`); a // comment continues past a
+# backslash-newline, an unterminated /* runs to the end of the file
+_COMMENT_RE = re.compile(r'"[^"\r\n]*"|//(?:\\(?:\r\n|\n\r|\r|\n)|[^\r\n])*|/\*.*?(?:\*/|\Z)',
+                         re.S)
+_NOT_BREAK_RE = re.compile(r"[^\r\n]")
+_HSPACE = r"[ \t\f\v]"
+_INCLUDE_RE = re.compile(rf'^{_HSPACE}*#{_HSPACE}*include{_HSPACE}*(?:"([^"]*)"|<([^>]*)>)'
+                         rf'{_HSPACE}*$')
+_INCLUDE_START_RE = re.compile(rf"^{_HSPACE}*#{_HSPACE}*include\b")
+_ANY_INCLUDE_RE = re.compile(r"#\s*include\b")
+_VERSION_RE = re.compile(rf"^{_HSPACE}*#{_HSPACE}*version\b")
 _DEFINE_NAME_RE = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
 # driver log formats -> (source, line, message)
 _LOG_FORMATS = [
@@ -33,6 +55,26 @@ _LOG_FORMATS = [
     re.compile(r"^(?P<src>\d+)\((?P<line>\d+)\) : (?P<msg>.*)$"),                       # NVIDIA
     re.compile(r"^(?P<kind>ERROR|WARNING): (?P<src>\d+):(?P<line>\d+): (?P<msg>.*)$"),  # AMD/Intel
 ]
+
+
+def split_lines(text: str) -> list[str]:
+    """The lines of a GLSL source as the driver counts them (a final line break ends no line)."""
+    lines = LINE_BREAK_RE.split(text)
+    if lines and lines[-1] == "":
+        lines.pop()
+    return lines
+
+
+def _blank(m: re.Match) -> str:
+    tok = m.group(0)
+    return tok if tok[0] == '"' else _NOT_BREAK_RE.sub(" ", tok)
+
+
+def strip_comments(text: str) -> str:
+    """``text`` with every comment's characters, line breaks excepted, replaced by spaces."""
+    if "/" not in text:
+        return text
+    return _COMMENT_RE.sub(_blank, text)
 
 
 class ShaderError(UserError):
@@ -73,8 +115,12 @@ def display_path(path: Path) -> str:
     """A path as the user would type it: relative to the working directory when inside it."""
     try:
         return str(path.resolve().relative_to(Path.cwd().resolve()))
-    except ValueError:
+    except (ValueError, OSError, RuntimeError):  # outside the cwd; a name the OS refuses, a loop
         return str(path)
+
+
+def _os_reason(e: BaseException) -> str:
+    return (getattr(e, "strerror", None) or str(e) or type(e).__name__).rstrip(".")
 
 
 @dataclass
@@ -97,17 +143,15 @@ def read_source(path: Path) -> str:
     """Read a shader file as text, with a clear message for missing, huge or binary files."""
     try:
         size = path.stat().st_size
+        data = path.read_bytes() if size <= MAX_FILE_BYTES else b""
     except FileNotFoundError:
         raise ShaderError(f"shader file {display_path(path)} does not exist.") from None
-    except OSError as e:
-        raise ShaderError(f"shader file {display_path(path)} cannot be read: {e.strerror}.") from None
+    except (OSError, ValueError) as e:
+        raise ShaderError(f"shader file {display_path(path)} cannot be read: "
+                          f"{_os_reason(e)}.") from None
     if size > MAX_FILE_BYTES:
         raise ShaderError(f"shader file {display_path(path)} is {size / 1e6:.1f} MB; shader "
                           f"files over {MAX_FILE_BYTES // (1024 * 1024)} MB are refused.")
-    try:
-        data = path.read_bytes()
-    except OSError as e:
-        raise ShaderError(f"shader file {display_path(path)} cannot be read: {e.strerror}.") from None
     if b"\x00" in data:
         raise ShaderError(f"shader file {display_path(path)} is binary, not GLSL text.")
     try:
@@ -140,64 +184,91 @@ def format_defines(defines: dict[str, Any] | None) -> list[str]:
 def preprocess(path: Path, defines: dict[str, Any] | None = None,
                include_dirs: list[Path] | None = None) -> Preprocessed:
     """Resolve includes and defines of one stage's main file."""
-    path = Path(path).resolve()
-    dirs = [Path(d).resolve() for d in (include_dirs or [])] + [GLSL_DIR]
+    try:
+        path = Path(path).resolve()
+        dirs = [Path(d).resolve() for d in (include_dirs or [])] + [GLSL_DIR]
+    except (OSError, RuntimeError, ValueError) as e:
+        raise ShaderError(f"shader file {path} cannot be read: {_os_reason(e)}.") from None
     files: list[Path] = []
-    done: set[Path] = set()
+    index: dict[Path, int] = {}
     out: list[str] = []
+    # [file, its blanked lines, next line index, chain of includers]: an explicit stack, so the
+    # nesting depth is ours to bound (not Python's recursion limit)
+    stack: list[list[Any]] = []
 
-    def index_of(p: Path) -> int:
-        if p not in files:
-            files.append(p)
-        return files.index(p)
-
-    def emit(p: Path, chain: list[Path], first: bool) -> None:
-        done.add(p)
-        idx = index_of(p)
-        lines = read_source(p).splitlines()
+    def open_file(p: Path, chain: list[Path], first: bool) -> None:
+        index[p] = len(files)
+        files.append(p)
+        lines = split_lines(strip_comments(read_source(p)))
         start = 0
         if first:
             version = DEFAULT_VERSION
             for i, ln in enumerate(lines):
                 if _VERSION_RE.match(ln):
-                    version, start = ln.strip(), i + 1
+                    version, start = ln.strip(" \t\f\v"), i + 1
                     break
-                if ln.strip() and not ln.strip().startswith("//"):
+                if ln.strip(" \t\f\v"):
                     break
             out.append(version)
             out.extend(format_defines(defines))
-        out.append(f"#line {idx * LINE_BASE + start + 1} {idx}")
-        for n, ln in enumerate(lines[start:], start=start + 1):
-            m = _INCLUDE_RE.match(ln)
-            if not m:
-                if _VERSION_RE.match(ln):
-                    raise ShaderError(f"{display_path(p)}:{n}: #version must be the first line of "
-                                      "the main shader file, not inside an included file.")
-                out.append(ln)
-                continue
-            target = _resolve_include(m.group(1), p, n, dirs, chain)
-            if target in chain or target == p:
-                cycle = " -> ".join(display_path(c) for c in [*chain, p, target])
-                raise ShaderError(f"{display_path(p)}:{n}: include cycle: {cycle}.")
-            if target not in done:
-                emit(target, [*chain, p], first=False)
-            out.append(f"#line {idx * LINE_BASE + n + 1} {idx}")
+        out.append(f"#line {index[p] * LINE_BASE + start + 1} {index[p]}")
+        stack.append([p, lines, start, chain])
 
-    emit(path, [], first=True)
+    open_file(path, [], first=True)
+    while stack:
+        frame = stack[-1]
+        p, lines, i, chain = frame
+        if i >= len(lines):
+            stack.pop()
+            if stack:  # back in the including file, at the line after the #include
+                q, _, j, _ = stack[-1]
+                out.append(f"#line {index[q] * LINE_BASE + j + 1} {index[q]}")
+            continue
+        ln, n = lines[i], i + 1
+        frame[2] = i + 1
+        if not _INCLUDE_START_RE.match(ln):
+            if _VERSION_RE.match(ln):
+                raise ShaderError(f"{display_path(p)}:{n}: #version must be the first line of "
+                                  "the main shader file, not inside an included file.")
+            if "include" in ln and _ANY_INCLUDE_RE.search(ln):
+                raise ShaderError(f"{display_path(p)}:{n}: #include must be the first thing on "
+                                  "its line.")
+            out.append(ln)
+            continue
+        m = _INCLUDE_RE.match(ln)
+        name = (m.group(1) if m.group(1) is not None else m.group(2)) if m else ""
+        if not name:
+            raise ShaderError(f"{display_path(p)}:{n}: malformed #include: expected "
+                              '#include "file" and nothing after it but a comment.')
+        target = _resolve_include(name, p, n, dirs, chain)
+        if target in chain or target == p:
+            cycle = " -> ".join(display_path(c) for c in [*chain, p, target])
+            raise ShaderError(f"{display_path(p)}:{n}: include cycle: {cycle}.")
+        if target in index:  # each file once
+            continue
+        if len(chain) + 1 >= MAX_INCLUDE_DEPTH:
+            raise ShaderError(f"{display_path(p)}:{n}: #include \"{name}\" nests includes "
+                              f"deeper than {MAX_INCLUDE_DEPTH} files (the chain starts at "
+                              f"{display_path(path)}).")
+        open_file(target, [*chain, p], first=False)
     return Preprocessed("\n".join(out) + "\n", files)
 
 
 def _resolve_include(name: str, including: Path, line: int, dirs: list[Path],
                      chain: list[Path]) -> Path:
     bases = list(dict.fromkeys([including.parent, *dirs]))
+    where = f"{display_path(including)}:{line}"
     for base in bases:
-        cand = (base / name).resolve()
-        if cand.is_file():
-            return cand
+        try:
+            cand = (base / name).resolve()
+            if cand.is_file():
+                return cand
+        except (OSError, RuntimeError, ValueError) as e:  # name too long, symlink loop, NUL
+            raise ShaderError(f"{where}: #include \"{name[:80]}{'...' if len(name) > 80 else ''}"
+                              f"\" cannot be opened: {_os_reason(e)}.") from None
     via = "".join(f" (included from {display_path(c)})" for c in reversed(chain))
     searched = ", ".join(display_path(d) for d in bases)
-    raise ShaderError(f"{display_path(including)}:{line}: #include \"{name}\" not found"
-                      f"{via}; searched {searched}.")
+    raise ShaderError(f"{where}: #include \"{name}\" not found{via}; searched {searched}.")
 
 
 @dataclass
@@ -232,6 +303,11 @@ def build_program(ctx: Any, stages: dict[str, Path], defines: dict[str, Any] | N
     except moderngl.Error as e:
         release_failed_program(mark)
         raise parse_error(str(e), sources) from None
+    except KeyError as e:  # moderngl's own #include resolver: preprocess() leaves none to find
+        release_failed_program(mark)
+        files = " + ".join(display_path(s.files[0]) for s in sources.values() if s.files)
+        raise ShaderCompileError("link", files or None, None,
+                                 f"unresolved include {e.args[0] if e.args else ''}") from None
     files: list[Path] = []
     for src in sources.values():
         files.extend(f for f in src.files if f not in files)
@@ -288,7 +364,7 @@ def _source_line(file: Path | None, line: int | None) -> str:
     if file is None or not line:
         return ""
     try:
-        lines = file.read_text(encoding="utf-8", errors="replace").splitlines()
-    except OSError:
+        lines = split_lines(file.read_bytes().decode("utf-8", errors="replace"))
+    except (OSError, ValueError):
         return ""
     return lines[line - 1] if 0 < line <= len(lines) else ""
