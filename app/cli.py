@@ -4,8 +4,10 @@ is imported only when a mesh file is read."""
 from __future__ import annotations
 
 import argparse
+import errno
 import json
 import logging
+import os
 import sys
 import time as _time
 from pathlib import Path
@@ -168,26 +170,106 @@ def cmd_gallery(args) -> int:
     return run_gallery(args)
 
 
+EXIT_OK, EXIT_BAD_INPUT, EXIT_INTERRUPTED = 0, 2, 130
+
+
 def main(argv: list[str] | None = None) -> int:
-    args = build_parser().parse_args(argv)
-    logging.basicConfig(level=logging.INFO if args.verbose else logging.WARNING,
-                        format="%(levelname)s: %(message)s")
-    if args.command is None:
-        args = build_parser().parse_args(["run", *(argv or sys.argv[1:])])
+    """Run a command; every failure the user can cause ends in one message and exit 2.
+
+    The one guard for the whole program: a :class:`UserError` is the located message; an
+    ``OSError`` (a name the OS refuses, a full disk, stdout closed or full) is named with its
+    file. What is left buffered for stdout is flushed here, inside the guard, so a full or
+    closed stdout is reported too instead of a traceback at interpreter exit."""
+    command = "run"
+    if sys.stdout is None:  # started with stdout closed: printing would silently do nothing
+        sys.stdout = _ClosedStdout()
+    try:
+        args = build_parser().parse_args(argv)
+        logging.basicConfig(level=logging.INFO if args.verbose else logging.WARNING,
+                            format="%(levelname)s: %(message)s")
+        if args.command is None:
+            args = build_parser().parse_args(["run", *(argv or sys.argv[1:])])
+        command = args.command
+        code = _dispatch(args)
+        sys.stdout.flush()
+        return code
+    except UserError as e:
+        return _fail(command, str(e))
+    except KeyboardInterrupt:
+        return EXIT_INTERRUPTED
+    except OSError as e:  # BrokenPipeError included
+        return _fail(command, os_error_message(e))
+    except SystemExit:  # argparse's --help and usage errors: their output must get out too
+        try:
+            sys.stdout.flush()
+        except OSError as e:
+            return _fail(command, os_error_message(e))
+        raise
+
+
+def _dispatch(args) -> int:
     handler = {"list": cmd_list, "render": cmd_render, "info": cmd_info, "run": cmd_run,
                "watch": cmd_watch, "sweep": cmd_sweep,
                "gallery": cmd_gallery}[args.command]
     t0 = _time.perf_counter()
     try:
         return handler(args)
-    except UserError as e:
-        print(f"shaderplay {args.command}: error: {e}", file=sys.stderr)
-        return 2
-    except KeyboardInterrupt:
-        return 130
     finally:
         logging.getLogger("shaderplay").debug("%s took %.3f s", args.command,
                                               _time.perf_counter() - t0)
+
+
+class _ClosedStdout:
+    """Stands in for a closed stdout: writing fails as writing to a closed descriptor does."""
+
+    def write(self, text: str) -> int:
+        raise OSError(errno.EBADF, "it is closed")
+
+    def flush(self) -> None:
+        pass
+
+    def isatty(self) -> bool:
+        return False
+
+
+_STDOUT_ERRNOS = {errno.EPIPE, errno.ENOSPC, errno.EBADF, errno.EIO, errno.EDQUOT}
+
+
+def os_error_message(e: OSError) -> str:
+    """``NAME: reason.`` with an over-long name shortened, or what stdout's failure was."""
+    reason = e.strerror or str(e) or type(e).__name__
+    if e.filename is None and e.errno in _STDOUT_ERRNOS:  # print() has no file name
+        return f"cannot write to standard output: {reason}."
+    if e.filename is None:
+        return f"{reason}."
+    name = str(e.filename)
+    if len(name) > 100:
+        name = f"{name[:60]}... ({len(name)} characters)"
+    return f"{name}: {reason}."
+
+
+def _fail(command: str, message: str) -> int:
+    """The message on stderr; stdout pointed at /dev/null so exit's flush cannot fail again."""
+    try:
+        print(f"shaderplay {command}: error: {message}", file=sys.stderr, flush=True)
+    except (OSError, ValueError):
+        pass
+    _discard_stdout()
+    return EXIT_BAD_INPUT
+
+
+def _discard_stdout() -> None:
+    try:
+        sys.stdout.flush()
+        return
+    except (OSError, ValueError):
+        pass
+    try:
+        fd = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(fd, sys.stdout.fileno())
+        os.close(fd)
+    except (OSError, ValueError):
+        pass
 
 
 if __name__ == "__main__":

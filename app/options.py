@@ -25,9 +25,23 @@ def output_path(out: Path | None, effect: str) -> Path:
     out = Path(out or f"{effect}.png")
     if out.suffix.lower() != ".png":
         raise UserError(f"--out {out} must end in .png.")
+    check_name_length(out, "--out")
     if not (out.parent if str(out.parent) else Path(".")).is_dir():
         raise UserError(f"cannot write {out}: folder {out.parent} does not exist.")
     return out
+
+
+#: the longest file name (one path component) Linux, macOS and Windows file systems take
+NAME_MAX = 255
+
+
+def check_name_length(path: Path, what: str) -> None:
+    """Refuse a path with a component the file system would refuse (before any work is done)."""
+    for part in Path(path).parts:
+        if len(part.encode("utf-8", "surrogateescape")) > NAME_MAX:
+            short = part if len(part) <= 60 else f"{part[:40]}... ({len(part)} characters)"
+            raise UserError(f"{what}: the file name {short} is longer than the {NAME_MAX} bytes "
+                            "a file system allows.")
 
 
 def resolve_values(registry, effect: str, params: list[str], preset: str | None) -> dict:

@@ -13,6 +13,7 @@ what imgui does not want, so typing into a field or dragging a slider never move
 from __future__ import annotations
 
 import os
+import re
 import sys
 import threading
 import time
@@ -26,6 +27,7 @@ import numpy as np
 from shaderplay.app_state import AppState
 from shaderplay.captures import Capturer, SequenceJob, start_sequence
 from shaderplay.errors import EffectError, UserError
+from shaderplay.options import check_name_length
 from shaderplay.renderer import Renderer
 from shaderplay.scene import gl_bytes
 from shaderplay.shaders import GLSL_DIR, build_program
@@ -679,6 +681,7 @@ def resolve_options(args: Any) -> AppOptions:
             raise UserError(f"--screenshot {shot} must end in .png.")
         if not (shot.parent if str(shot.parent) else Path(".")).is_dir():
             raise UserError(f"cannot write {shot}: folder {shot.parent} does not exist.")
+        check_name_length(shot, "--screenshot")
         frames = frames or 5
     if backend == "headless" and frames == 0:
         frames = 1
@@ -708,15 +711,34 @@ def create_window(opts: AppOptions, preload: bool = False) -> Any:
                                   vsync=opts.frames == 0, samples=0)
     if opts.backend == "headless":
         kwargs["backend"] = "egl"
-    try:
-        wnd = cls(**kwargs)
-    except Exception as e:
-        raise UserError(f"could not open a {opts.backend} window with OpenGL "
-                        f"{'.'.join(map(str, ShaderplayApp.gl_version))}: "
-                        f"{str(e).strip().splitlines()[0] if str(e).strip() else type(e).__name__}"
-                        ". 'shaderplay info' shows what works here.") from None
+    import warnings
+
+    with warnings.catch_warnings(record=True) as said:  # glfw warns the reason, then raises
+        warnings.simplefilter("always")
+        try:
+            wnd = cls(**kwargs)
+        except Exception as e:
+            # a thread still importing extension modules while the interpreter shuts down
+            # crashes it (exit 139/134 instead of 2): let the preload finish first
+            _join_gui_preload()
+            why = str(e).strip().splitlines()[0] if str(e).strip() else type(e).__name__
+            reasons = [_warning_text(w.message) for w in said]
+            if any(reasons):
+                why = f"{why} ({next(r for r in reasons if r)})"
+            raise UserError(f"could not open a {opts.backend} window with OpenGL "
+                            f"{'.'.join(map(str, ShaderplayApp.gl_version))}: {why}. "
+                            "'shaderplay info' shows what works here.") from None
+    for w in said:  # warnings of a window that did open are shown as usual
+        warnings.showwarning(w.message, w.category, w.filename, w.lineno)
     mglw.activate_context(window=wnd)
     return wnd
+
+
+def _warning_text(message: Any) -> str:
+    """glfw's warning ``(65550) b'X11: Failed to open display :77'`` as the plain reason."""
+    text = str(message).strip()
+    m = re.match(r"^\(\d+\) b(['\"])(.*)\1$", text)
+    return m.group(2) if m else text
 
 
 def _record_first_frame() -> None:
