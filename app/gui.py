@@ -311,6 +311,10 @@ class Panels:
         self.show_editor = False
         self.editor_frac = 0.5
         self.editor_rect: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 0.0)
+        from shaderplay.sweep_panel import SweepPanel
+
+        #: the Sweep window (View > Sweep): thumbnails over one or two parameters
+        self.sweep = SweepPanel(host)
         #: what the viewport's error strip says (tests read it)
         self.overlay_lines: list[str] = []
         self._plot_spec = implot.Spec()
@@ -354,6 +358,7 @@ class Panels:
         if self.show_editor:
             self.editor.draw(*self.editor_rect)
             self._editor_splitter()
+        self.sweep.draw(self.viewport)
         self._overlay()
         if self.show_help:
             self._help_window()
@@ -406,6 +411,7 @@ class Panels:
             self.show_right = imgui.menu_item("Scene panel", "F2", self.show_right)[1]
             self.show_hud = imgui.menu_item("HUD", "F3", self.show_hud)[1]
             self.show_editor = imgui.menu_item("Code editor", "F4", self.show_editor)[1]
+            self.sweep.open = imgui.menu_item("Sweep", "", self.sweep.open)[1]
             st = h.state
             st.wireframe = imgui.menu_item("Wireframe", "W", st.wireframe)[1]
             imgui.separator()

@@ -629,6 +629,7 @@ class Renderer:
         self._meshes: dict[int, GpuMesh] = {}
         self._empty: dict[int, Any] = {}
         self._output: RenderTarget | None = None
+        self._outputs: dict[tuple[int, int], RenderTarget] = {}
         #: where composed effects (:meth:`Frame.draw_effect`) come from; discovered when unset
         self.registry: Any = None
         self._composed: dict[str, EffectRuntime] = {}
@@ -690,11 +691,21 @@ class Renderer:
         from shaderplay.color import srgb_to_linear
         return tuple(srgb_to_linear(c) for c in scene.background)
 
+    #: output targets kept by size: the window draws its viewport and, in the same frame, the
+    #: sweep panel's thumbnails; each size change would otherwise reallocate the target
+    KEEP_OUTPUTS = 3
+
     def output_target(self, size: tuple[int, int]) -> RenderTarget:
-        if self._output is None or self._output.size != tuple(size):
-            if self._output is not None:
-                self._output.release()
-            self._output = make_target(self.ctx, self.OUTPUT, tuple(size))
+        size = tuple(size)
+        if self._output is None or self._output.size != size:
+            kept = self._outputs.pop(size, None)
+            if kept is None:
+                kept = make_target(self.ctx, self.OUTPUT, size)
+            self._outputs[size] = kept  # most recently used last
+            while len(self._outputs) > self.KEEP_OUTPUTS:
+                old = next(iter(self._outputs))
+                self._outputs.pop(old).release()
+            self._output = kept
         return self._output
 
     def render(self, runtime: EffectRuntime, values: dict[str, Any], mesh: Mesh, scene: Scene,
