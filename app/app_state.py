@@ -85,6 +85,8 @@ class AppState:
         self.scene = Scene()
         self.wireframe = False
         self.wire_color: tuple[float, float, float] = (0.95, 0.95, 0.95)
+        #: multisampling of the render, samples per pixel (0/1: off; ``--msaa``)
+        self.msaa = 4
         self.clock = Clock()
         self.accurate_timing = False
         self.capture_dir = Path.cwd()

@@ -13,7 +13,13 @@ import time as _time
 from pathlib import Path
 
 from shaderplay.errors import UserError
-from shaderplay.options import DEFAULT_EFFECT, output_path, parse_size, resolve_values  # noqa: F401
+from shaderplay.options import (  # noqa: F401
+    DEFAULT_EFFECT,
+    output_path,
+    parse_msaa,
+    parse_size,
+    resolve_values,
+)
 
 
 def _add_scene_args(p: argparse.ArgumentParser) -> None:
@@ -23,6 +29,9 @@ def _add_scene_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--mesh", help="built-in mesh (sphere, torus, cube, plane) or a mesh file")
     p.add_argument("--effects-dir", action="append", default=[], type=Path, metavar="DIR",
                    help="extra folder of effect plugins (repeatable)")
+    p.add_argument("--msaa", default="4", metavar="N",
+                   help="multisampling of the render: N samples per pixel (0 or 1: off; "
+                        "default 4)")
 
 
 def _add_render_args(p: argparse.ArgumentParser) -> None:
@@ -124,6 +133,7 @@ def cmd_render(args) -> int:
     from shaderplay.scene import Camera, Scene
 
     size = parse_size(args.size)
+    msaa = parse_msaa(args.msaa)
     scene = Scene(camera=Camera.parse(args.camera)) if args.camera else None
     reg = discover(args.effects_dir, want=args.effect)
     for prob in reg.problems:
@@ -134,11 +144,11 @@ def cmd_render(args) -> int:
     out = output_path(args.out, args.effect)
     session = Session(reg)
     img = session.render_image(RenderRequest(args.effect, values, args.mesh, scene, size,
-                                             args.time))
+                                             args.time, msaa))
     schema = session.runtime(args.effect).schema
     meta = {"shaderplay:effect": args.effect, "shaderplay:preset": args.preset or "",
             "shaderplay:mesh": args.mesh or session.runtime(args.effect).effect.default_mesh,
-            "shaderplay:time": repr(args.time),
+            "shaderplay:time": repr(args.time), "shaderplay:msaa": str(msaa),
             "shaderplay:params": json.dumps({p.id: p.format(values[p.id]) for p in schema})}
     save_png(img, out, meta)
     print(f"wrote {out} ({size[0]}x{size[1]})")

@@ -829,6 +829,18 @@ class Panels:
             _, c = imgui.color_edit3("##wire.color", list(st.wire_color),
                                      _COLOR_NO_INPUTS)
             st.wire_color = tuple(c)
+        choices = (1, 2, 4, 8)
+        cur = max(1, st.msaa)
+        imgui.set_next_item_width(imgui.get_font_size() * 5)
+        if imgui.begin_combo("Anti-aliasing##msaa", "off" if cur <= 1 else f"{cur}x MSAA"):
+            for n in choices:
+                if imgui.selectable("off" if n == 1 else f"{n}x MSAA", n == cur)[0]:
+                    st.msaa = n
+            imgui.end_combo()
+        if imgui.is_item_hovered():
+            imgui.set_tooltip("Multisampling of the render (--msaa N): smooth mesh and line "
+                              "edges. A renderer offering fewer samples uses its most.")
+        self.rects["msaa.combo"] = _rect()
 
     def _camera_section(self) -> None:
         st = self.host.state

@@ -60,6 +60,7 @@ class RenderRequest:
     scene: Scene | None = None  # None: the effect's default camera
     size: tuple[int, int] = (512, 512)
     time: float = 0.0
+    msaa: int | None = None  # None: the renderer's default (4x)
 
 
 class Session:
@@ -106,9 +107,14 @@ class Session:
     def render_array(self, effect: str, values: dict[str, Any] | None = None,
                      mesh: str | None = None, scene: Scene | None = None,
                      size: tuple[int, int] = (512, 512), time: float = 0.0,
-                     linear: bool = False) -> Any:
-        """Render and read back: uint8 (H, W, 3) sRGB, or float32 linear with ``linear``."""
+                     linear: bool = False, msaa: int | None = None) -> Any:
+        """Render and read back: uint8 (H, W, 3) sRGB, or float32 linear with ``linear``.
+
+        ``msaa``: samples per pixel of the output (0/1 off; None: the default, 4x)."""
+        from shaderplay.renderer import DEFAULT_MSAA
+
         make_current(self.renderer.ctx)
+        self.renderer.msaa = DEFAULT_MSAA if msaa is None else msaa
         return self._render_array(effect, values, mesh, scene, size, time, linear)
 
     def _render_array(self, effect: str, values: dict[str, Any] | None, mesh: str | None,
@@ -139,8 +145,7 @@ class Session:
                 text += f"\n    {err.line} | {err.source_line.strip()}"
             raise EffectError(text) from None
         if linear:
-            out = self.renderer.output_target(size)
-            data = out.color.read()
+            data = self.renderer.output_texture().read()
             a = np.frombuffer(data, dtype=np.float16).reshape(size[1], size[0], 4)
             return a[::-1, :, :3].astype(np.float32)
         raw = dest.read(components=3, alignment=1)
@@ -156,7 +161,8 @@ class Session:
     def render_image(self, req: RenderRequest) -> Any:
         from PIL import Image
 
-        a = self.render_array(req.effect, req.values, req.mesh, req.scene, req.size, req.time)
+        a = self.render_array(req.effect, req.values, req.mesh, req.scene, req.size, req.time,
+                              msaa=req.msaa)
         return Image.fromarray(a, "RGB")
 
 

@@ -20,6 +20,18 @@ def parse_size(text: str) -> tuple[int, int]:
     return w, h
 
 
+def parse_msaa(value: object) -> int:
+    """``--msaa N``: samples per pixel of the output target, 0 or 1 (off), 2, 4, 8 or 16."""
+    try:
+        n = int(str(value))
+    except ValueError:
+        n = -1
+    if n not in (0, 1, 2, 4, 8, 16):
+        raise UserError(f"--msaa {value!r} must be 0 or 1 (off), 2, 4, 8 or 16 samples per "
+                        "pixel.")
+    return n
+
+
 def output_path(out: Path | None, effect: str) -> Path:
     """``--out`` (default EFFECT.png), checked before any rendering is done."""
     out = Path(out or f"{effect}.png")

@@ -31,6 +31,8 @@ from shaderplay.shaders import GLSL_DIR, ProgramBuild, ShaderError, build_progra
 log = logging.getLogger("shaderplay")
 
 _MODES = {"triangles", "adjacency", "points", "lines"}
+#: samples per pixel of the output target unless told otherwise (window, render, tests)
+DEFAULT_MSAA = 4
 
 
 class GpuMesh:
@@ -623,13 +625,20 @@ class Renderer:
     """Context-wide rendering: meshes on the GPU, the linear output target, the present pass."""
 
     OUTPUT = Target("__output__", components=4, dtype="f2", depth=True)
+    #: the single-sample copy of a multisampled output, which the present pass reads
+    RESOLVED = Target("__resolved__", components=4, dtype="f2", depth=False)
 
-    def __init__(self, ctx: Any) -> None:
+    def __init__(self, ctx: Any, msaa: int = DEFAULT_MSAA) -> None:
         self.ctx = ctx
+        #: samples per pixel of the output target (0 or 1: off); clamped to what GL offers
+        self.msaa = msaa
         self._meshes: dict[int, GpuMesh] = {}
         self._empty: dict[int, Any] = {}
         self._output: RenderTarget | None = None
-        self._outputs: dict[tuple[int, int], RenderTarget] = {}
+        #: kept output targets by (size, samples): (output, its resolved copy or None)
+        self._outputs: dict[tuple, tuple[RenderTarget, RenderTarget | None]] = {}
+        self._resolved: RenderTarget | None = None
+        self._warned_samples = False
         #: where composed effects (:meth:`Frame.draw_effect`) come from; discovered when unset
         self.registry: Any = None
         self._composed: dict[str, EffectRuntime] = {}
@@ -695,18 +704,44 @@ class Renderer:
     #: sweep panel's thumbnails; each size change would otherwise reallocate the target
     KEEP_OUTPUTS = 3
 
+    def samples(self) -> int:
+        """The output's samples per pixel: :attr:`msaa`, at most ``ctx.max_samples`` (1: off)."""
+        want = max(1, int(self.msaa or 1))
+        most = max(1, int(self.ctx.max_samples))
+        if want > most and not self._warned_samples:
+            self._warned_samples = True
+            log.warning("MSAA %dx is not available on this renderer: using %dx", want, most)
+        return min(want, most)
+
     def output_target(self, size: tuple[int, int]) -> RenderTarget:
-        size = tuple(size)
-        if self._output is None or self._output.size != size:
-            kept = self._outputs.pop(size, None)
-            if kept is None:
-                kept = make_target(self.ctx, self.OUTPUT, size)
-            self._outputs[size] = kept  # most recently used last
-            while len(self._outputs) > self.KEEP_OUTPUTS:
-                old = next(iter(self._outputs))
-                self._outputs.pop(old).release()
-            self._output = kept
+        """The linear float target effects draw into; multisampled (renderbuffers, not
+        textures: copy it into a target to sample it) when :meth:`samples` > 1."""
+        key = (tuple(size), self.samples())
+        kept = self._outputs.pop(key, None) or self._make_output(*key)
+        self._outputs[key] = kept  # most recently used last
+        while len(self._outputs) > self.KEEP_OUTPUTS:
+            old = self._outputs.pop(next(iter(self._outputs)))
+            for rt in old:
+                if rt is not None:
+                    rt.release()
+        self._output, self._resolved = kept
         return self._output
+
+    def _make_output(self, size: tuple[int, int], samples: int) -> tuple:
+        if samples <= 1:
+            return make_target(self.ctx, self.OUTPUT, size), None
+        color = self.ctx.renderbuffer(size, 4, samples=samples, dtype="f2")
+        depth = self.ctx.depth_renderbuffer(size, samples=samples)
+        fbo = self.ctx.framebuffer(color_attachments=[color], depth_attachment=depth)
+        return (RenderTarget(self.OUTPUT, size, [color], depth, fbo),
+                make_target(self.ctx, self.RESOLVED, size))
+
+    def output_texture(self) -> Any:
+        """The output as a single-sample float texture (multisampled output resolved first)."""
+        if self._resolved is None:
+            return self._output.color
+        self.ctx.copy_framebuffer(self._resolved.fbo, self._output.fbo)
+        return self._resolved.color
 
     def render(self, runtime: EffectRuntime, values: dict[str, Any], mesh: Mesh, scene: Scene,
                size: tuple[int, int], time: float, dest_fbo: Any,
@@ -726,10 +761,11 @@ class Renderer:
         """Linear float output -> sRGB-encoded 8-bit destination (once, the same everywhere)."""
         import moderngl
 
+        image = self.output_texture()  # resolves a multisampled output
         fbo.use()
         self.ctx.viewport = viewport
         self.ctx.enable_only(0)
-        self._output.color.use(0)
+        image.use(0)
         self.present["t_image"].value = 0
         self.present["u_origin"].value = (int(viewport[0]), int(viewport[1]))
         self.empty_vao(self.present).render(moderngl.TRIANGLES, vertices=3)

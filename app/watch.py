@@ -26,13 +26,14 @@ def run_watch(args: Any) -> int:
     """Watch ``args.effect`` and rewrite ``args.out`` after every change; 0 on Ctrl+C."""
     from shaderplay.headless import get_renderer
     from shaderplay.meshes import get_mesh
-    from shaderplay.options import output_path, parse_size, resolve_values
+    from shaderplay.options import output_path, parse_msaa, parse_size, resolve_values
     from shaderplay.presets import find_preset, read_preset
     from shaderplay.registry import discover
     from shaderplay.reload import LiveEffect
     from shaderplay.scene import Camera, Scene
 
     size = parse_size(args.size)
+    msaa = parse_msaa(getattr(args, "msaa", 4))
     reg = discover(args.effects_dir)
     for prob in reg.problems:
         _say(f"warning: {prob}", err=True)
@@ -43,7 +44,9 @@ def run_watch(args: Any) -> int:
     out = output_path(args.out, args.effect)
     preset_path = find_preset(args.effect, entry.folder, args.preset) if args.preset else None
 
-    live = LiveEffect(get_renderer(), args.effect, entry.folder, values, entry.class_name,
+    renderer = get_renderer()
+    renderer.msaa = msaa
+    live = LiveEffect(renderer, args.effect, entry.folder, values, entry.class_name,
                       poll=args.poll, cls=reg.load(args.effect))
     mesh = get_mesh(args.mesh or live.effect.default_mesh)
     scene = Scene(camera=Camera.parse(args.camera) if args.camera else Camera.of(live.effect, mesh))

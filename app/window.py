@@ -51,6 +51,8 @@ class AppOptions:
     frames: int = 0
     screenshot: Path | None = None
     size: tuple[int, int] = (1280, 800)
+    #: samples per pixel of the render (0/1: off); the Scene panel changes it live
+    msaa: int = 4
     backend: str = "glfw"
     watch: bool = True
     #: fixed time step (seconds) instead of the real frame time (scripted runs, tests)
@@ -226,6 +228,7 @@ class ShaderplayApp(mglw.WindowConfig):
         self.renderer.registry = self.registry  # where composed effects come from
         self._registry_full = False
         self.state = AppState()
+        self.state.msaa = self.opts.msaa
         self.live: Any = None
         self.watching = bool(self.opts.watch)
         self.capturer = Capturer(ctx)
@@ -443,6 +446,7 @@ class ShaderplayApp(mglw.WindowConfig):
     def _draw_effect(self, fbo: Any, vp: tuple[int, int, int, int]) -> bool:
         """The effect through the shared Renderer (via LiveEffect), then the wireframe overlay."""
         st = self.state
+        self.renderer.msaa = st.msaa
         ok = self.live.render(fbo, st.mesh, st.scene, (vp[2], vp[3]), st.clock.time, vp)
         if ok and st.wireframe:
             self.wire.draw(self.renderer, st.mesh, st.scene, (vp[2], vp[3]), st.wire_color)
@@ -655,7 +659,7 @@ def has_display() -> bool:
 def resolve_options(args: Any) -> AppOptions:
     """Validate ``shaderplay run`` arguments (effect, preset, params, mesh, size) up front."""
     from shaderplay.meshes import get_mesh
-    from shaderplay.options import DEFAULT_EFFECT, parse_size, resolve_values
+    from shaderplay.options import DEFAULT_EFFECT, parse_msaa, parse_size, resolve_values
     from shaderplay.registry import discover
 
     effect = args.effect or DEFAULT_EFFECT
@@ -688,6 +692,7 @@ def resolve_options(args: Any) -> AppOptions:
     return AppOptions(effect=effect, values=values, preset=getattr(args, "preset", None),
                       mesh=mesh, effects_dirs=dirs, frames=frames, screenshot=shot,
                       size=parse_size(getattr(args, "size", "1280x800") or "1280x800"),
+                      msaa=parse_msaa(getattr(args, "msaa", 4)),
                       backend=backend, watch=frames == 0,
                       fixed_dt=1 / 60 if frames else None, registry=reg)
 

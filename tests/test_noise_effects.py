@@ -331,7 +331,10 @@ def test_randu_planes_are_edge_on_in_the_default_view(session):
     assert cols.sum() <= 15 * 3                             # each plane a line 2-3 pixels wide
     pcg = session.render_array("rng-spectral", {"generator": "pcg"}, size=(512, 512))
     pcols = ((pcg[..., 0] > 120) & (pcg[..., 2] < 120)).sum(axis=0) > 3
-    assert int(np.count_nonzero(pcols[1:] & ~pcols[:-1]) + pcols[0]) < 4   # one solid block
+    lo, hi = np.flatnonzero(pcols)[[0, -1]]
+    # one solid block: columns with points from the cube's left corner to its right one (the
+    # corners are sparse: a few antialiased columns there may fall under the threshold)
+    assert pcols[lo:hi + 1].mean() > 0.97 and hi - lo > 200
 
 
 # --- determinism -------------------------------------------------------------------------------

@@ -1,0 +1,99 @@
+"""Multisampling of the output target: edges carry exact sub-pixel coverage with MSAA, none
+without, the coverage adds up to the polygon's analytic area, and the option is checked."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+from PIL import Image
+from scipy.spatial import ConvexHull
+from shaderplay.headless import Session
+from shaderplay.meshes import get_mesh
+from shaderplay.registry import discover
+from shaderplay.scene import Camera, Scene
+
+FIXTURES = Path(__file__).resolve().parent / "fixtures" / "effects"
+ROOT = Path(__file__).resolve().parents[1]
+SIZE = (96, 96)
+CAMERA = dict(yaw=30.0, pitch=20.0, distance=6.0)  # the whole cube in view
+
+
+@pytest.fixture(scope="module")
+def fx(session):
+    return Session(discover([FIXTURES], entry_points=False))
+
+
+def coverage(fx, msaa: int) -> np.ndarray:
+    """Linear coverage of the white cube on black: 0 outside, 1 inside."""
+    scene = Scene(camera=Camera(**CAMERA))
+    img = fx.render_array("flatfill", {}, mesh="cube", scene=scene, size=SIZE, linear=True,
+                          msaa=msaa)
+    return img[..., 0]
+
+
+def cube_area_pixels() -> float:
+    """The exact area of the cube's silhouette in pixels: the hull of its projected corners."""
+    cam = Camera(**CAMERA)
+    p = get_mesh("cube").positions.astype(np.float64)
+    clip = (cam.projection(SIZE[0] / SIZE[1]) @ cam.view() @ np.c_[p, np.ones(len(p))].T).T
+    ndc = clip[:, :2] / clip[:, 3:4]
+    px = (ndc * 0.5 + 0.5) * np.array(SIZE)
+    return float(ConvexHull(px).volume)  # a 2-D hull's "volume" is its area
+
+
+def test_without_msaa_pixels_are_in_or_out(fx):
+    c = coverage(fx, 0)
+    assert set(np.unique(np.round(c, 3))) == {0.0, 1.0}
+
+
+def test_msaa_edges_have_quarter_coverage_steps(fx):
+    c = coverage(fx, 4)
+    levels = set(np.unique(np.round(c * 4, 2)))
+    assert levels <= {0.0, 1.0, 2.0, 3.0, 4.0}, levels        # 4 samples: k/4 exactly
+    assert {1.0, 2.0, 3.0} <= levels                           # partial pixels along the edges
+    edge = (c > 0) & (c < 1)
+    assert 0.05 * SIZE[0] < edge.sum() < 4 * SIZE[0] * 2       # a band along the outline only
+
+
+def test_msaa_coverage_adds_up_to_the_exact_area(fx):
+    exact = cube_area_pixels()
+    aa, aliased = coverage(fx, 4).sum(), coverage(fx, 1).sum()
+    assert abs(aa - exact) / exact < 0.002, (aa, exact)
+    assert abs(aliased - exact) / exact < 0.02, (aliased, exact)
+
+
+def test_msaa_beyond_the_renderer_uses_its_most(fx):
+    most = fx.renderer.ctx.max_samples
+    c = coverage(fx, 16)
+    assert fx.renderer.samples() == min(16, most)
+    assert np.array_equal(c, coverage(fx, most))
+
+
+def test_silhouette_copies_a_multisampled_output(session):
+    """frame.copy() of a multisampled output (colour + depth) into a plain target works:
+    the lines pass still sees the surface's depth (lines hidden behind the torus stay hidden)."""
+    off = session.render_array("silhouette", {}, size=(128, 128), msaa=0).astype(int)
+    on = session.render_array("silhouette", {}, size=(128, 128), msaa=4).astype(int)
+    dark_off, dark_on = (off.sum(2) < 60).sum(), (on.sum(2) < 60).sum()
+    assert abs(dark_on - dark_off) < 0.15 * dark_off
+
+
+def run_cli(*args: str) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "shaderplay.cli", *args], capture_output=True,
+                          text=True, cwd=ROOT, timeout=120)
+
+
+def test_render_msaa_option(tmp_path):
+    out = tmp_path / "a.png"
+    r = run_cli("render", "brick", "--msaa", "0", "--size", "32x32", "--out", str(out))
+    assert r.returncode == 0, r.stderr
+    assert Image.open(out).text["shaderplay:msaa"] == "0"
+    r = run_cli("render", "brick", "--msaa", "3", "--out", str(tmp_path / "b.png"))
+    assert r.returncode == 2
+    assert r.stderr.strip().splitlines() == [
+        "shaderplay render: error: --msaa '3' must be 0 or 1 (off), 2, 4, 8 or 16 samples per "
+        "pixel."]
