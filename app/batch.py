@@ -88,7 +88,7 @@ def request_key(req: RenderRequest, schema: Any, source: str, camera: str = "") 
     """A hash of everything that determines a request's pixels."""
     values = {p.id: p.format(req.values.get(p.id, p.default)) for p in schema}
     blob = json.dumps([req.effect, values, req.mesh, camera, list(req.size), repr(req.time),
-                       source], sort_keys=True)
+                       source, req.msaa], sort_keys=True)
     return hashlib.sha1(blob.encode()).hexdigest()
 
 
@@ -169,7 +169,8 @@ def run_jobs(session: Any, jobs: Sequence[Job], indices: Iterable[int],
         a = read_kept(job.path, job.key) if job.path is not None else None
         if a is None:
             r = job.request
-            a = session.render_array(r.effect, r.values, r.mesh, r.scene, r.size, r.time)
+            a = session.render_array(r.effect, r.values, r.mesh, r.scene, r.size, r.time,
+                                     msaa=r.msaa)
             if keep and job.path is not None:
                 save_png(Image.fromarray(a, "RGB"), job.path, {**job.meta, KEY: job.key})
         out[i] = a

@@ -831,7 +831,8 @@ class Panels:
             st.wire_color = tuple(c)
         choices = (1, 2, 4, 8)
         cur = max(1, st.msaa)
-        imgui.set_next_item_width(imgui.get_font_size() * 5)
+        imgui.set_next_item_width(imgui.calc_text_size("8x MSAA").x
+                                  + imgui.get_frame_height() + 4 * imgui.get_style().frame_padding.x)
         if imgui.begin_combo("Anti-aliasing##msaa", "off" if cur <= 1 else f"{cur}x MSAA"):
             for n in choices:
                 if imgui.selectable("off" if n == 1 else f"{n}x MSAA", n == cur)[0]:

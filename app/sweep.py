@@ -219,11 +219,12 @@ def plan(args: Any, registry: Any) -> SweepPlan:
     """Everything checked and decided before any GL work."""
     from shaderplay.batch import Job, render_metadata, request_key, source_hash
     from shaderplay.headless import RenderRequest
-    from shaderplay.options import output_path, parse_size, resolve_values
+    from shaderplay.options import output_path, parse_msaa, parse_size, resolve_values
     from shaderplay.paths import GLSL_DIR
     from shaderplay.scene import Camera, Scene
 
     size = parse_size(args.size)
+    msaa = parse_msaa(getattr(args, "msaa", 4))
     cls = registry.load(args.effect)
     schema = Schema(cls.params, owner=f"effect '{args.effect}'")
     fixed, axes = split_params(schema, list(args.param))
@@ -249,7 +250,7 @@ def plan(args: Any, registry: Any) -> SweepPlan:
         r, c = grid.cell(k)
         vals = grid.values(k)
         scene = Scene(camera=Camera.parse(camera)) if camera else None
-        req = RenderRequest(args.effect, vals, args.mesh, scene, size, float(args.time))
+        req = RenderRequest(args.effect, vals, args.mesh, scene, size, float(args.time), msaa)
         meta = render_metadata(args.effect, args.preset, mesh, float(args.time), schema, vals,
                                size, camera)
         meta["shaderplay:sweep-cell"] = f"row {r} col {c}"
@@ -265,7 +266,7 @@ def child_argv(args: Any, keep: Path) -> list[str]:
             "--keep", str(keep)]
     for item in args.param:
         argv += ["--param", item]
-    for opt in ("preset", "mesh", "camera"):
+    for opt in ("preset", "mesh", "camera", "msaa"):
         if getattr(args, opt):
             argv += [f"--{opt}", getattr(args, opt)]
     for d in args.effects_dir:

@@ -35,7 +35,9 @@ def fx(s):
 
 def render(s, mesh="plane", **values):
     scene = Scene(camera=Camera(yaw=0.0, pitch=0.0, distance=3.0), background=(0.0, 0.0, 0.0))
-    return s.render_array("bakefix", values, mesh=mesh, scene=scene, size=SIZE, linear=True)
+    # no MSAA: the plane's edge rows would be partly covered (exact values are asserted)
+    return s.render_array("bakefix", values, mesh=mesh, scene=scene, size=SIZE, linear=True,
+                          msaa=0)
 
 
 def column(img):
