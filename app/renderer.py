@@ -451,7 +451,7 @@ class Frame:
     def read(self, target: RenderTarget | None = None, attachment: int = 0,
              dtype: str = "f4") -> np.ndarray:
         """A target's colour attachment as an (H, W, C) array, row 0 at the bottom."""
-        rt = target or self.output
+        rt = self.renderer.readable(target or self.output)  # a multisampled output: resolved
         tex = rt.colors[attachment]
         comps = tex.components
         raw = tex.read() if dtype == tex.dtype else rt.fbo.read(
@@ -736,12 +736,17 @@ class Renderer:
         return (RenderTarget(self.OUTPUT, size, [color], depth, fbo),
                 make_target(self.ctx, self.RESOLVED, size))
 
+    def readable(self, rt: RenderTarget) -> RenderTarget:
+        """``rt``, or for the multisampled output its resolved single-sample copy (updated)."""
+        resolved = next((r for o, r in self._outputs.values() if o is rt), None)
+        if resolved is None:
+            return rt
+        self.ctx.copy_framebuffer(resolved.fbo, rt.fbo)
+        return resolved
+
     def output_texture(self) -> Any:
         """The output as a single-sample float texture (multisampled output resolved first)."""
-        if self._resolved is None:
-            return self._output.color
-        self.ctx.copy_framebuffer(self._resolved.fbo, self._output.fbo)
-        return self._resolved.color
+        return self.readable(self._output).color
 
     def render(self, runtime: EffectRuntime, values: dict[str, Any], mesh: Mesh, scene: Scene,
                size: tuple[int, int], time: float, dest_fbo: Any,

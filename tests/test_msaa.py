@@ -97,3 +97,18 @@ def test_render_msaa_option(tmp_path):
     assert r.stderr.strip().splitlines() == [
         "shaderplay render: error: --msaa '3' must be 0 or 1 (off), 2, 4, 8 or 16 samples per "
         "pixel."]
+
+
+def test_frame_read_of_a_multisampled_output_is_resolved(fx):
+    """Frame.read() of the output gives the resolved pixels (what the present pass shows)."""
+    from shaderplay.renderer import Frame
+
+    r = fx.renderer
+    r.msaa = 4
+    rt = fx.runtime("flatfill")
+    mesh = fx.mesh("cube")
+    frame = Frame(r, rt, rt.schema.defaults(), r.gpu_mesh(mesh), Scene(camera=Camera(**CAMERA)),
+                  SIZE, 0.0, r.output_target(SIZE))
+    rt.effect.render(frame)
+    got = frame.read()[::-1, :, 0]
+    assert np.array_equal(got, coverage(fx, 4))
