@@ -16,6 +16,7 @@ import json
 import os
 import re
 import tempfile
+import time
 from pathlib import Path
 from typing import Any
 
@@ -50,9 +51,14 @@ def find_preset(effect: str, folder: Path, name: str) -> Path:
     presets = list_presets(effect, folder)
     if name in presets:
         return presets[name]
-    p = Path(name).expanduser()
-    if p.suffix == ".json" and p.is_file():
-        return p
+    try:
+        p = Path(name).expanduser()
+        if p.suffix == ".json" and p.is_file():
+            return p
+    except (OSError, RuntimeError) as e:  # a name too long, a symlink loop
+        short = name if len(name) <= 100 else f"{name[:60]}... ({len(name)} characters)"
+        raise PresetError(f"preset file {short} cannot be read: "
+                          f"{getattr(e, 'strerror', None) or e}.") from None
     known = ", ".join(presets) or "(none)"
     raise PresetError(f"effect '{effect}' has no preset '{name}'; its presets are: {known}.")
 
@@ -65,11 +71,7 @@ def read_preset(path: Path, effect: str, schema: Schema) -> dict[str, Any]:
         raise PresetError(f"preset file {path} does not exist.") from None
     except (OSError, UnicodeDecodeError) as e:
         raise PresetError(f"preset file {path} cannot be read: {e}.") from None
-    try:
-        data = json.loads(text)
-    except json.JSONDecodeError as e:
-        raise PresetError(f"preset file {path} is not valid JSON: {e.msg} at line {e.lineno}, "
-                          f"column {e.colno}.") from None
+    data = parse_preset_json(text, path)
     if not isinstance(data, dict) or not isinstance(data.get("values", {}), dict):
         raise PresetError(f"preset file {path} must be a JSON object with a \"values\" object.")
     if data.get("effect") not in (None, effect):
@@ -91,9 +93,55 @@ def read_preset(path: Path, effect: str, schema: Schema) -> dict[str, Any]:
         except ParamError as e:
             problems.append(str(e))
     if problems:
-        raise PresetError(f"preset file {path} has invalid values: " + "; ".join(problems) +
+        raise PresetError(f"preset file {path} has invalid values: " +
+                          "; ".join(p.rstrip(".") for p in problems) +
                           f". The parameters of '{effect}' are: {', '.join(schema.params)}.")
     return out
+
+
+#: deepest nesting of arrays/objects a preset may have (a real one has 3: {values: {id: [..]}})
+MAX_NESTING = 32
+#: longest integer literal (Python refuses to convert more than 4,300 digits, by design)
+MAX_INT_DIGITS = 40
+_NEST_RE = re.compile(r'"(?:[^"\\]|\\.)*"|[\[\]{}]')
+_DIGITS_RE = re.compile(rf"\d{{{MAX_INT_DIGITS + 1}}}")
+_LONG_INT_RE = re.compile(rf'"(?:[^"\\]|\\.)*"|(?<![.\deE+-])-?\d{{{MAX_INT_DIGITS + 1},}}(?![.\deE])')
+
+
+def parse_preset_json(text: str, path: Path | str) -> Any:
+    """``json.loads`` with the limits a preset needs, each failure one message naming the file:
+    nesting deeper than :data:`MAX_NESTING` (json would hit the recursion limit), integers of
+    more than :data:`MAX_INT_DIGITS` digits (Python's int conversion refuses thousands of
+    digits with a ValueError), and NaN/Infinity (not JSON)."""
+    if text.count("[") + text.count("{") > MAX_NESTING:  # cheap test first: real presets pass
+        depth = deepest = 0
+        for m in _NEST_RE.finditer(text):
+            c = m.group(0)
+            if c in "[{":
+                depth += 1
+                deepest = max(deepest, depth)
+                if deepest > MAX_NESTING:
+                    raise PresetError(f"preset file {path} nests arrays/objects more than "
+                                      f"{MAX_NESTING} levels deep.")
+            elif c in "]}":
+                depth -= 1
+    if _DIGITS_RE.search(text):  # cheap test first (digits inside strings are fine)
+        for m in _LONG_INT_RE.finditer(text):
+            if m.group(0)[0] != '"':
+                raise PresetError(f"preset file {path} holds a number of {len(m.group(0))} "
+                                  f"digits; numbers of more than {MAX_INT_DIGITS} digits are "
+                                  "refused.")
+
+    def no_constant(name: str) -> Any:
+        raise ValueError(f"{name} is not a JSON number")
+
+    try:
+        return json.loads(text, parse_constant=no_constant)
+    except json.JSONDecodeError as e:
+        raise PresetError(f"preset file {path} is not valid JSON: {e.msg} at line {e.lineno}, "
+                          f"column {e.colno}.") from None
+    except (ValueError, RecursionError) as e:  # the limits above should leave none of these
+        raise PresetError(f"preset file {path} is not a valid preset: {e}.") from None
 
 
 def preset_json(effect: str, schema: Schema, values: dict[str, Any]) -> str:
@@ -104,11 +152,17 @@ def preset_json(effect: str, schema: Schema, values: dict[str, Any]) -> str:
 
 
 def write_preset(path: Path, effect: str, schema: Schema, values: dict[str, Any]) -> Path:
-    """Write atomically: a temporary file in the same folder, fsync, then rename."""
+    """Write atomically: a temporary file in the same folder, fsync, then rename.
+
+    The temporary is named ``.<stem>.<pid>.<random>.tmp``; a process killed mid-save leaves
+    one behind, and every later save into the folder removes those of processes that no longer
+    run (and any older than an hour), so leftovers never pile up."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     text = preset_json(effect, schema, values)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.stem}.", suffix=".tmp", dir=path.parent)
+    remove_stale_temporaries(path.parent)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.stem}.{os.getpid()}.", suffix=TMP_SUFFIX,
+                               dir=path.parent)
     try:
         with os.fdopen(fd, "w", encoding="utf-8") as f:
             f.write(text)
@@ -118,7 +172,63 @@ def write_preset(path: Path, effect: str, schema: Schema, values: dict[str, Any]
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise
+    _fsync_dir(path.parent)
     return path
+
+
+TMP_SUFFIX = ".tmp"
+#: a temporary this old is stale even if its process id is in use again
+STALE_AFTER_S = 3600
+_TMP_RE = re.compile(r"^\..*\.(\d+)\.[A-Za-z0-9_]+\.tmp$")
+
+
+def remove_stale_temporaries(folder: Path) -> list[Path]:
+    """Delete the save temporaries in ``folder`` whose writer is gone; returns them."""
+    removed = []
+    try:
+        names = os.listdir(folder)
+    except OSError:
+        return removed
+    now = time.time()
+    for name in names:
+        m = _TMP_RE.match(name)
+        if not m:
+            continue
+        p = Path(folder) / name
+        try:
+            old = now - p.stat().st_mtime > STALE_AFTER_S
+            if old or not _pid_alive(int(m.group(1))):
+                p.unlink()
+                removed.append(p)
+        except OSError:
+            continue
+    return removed
+
+
+def _pid_alive(pid: int) -> bool:
+    if pid == os.getpid():
+        return True
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except (PermissionError, OverflowError, OSError):
+        return True
+    return True
+
+
+def _fsync_dir(folder: Path) -> None:
+    """Make the rename itself durable (best effort: not every platform opens folders)."""
+    try:
+        fd = os.open(folder, os.O_RDONLY)
+    except OSError:
+        return
+    try:
+        os.fsync(fd)
+    except OSError:
+        pass
+    finally:
+        os.close(fd)
 
 
 def check_name(name: str) -> str:
