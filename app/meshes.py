@@ -171,12 +171,100 @@ def plane(divisions: int = 16) -> Mesh:
     return _finish("plane", p, f, normals=n, uvs=uv, normalise=False)
 
 
+# --- scenes with an exact ambient-occlusion answer (y up) ---------------------------------------
+
+def _quad_grid(origin, du, dv, nu: int, nv: int, normal) -> tuple[np.ndarray, ...]:
+    """A grid of (nu+1) x (nv+1) vertices origin + i/nu du + j/nv dv, wound towards ``normal``."""
+    i, j = np.meshgrid(np.linspace(0, 1, nu + 1), np.linspace(0, 1, nv + 1), indexing="ij")
+    p = (np.asarray(origin, float) + i.ravel()[:, None] * np.asarray(du, float)
+         + j.ravel()[:, None] * np.asarray(dv, float))
+    f = _grid_faces(nu, nv)
+    fn = np.cross(p[f[:, 1]] - p[f[:, 0]], p[f[:, 2]] - p[f[:, 0]])
+    if (fn @ np.asarray(normal, float)).mean() < 0:
+        f = f[:, ::-1]
+    uv = np.stack([i.ravel(), j.ravel()], 1)
+    return p, f, np.tile(np.asarray(normal, float), (len(p), 1)), uv
+
+
+def _scene(name: str, parts, probe) -> tuple[Mesh, int]:
+    """Concatenate (p, f, n, uv) parts, normalise like every mesh; the vertex at ``probe``."""
+    ps, fs, ns, uvs, k = [], [], [], [], 0
+    for p, f, n, uv in parts:
+        ps.append(p), fs.append(f + k), ns.append(n), uvs.append(uv)
+        k += len(p)
+    p = np.concatenate(ps)
+    idx = int(np.argmin(np.linalg.norm(p - np.asarray(probe, float), axis=1)))
+    return _finish(name, p, np.concatenate(fs), normals=np.concatenate(ns),
+                   uvs=np.concatenate(uvs)), idx
+
+
+#: the probe gap (wall-foot, box-corner): the probe vertex sits this far from each wall, so its
+#: rays start off the wall; relative to the walls' size 4 it leaves a horizon band of 1% open
+_GAP = 0.04
+
+
+def sphere_floor() -> Mesh:
+    """A floor (y = 0, 4 x 4) under a sphere of radius 0.5 centred 1 above its middle vertex:
+    there A = 1 - (R/d)^2 = 0.75 (see :func:`ao_probe`)."""
+    return _sphere_floor()[0]
+
+
+def _sphere_floor() -> tuple[Mesh, int]:
+    floor = _quad_grid((-2, 0, 2), (4, 0, 0), (0, 0, -4), 32, 32, (0, 1, 0))
+    s = sphere(32, 64)
+    ball = (s.positions.astype(float) * 0.5 + (0, 1.0, 0), s.faces, s.normals.astype(float),
+            s.uvs.astype(float))
+    return _scene("sphere-floor", [floor, ball], (0, 0, 0))
+
+
+def wall_foot() -> Mesh:
+    """A floor (x in [gap, 4], z in [-4, 4]) meeting a wall (x = 0, 4 high, 8 wide): at the
+    floor's vertex nearest the wall's foot A = 0.5 (see :func:`ao_probe`)."""
+    return _wall_foot()[0]
+
+
+def _wall_foot() -> tuple[Mesh, int]:
+    floor = _quad_grid((_GAP, 0, 4), (4 - _GAP, 0, 0), (0, 0, -8), 25, 32, (0, 1, 0))
+    wall = _quad_grid((0, 0, -4), (0, 4, 0), (0, 0, 8), 16, 32, (1, 0, 0))
+    return _scene("wall-foot", [floor, wall], (_GAP, 0, 0))
+
+
+def box_corner() -> Mesh:
+    """The inside corner of a cube: a floor and two walls (4 x 4 each) meeting at the origin;
+    at the floor's vertex nearest the corner A = 0.25 (see :func:`ao_probe`)."""
+    return _box_corner()[0]
+
+
+def _box_corner() -> tuple[Mesh, int]:
+    floor = _quad_grid((_GAP, 0, _GAP), (4 - _GAP, 0, 0), (0, 0, 4 - _GAP), 25, 25, (0, 1, 0))
+    wx = _quad_grid((0, 0, 0), (0, 4, 0), (0, 0, 4), 16, 16, (1, 0, 0))
+    wz = _quad_grid((0, 0, 0), (4, 0, 0), (0, 4, 0), 16, 16, (0, 0, 1))
+    return _scene("box-corner", [floor, wx, wz], (_GAP, 0, _GAP))
+
+
+def ao_probe(name: str) -> tuple[Mesh, int, float, float]:
+    """(mesh, probe vertex, exact ambient occlusion there, feeler length in mesh units) of the
+    analytic AO scenes: ``plane`` (A = 1), ``sphere-floor`` (1 - (R/d)^2 = 0.75),
+    ``wall-foot`` (0.5) and ``box-corner`` (0.25). The feeler is as long as the walls (the
+    answer assumes infinite walls); the probes' gap to the walls opens a horizon band of
+    ~0.6% of the cosine-weighted hemisphere per wall (within the tests' 0.02)."""
+    if name == "plane":
+        m = plane()
+        return m, int(np.argmin(np.linalg.norm(m.positions, axis=1))), 1.0, 100.0
+    build, exact = {"sphere-floor": (_sphere_floor, 0.75), "wall-foot": (_wall_foot, 0.5),
+                    "box-corner": (_box_corner, 0.25)}[name]
+    m, idx = build()
+    scale = 2.0 / 8.0 if name == "wall-foot" else 2.0 / 4.0  # what normalising did
+    return m, idx, exact, 4.0 * scale * (1.0 if name != "sphere-floor" else 25.0)
+
+
 def _degenerate(p: np.ndarray, f: np.ndarray) -> np.ndarray:
     tri = p[f]
     return np.linalg.norm(np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0]), axis=1) < 1e-12
 
 
-BUILTIN_MESHES = {"sphere": sphere, "torus": torus, "cube": cube, "plane": plane}
+BUILTIN_MESHES = {"sphere": sphere, "torus": torus, "cube": cube, "plane": plane,
+                  "sphere-floor": sphere_floor, "wall-foot": wall_foot, "box-corner": box_corner}
 DEFAULT_MESH = "sphere"
 
 
