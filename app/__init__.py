@@ -12,12 +12,12 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING, Any
 
-__all__ = ["Effect", "Program", "Target", "Sampler", "DrawState", "Frame", "MeshData",
+__all__ = ["Effect", "Program", "Target", "Bake", "Sampler", "DrawState", "Frame", "MeshData",
            "Param", "Float", "Int", "Bool", "Enum", "Color", "Vec", "Texture",
            "UserError", "EffectError"]
 
 _WHERE = {
-    "Effect": "effect", "Program": "effect", "Target": "effect",
+    "Effect": "effect", "Program": "effect", "Target": "effect", "Bake": "effect",
     "Sampler": "resources", "DrawState": "drawstate", "Frame": "renderer",
     "MeshData": "attributes",
     "Param": "params", "Float": "params", "Int": "params", "Bool": "params", "Enum": "params",
@@ -28,7 +28,7 @@ _WHERE = {
 if TYPE_CHECKING:  # pragma: no cover
     from shaderplay.attributes import MeshData
     from shaderplay.drawstate import DrawState
-    from shaderplay.effect import Effect, Program, Target
+    from shaderplay.effect import Bake, Effect, Program, Target
     from shaderplay.errors import EffectError, UserError
     from shaderplay.params import Bool, Color, Enum, Float, Int, Param, Texture, Vec
     from shaderplay.renderer import Frame

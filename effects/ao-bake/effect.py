@@ -19,8 +19,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from shaderplay.effect import Bake, Effect, Program, Target
-from shaderplay.params import Color, Enum, Float, Int
+from shaderplay import Bake, Color, Effect, Enum, Float, Int, Program, Target
 from shaderplay.scene import look_at
 
 VIEWS = ("colour", "ao", "lit", "effect", "reference", "error")
@@ -100,6 +99,8 @@ class AoBake(Effect):
              version=1, label="reference rays"),
     ]
 
+    _ref_bound = None
+
     # --- the GPU bake ----------------------------------------------------------------------
     def bake_ao(self, job):
         """Depth peeling from ``directions`` directions; yields after each direction."""
@@ -135,8 +136,7 @@ class AoBake(Effect):
                         textures={**layer_tex, "t_acc": acc[src].color})
             src = 1 - src
             yield (i + 1) / len(dirs)
-        raw = np.frombuffer(acc[src].color.read(), np.float32).reshape(ACC_W, ACC_W, 2)
-        sums = raw.reshape(-1, 2)[: mesh.vertex_count]
+        sums = f.read(acc[src]).reshape(-1, 2)[: mesh.vertex_count]
         del rows
         return np.where(sums[:, 1] > 0, sums[:, 0] / np.maximum(sums[:, 1], 1e-12),
                         1.0).astype(np.float32)
@@ -164,9 +164,10 @@ class AoBake(Effect):
         ref = None
         if view in ("reference", "error"):
             ref = frame.bake("reference")
-            if ref is not None:
-                frame.mesh.set_attribute("in_ao_ref", ref, source=ref) \
-                    if frame.mesh.attribute_source("in_ao_ref") is not ref else None
+            if ref is not None and (self._ref_bound is not ref or
+                                    frame.mesh_data.attribute("in_ao_ref") is None):
+                frame.set_attribute("in_ao_ref", ref)
+                self._ref_bound = ref
         mode = VIEWS.index(view)
         if ref is None and view in ("reference", "error"):
             mode = VIEWS.index("ao")  # until the reference exists
