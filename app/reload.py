@@ -471,6 +471,7 @@ class LiveEffect:
         cls = cls or load_effect_class(name, self.folder, class_name)  # EffectError: no effect
         self.runtime = EffectRuntime(renderer, cls(), self.folder)
         self.runtime.build()
+        self._seen_builds = self.runtime.build_count
         self._on_load(self.runtime)
         self.values: dict[str, Any] = self.runtime.schema.defaults()
         if values:
@@ -554,12 +555,27 @@ class LiveEffect:
         if self.watcher is None:
             return None
         changed = self.watcher.poll()
-        return self._apply(changed, self.watcher.batch_started if changed else None)
+        ev = self._apply(changed, self.watcher.batch_started if changed else None)
+        if ev is None and self.runtime.pending:
+            # the new frame is on screen: one stale variant a frame (lazily built otherwise)
+            self.runtime.build_pending(limit=1)
+        self._track_files()
+        return ev
+
+    def _track_files(self) -> None:
+        """A program built on first use may include files nobody watched yet."""
+        if self.runtime.build_count != self._seen_builds:
+            self._seen_builds = self.runtime.build_count
+            if self.watcher is not None:
+                self.watcher.set_paths(self.watch_files())
 
     def wait(self, timeout: float | None = None) -> ReloadEvent | None:
         """Block until files change (or ``timeout``), then reload (for ``shaderplay watch``)."""
         if self.watcher is None:
             return None
+        if self.runtime.pending:  # the last frame is written: build the stale variants now
+            self.runtime.build_pending()
+        self._track_files()
         changed = self.watcher.wait(timeout)
         return self._apply(changed, self.watcher.batch_started if changed else None)
 
@@ -600,6 +616,7 @@ class LiveEffect:
         self.notes = notes
         if self.watcher is not None:
             self.watcher.set_paths(self.watch_files())
+            self._seen_builds = self.runtime.build_count
             self.watcher.loose = bool(self.runtime.errors or self._plugin_error)
         errors = self.errors
         ev = ReloadEvent(set(changed or ()), not errors, errors, notes + self.warnings, ms,
@@ -635,7 +652,8 @@ class LiveEffect:
         new = None
         try:
             new = EffectRuntime(self.renderer, cls(), self.folder)
-            new.build()
+            # the programs the old effect drew: a new effect.py with broken shaders is refused
+            new.build(eager=self.runtime.drawn or set(self.runtime.programs))
             if new.errors:  # keep the old effect; show the new code's shader errors
                 self._plugin_error = shader_error(*next(iter(new.errors.items())))
                 self._plugin_error.message += " (effect.py not swapped in)"
@@ -692,6 +710,7 @@ class LiveEffect:
         if self._fallback is not None:
             self._release_fallback()
         self._render_error = None
+        self._track_files()
         return True
 
     def close(self) -> None:

@@ -26,7 +26,7 @@ from shaderplay.meshes import Mesh
 from shaderplay.params import Schema
 from shaderplay.resources import ResourceCache, Sampler
 from shaderplay.scene import Scene, gl_bytes
-from shaderplay.shaders import GLSL_DIR, ProgramBuild, ShaderError, build_program
+from shaderplay.shaders import GLSL_DIR, ProgramBuild, ShaderError, build_program, preprocess
 
 log = logging.getLogger("shaderplay")
 
@@ -155,17 +155,54 @@ class BuildResult:
     warnings: list[str] = field(default_factory=list)
 
 
+class _Programs(dict):
+    """An effect's linked programs by name. A declared program is compiled when a frame first
+    asks for it (``dict.__missing__``), and a program whose files changed since it was built
+    ("stale": the last good one is kept meanwhile) is rebuilt on its next use, so a reload
+    compiles only what the next frame draws. Every lookup records the name as drawn."""
+
+    def __init__(self, runtime: EffectRuntime) -> None:
+        super().__init__()
+        self._rt = runtime
+
+    def __getitem__(self, name: str) -> Any:
+        rt = self._rt
+        rt._drawn.add(name)
+        if name in rt._pending:
+            rt._compile([name])
+        return dict.__getitem__(self, name)
+
+    def __missing__(self, name: str) -> Any:
+        raise KeyError(name)
+
+
 class EffectRuntime:
-    """GL side of one effect instance: programs (last good kept), textures, targets."""
+    """GL side of one effect instance: programs (last good kept), textures, targets.
+
+    Programs are built lazily: :meth:`build` compiles now only the programs the last frame drew
+    (what the next one will draw); every other declared program is compiled on its first use,
+    and a stale one by :meth:`build_pending` once the new frame is on screen. Transform-feedback
+    programs the effect never draws (the tests' ``capture`` programs) are never compiled for a
+    user.
+    """
 
     def __init__(self, renderer: Renderer, effect: Effect, folder: Path) -> None:
         self.renderer, self.ctx = renderer, renderer.ctx
         self.effect, self.folder = effect, Path(folder)
         self.schema = Schema(effect.params, owner=f"effect '{effect.name}'")
-        self.programs: dict[str, Any] = {}
+        #: declared programs whose current sources were not compiled yet
+        self._pending: set[str] = set(effect.programs)
+        #: programs looked up in the frame being drawn / the last frame that drew any
+        self._drawn: set[str] = set()
+        self._drawn_last: set[str] = set()
+        #: +1 whenever a program (and so maybe its file list) changed: watchers re-read files
+        self.build_count = 0
+        self.programs: dict[str, Any] = _Programs(self)
         self.builds: dict[str, ProgramBuild] = {}
         self.errors: dict[str, ShaderError] = {}
         self.warnings: list[str] = []
+        self._logged: set[str] = set()
+        self._sources: dict[str, tuple[Any, list[Path]]] = {}
         self.textures: dict[str, Any] = {}
         self.targets: dict[str, RenderTarget] = {}
         from shaderplay.bake import Bakes
@@ -182,39 +219,112 @@ class EffectRuntime:
         # a deleted effect file stays the effect's (not a same-named app/glsl file)
         return p if p.exists() or not (GLSL_DIR / name).exists() else GLSL_DIR / name
 
-    def build(self, only: set[Path] | None = None) -> BuildResult:
-        """Compile every program (or those using a file in ``only``); keep the last good ones."""
-        errors: dict[str, ShaderError] = {}
-        attempted: set[str] = set()
-        for pname, spec in self.effect.programs.items():
+    def begin_frame(self) -> None:
+        """A frame starts (Renderer.render): the programs it looks up are what it draws."""
+        if self._drawn:
+            self._drawn_last = self._drawn
+            self._drawn = set()
+
+    @property
+    def drawn(self) -> set[str]:
+        """The programs the most recent frame drew (empty before the first frame)."""
+        return set(self._drawn or self._drawn_last)
+
+    @property
+    def pending(self) -> set[str]:
+        """Declared programs not compiled with their current sources yet."""
+        return set(self._pending)
+
+    def build(self, only: set[Path] | None = None,
+              eager: set[str] | None = None) -> BuildResult:
+        """Mark every program (or those using a file in ``only``) for rebuilding and compile the
+        ones the next frame draws now: ``eager``, else those the last frame drew; before any
+        frame, on a change, all but transform-feedback programs (nothing on the first build). The rest
+        compile on first use or in :meth:`build_pending`; the last good programs are kept."""
+        marked: list[str] = []
+        for pname in self.effect.programs:
             # a program in error is retried on any change: its new file set is unknown
             if only is not None and pname in self.builds and pname not in self.errors and \
                     not (set(self.builds[pname].files) & only):
                 continue
-            attempted.add(pname)
+            marked.append(pname)
+        self._pending.update(marked)
+        for pname in marked:
+            self._sources.pop(pname, None)
+        if eager is None:
+            if self._drawn or self._drawn_last:
+                eager = self.drawn
+            elif only is not None:  # no frame yet: whatever a frame could draw
+                eager = {p for p in marked if not self.effect.programs[p].varyings}
+            else:
+                eager = set()
+        now = [p for p in marked if p in eager]
+        errors = self._compile(now)
+        return BuildResult(not errors, errors, self.warnings)
+
+    def _source_files(self, pname: str) -> list[Path]:
+        key = (pname, self.build_count, len(self.errors))
+        hit = self._sources.get(pname)
+        if hit is not None and hit[0] == key:
+            return hit[1]
+        spec = self.effect.programs[pname]
+        files: list[Path] = []
+        for stage in spec.stages().values():
+            try:
+                pre = preprocess(self.shader_path(stage), dict(spec.defines), [self.folder])
+            except (ShaderError, ValueError):
+                continue
+            files.extend(f for f in pre.files if f not in files)
+        self._sources[pname] = (key, files)
+        return files
+
+    def build_pending(self, limit: int | None = None) -> int:
+        """Rebuild stale programs (built before, files changed since), at most ``limit``; call
+        after the new frame is on screen. Programs never used stay lazy. Returns how many."""
+        stale = [p for p in self.effect.programs if p in self._pending and
+                 (p in self.programs or p in self.errors)]
+        self._compile(stale[:limit])
+        return len(stale[:limit])
+
+    def build_all(self) -> BuildResult:
+        """Compile every declared program now (``shaderplay`` tools that check all variants)."""
+        self._compile([p for p in self.effect.programs if p in self._pending])
+        return BuildResult(not self.errors, dict(self.errors), self.warnings)
+
+    def _compile(self, names: list[str]) -> dict[str, ShaderError]:
+        errors: dict[str, ShaderError] = {}
+        for pname in names:
+            spec = self.effect.programs.get(pname)
+            self._pending.discard(pname)
+            if spec is None:
+                continue
             stages = {s: self.shader_path(f) for s, f in spec.stages().items()}
             try:
                 b = build_program(self.ctx, stages, dict(spec.defines), [self.folder],
                                   spec.varyings)
             except ShaderError as e:
                 errors[pname] = e
+                self.errors[pname] = e  # an error stays until its program builds again
                 continue
-            old = self.programs.get(pname)
-            self.programs[pname] = b.program
+            self.errors.pop(pname, None)
+            old = dict.get(self.programs, pname)
+            dict.__setitem__(self.programs, pname, b.program)
             self.builds[pname] = b
+            self.build_count += 1
             if old is not None:
                 self.renderer.forget_program(old)
                 old.release()
-        # an error stays until its program builds again
-        self.errors = {k: v for k, v in self.errors.items() if k not in attempted}
-        self.errors.update(errors)
-        self.warnings = self.check_schema()
-        for w in self.warnings:
-            log.warning(w)
-        return BuildResult(not errors, errors, self.warnings)
+        if names:
+            self.warnings = self.check_schema()
+            for w in self.warnings:
+                if w not in self._logged:
+                    self._logged.add(w)
+                    log.warning(w)
+        return errors
 
     def check_schema(self) -> list[str]:
-        """Warn about declared parameters with no active uniform or a different type."""
+        """Warn about declared parameters with no active uniform or a different type (a
+        missing uniform only once every program is built: it may live in one not built yet)."""
         active: dict[str, str] = {}
         for prog in self.programs.values():
             for name in prog:
@@ -225,14 +335,20 @@ class EffectRuntime:
         if not self.programs:
             return []
         baked = {p for b in getattr(self.effect, "bakes", []) for p in b.params}
+        if any(p not in self.programs for p in self.effect.programs):
+            baked |= {p.id for p in self.schema if p.uniform not in active}
         return self.schema.check_program(active, skip=baked)
 
     @property
     def files(self) -> list[Path]:
-        """Every file the programs were built from (includes, transitively)."""
+        """Every file the programs were built from (includes, transitively), or would be built
+        from (a program not compiled yet is preprocessed: includes are resolved, no GL)."""
         out: list[Path] = []
         for b in self.builds.values():
             out.extend(f for f in b.files if f not in out)
+        for pname in self.effect.programs:
+            if pname not in self.builds:
+                out.extend(f for f in self._source_files(pname) if f not in out)
         for spec in self.effect.programs.values():
             for f in spec.stages().values():
                 p = self.shader_path(f).resolve()
@@ -286,6 +402,7 @@ class EffectRuntime:
             self.renderer.forget_program(p)
             p.release()
         self.programs.clear()
+        self._pending = set(self.effect.programs)
         for t in self.textures.values():
             t.release()
         self.textures.clear()
@@ -756,6 +873,7 @@ class Renderer:
         self.draw_count = 0
         # every frame starts from the default state, whatever the last one (or a plugin) left
         drawstate.restore(self.ctx, out.fbo)
+        runtime.begin_frame()
         frame = Frame(self, runtime, values, self.gpu_mesh(mesh), scene, tuple(size), time, out)
         runtime.bakes.bind_attributes(frame)
         runtime.effect.render(frame)

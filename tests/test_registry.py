@@ -91,7 +91,8 @@ def test_broken_plugin_renders_nothing_but_others_render(session, tmp_path):
     d = copy_brick(tmp_path, "badglsl")
     (d / "brick.frag").write_text("#version 410 core\nout vec4 f;\nvoid main() { f = 1; }\n")
     s = Session(discover([tmp_path], entry_points=False))
-    from shaderplay.shaders import ShaderCompileError
-    with pytest.raises(ShaderCompileError, match=r"brick\.frag:3:"):
-        s.runtime("badglsl")
+    from shaderplay.shaders import ShaderError
+    # programs compile when a frame first draws them: the error comes with the first render
+    with pytest.raises(ShaderError, match=r"brick\.frag:3:"):
+        s.render_array("badglsl", size=(32, 32))
     assert s.render_array("brick", size=(32, 32)).max() > 0
