@@ -1,0 +1,179 @@
+#version 410 core
+// Displacement mapping, fragment stage: ray-cast the height field inside this fragment's prism.
+// The view ray enters the prism here, at prism coordinates c0 = (b1, b2, t). Its direction in
+// prism coordinates is J^-1 d, J = dF/dc the Jacobian of the prism map F (prism.glsl) at the
+// entry point (exact on a flat mesh, a first-order fit on a curved one). The ray is clipped to
+// the prism in those coordinates (b1, b2, 1 - b1 - b2, t, 1 - t >= 0), searched linearly in
+// u_steps steps for the first sample under the surface (t <= h), and the crossing is refined
+// by u_refine bisections (relief mapping). A miss is discarded -- no colour, no depth; a hit
+// writes its own depth, so displaced surfaces intersect correctly. The shading normal comes
+// from the height field's gradient (central differences); SELF_SHADOW marches towards the light.
+#include "heightfields.glsl"
+#include "phong.glsl"
+
+#define MAX_STEPS 256
+#define MAX_REFINE 16
+
+in vec3 g_coord;
+in vec3 g_object;
+flat in vec3 g_p0;
+flat in vec3 g_e1;
+flat in vec3 g_e2;
+flat in vec3 g_n0;
+flat in vec3 g_dn1;
+flat in vec3 g_dn2;
+flat in vec2 g_uv0;
+flat in vec4 g_duv;
+
+uniform mat4 u_mvp;
+uniform mat4 u_model;
+uniform mat3 u_normal_matrix;
+uniform vec3 u_eye_obj;
+uniform vec3 u_eye_world;
+uniform vec3 u_light_dir;
+uniform vec3 u_light_dir_obj;
+uniform vec3 u_light_color;
+uniform float u_ambient;
+uniform float u_mesh_radius;
+uniform float u_height_scale;
+uniform int u_steps;
+uniform int u_refine;
+uniform int u_display;             // 0 shaded, 1 wireframe (shaded here), 2 heat map, 3 depth
+uniform vec3 u_low_color;        // albedo at h = 0 and h = 1 (linear)
+uniform vec3 u_high_color;
+uniform float u_specular;
+uniform float u_shininess;
+uniform float u_wall_margin;     // margin per unit of turn (effect.py)
+
+out vec4 f_color;
+
+vec3 prism_position(vec3 c) {
+    vec3 n = g_n0 + c.x * g_dn1 + c.y * g_dn2;
+    return g_p0 + c.x * g_e1 + c.y * g_e2 + c.z * u_height_scale * n;
+}
+
+float height_at(vec2 b) {
+    vec2 uv = g_uv0 + b.x * g_duv.xy + b.y * g_duv.zw;
+    return height_field(uv, g_p0 + b.x * g_e1 + b.y * g_e2);
+}
+
+// Distance along the prism-space ray c0 + s dc to where it leaves the prism; through_bottom
+// tells whether that is the bottom (t = 0), which is solid: the last sample lands there.
+float exit_distance(vec3 c0, vec3 dc, out bool through_bottom) {
+    // On a curved mesh the first-order fit drifts from the real walls: search a margin past
+    // them (the neighbour's search overlaps; the depth test keeps the nearer hit), grown with
+    // how much the normals turn over the triangle relative to its size; 0 on a flat one.
+    float turn = u_height_scale * max(length(g_dn1), length(g_dn2))
+               / max(min(length(g_e1), length(g_e2)), 1e-8);
+    float margin = min(u_wall_margin * turn, 0.1);
+    float g[5] = float[5](c0.x + margin, c0.y + margin, 1.0 - c0.x - c0.y + margin,
+                          c0.z, 1.0 - c0.z);
+    float dg[5] = float[5](dc.x, dc.y, -dc.x - dc.y, dc.z, -dc.z);
+    float s = 1e6;
+    through_bottom = false;
+    for (int k = 0; k < 5; ++k) {
+        if (dg[k] < 0.0) {
+            float sk = max(g[k], 0.0) / -dg[k];
+            if (sk < s) { s = sk; through_bottom = k == 3; }
+        }
+    }
+    return s;
+}
+
+vec3 heat(float x) {  // blue -> cyan -> green -> yellow -> red
+    x = clamp(x, 0.0, 1.0);
+    return clamp(vec3(1.5 - abs(4.0 * x - 3.0), 1.5 - abs(4.0 * x - 2.0),
+                      1.5 - abs(4.0 * x - 1.0)), 0.0, 1.0);
+}
+
+void main() {
+    float H = u_height_scale;
+    vec3 c0 = g_coord;
+    vec3 c = vec3(c0.xy, 0.0);
+    vec3 n_base = g_n0 + c0.x * g_dn1 + c0.y * g_dn2;
+    mat3 J = mat3(g_e1 + c0.z * H * g_dn1, g_e2 + c0.z * H * g_dn2, H * n_base);
+    int steps = clamp(u_steps, 1, MAX_STEPS);
+    int used = 0;
+    if (H > 0.0) {
+        vec3 d = normalize(g_object - u_eye_obj);
+        vec3 dc = inverse(J) * d;
+        bool through_bottom;
+        float s_exit = exit_distance(c0, dc, through_bottom);
+        float ds = s_exit / float(steps);
+        float below = -1.0, above = 0.0;
+        if (c0.z <= height_at(c0.xy)) {
+            below = 0.0;                   // entered under the surface: through a wall
+        } else {
+            for (int i = 1; i <= MAX_STEPS; ++i) {
+                if (i > steps) break;
+                used = i;
+                float s = float(i) * ds;
+                vec3 ci = c0 + s * dc;
+                // at the bottom up to rounding: a ray reaching it (h = 0 there) must not slip
+                // through as a miss
+                if (i == steps && through_bottom) ci.z = 0.0;
+                if (ci.z <= height_at(ci.xy)) { below = s; break; }
+                above = s;
+            }
+        }
+        if (below < 0.0) discard;
+        if (below > 0.0) {
+            for (int r = 0; r < MAX_REFINE; ++r) {
+                if (r >= u_refine) break;
+                float mid = 0.5 * (above + below);
+                vec3 cm = c0 + mid * dc;
+                if (cm.z <= height_at(cm.xy)) below = mid; else above = mid;
+            }
+            below = 0.5 * (above + below);
+        }
+        c = c0 + below * dc;
+    }
+    vec3 q = prism_position(c);
+    vec4 clip = u_mvp * vec4(q, 1.0);
+    gl_FragDepth = 0.5 + 0.5 * clip.z / clip.w;
+
+    // shading normal: the smooth base normal tilted by the height gradient over the triangle
+    float h = height_at(c.xy);
+    const float EPS = 0.01;
+    float h1 = (height_at(c.xy + vec2(EPS, 0.0)) - height_at(c.xy - vec2(EPS, 0.0))) / (2.0 * EPS);
+    float h2 = (height_at(c.xy + vec2(0.0, EPS)) - height_at(c.xy - vec2(0.0, EPS))) / (2.0 * EPS);
+    vec3 nb = normalize(g_n0 + c.x * g_dn1 + c.y * g_dn2);
+    vec3 t1 = g_e1 - dot(g_e1, nb) * nb + H * h1 * nb;
+    vec3 t2 = g_e2 - dot(g_e2, nb) * nb + H * h2 * nb;
+    vec3 n_obj = normalize(cross(t1, t2));
+    if (dot(n_obj, nb) < 0.0) n_obj = -n_obj;   // triangles wound against their normals
+    vec3 n = normalize(u_normal_matrix * n_obj);
+    vec3 world = (u_model * vec4(q, 1.0)).xyz;
+
+    if (u_display == 2) {
+        f_color = vec4(heat(float(used) / float(steps)), 1.0);
+        return;
+    }
+    if (u_display == 3) {
+        float r = u_mesh_radius + H;
+        float near = length(u_eye_obj) - r;
+        f_color = vec4(vec3(1.0 - clamp((length(q - u_eye_obj) - near) / r, 0.0, 1.0)), 1.0);
+        return;
+    }
+    vec3 l = normalize(u_light_dir);
+    float lit = 1.0;
+#if SELF_SHADOW
+    // march from the hit towards the light until the ray is above the prism's top
+    vec3 dl = inverse(J) * normalize(u_light_dir_obj);
+    if (H > 0.0 && dl.z > 0.0) {
+        vec3 ch = vec3(c.xy, h);
+        float len = (1.0 - h) / dl.z;
+        int shadow_steps = max(steps / 2, 4);
+        for (int i = 1; i <= MAX_STEPS; ++i) {
+            if (i > shadow_steps) break;
+            vec3 ci = ch + (float(i) / float(shadow_steps)) * len * dl;
+            if (ci.z < height_at(ci.xy) - 0.01) { lit = 0.0; break; }
+        }
+    }
+#endif
+    vec3 albedo = mix(u_low_color, u_high_color, h);
+    vec3 v = normalize(u_eye_world - world);
+    vec3 col = albedo * u_light_color * (u_ambient + lit * (1.0 - u_ambient) * max(dot(n, l), 0.0))
+             + lit * u_specular * phong_specular(n, l, v, u_shininess) * u_light_color;
+    f_color = vec4(col, 1.0);
+}

@@ -1,0 +1,8 @@
+#version 410 core
+// Displacement mapping, the prism edges: one flat colour.
+uniform vec3 u_line_color;   // linear
+out vec4 f_color;
+
+void main() {
+    f_color = vec4(u_line_color, 1.0);
+}

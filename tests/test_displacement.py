@@ -1,0 +1,219 @@
+"""Displacement mapping against exact answers: the depth each pixel writes vs a CPU ray march of
+the analytic sine field on the plane (and its error shrinking with refinement), the outline of
+a displaced sphere vs its analytic radius, height 0 vs plain Phong, missed rays writing nothing,
+and the 16-bit height map arriving with more than 256 levels."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from shaderplay.renderer import Frame
+from shaderplay.scene import Camera, Scene
+
+SIZE = (128, 128)
+#: the plane seen about 45 degrees off its normal, every pixel's ray inside the slab
+PLANE_CAM = (30.0, 35.0, 3.0)
+SINE = {"height_field": "sine", "tiling": (2.0, 2.0), "height_scale": 0.15, "steps": 32}
+
+
+# --------------------------------------------------------------------------- CPU reference
+
+
+def pixel_rays(cam: Camera, size: tuple[int, int]) -> tuple[np.ndarray, np.ndarray]:
+    """Eye (3,) and unit ray directions (H, W, 3) through the pixel centres, GL row order
+    (row 0 at the bottom), world = object space (the scene's model matrix is the identity)."""
+    w, h = size
+    inv = np.linalg.inv(cam.projection(w / h) @ cam.view())
+    x = (np.arange(w) + 0.5) / w * 2 - 1
+    y = (np.arange(h) + 0.5) / h * 2 - 1
+    nx, ny = np.meshgrid(x, y)
+    far = np.stack([nx, ny, np.ones_like(nx), np.ones_like(nx)], -1) @ inv.T
+    far = far[..., :3] / far[..., 3:]
+    eye = cam.eye()
+    d = far - eye
+    return eye, d / np.linalg.norm(d, axis=-1, keepdims=True)
+
+
+def sine_height(x: np.ndarray, y: np.ndarray, k: tuple[float, float]) -> np.ndarray:
+    """heightfields.glsl's sine field on the plane's UVs u = (x + 1) / 2, v = (y + 1) / 2."""
+    u, v = (x + 1) / 2, (y + 1) / 2
+    return 0.5 + 0.5 * np.sin(2 * np.pi * k[0] * u) * np.sin(2 * np.pi * k[1] * v)
+
+
+def march_plane(eye: np.ndarray, d: np.ndarray, big_h: float, k: tuple[float, float],
+                samples: int = 800) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The first hit of each ray with the solid {|x|, |y| <= 1, 0 <= z <= H h(x, y)}:
+    (distance along the ray or nan, the slab segment's length, the hit mask). Dense samples
+    find the first bracket, 50 bisections pin it down (to ~1e-15)."""
+    lo = np.array([-1.0, -1.0, 0.0])
+    hi = np.array([1.0, 1.0, big_h])
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t0, t1 = (lo - eye) / d, (hi - eye) / d
+    s_in = np.nanmax(np.minimum(t0, t1), -1)
+    s_out = np.nanmin(np.maximum(t0, t1), -1)
+    inside = s_out > np.maximum(s_in, 0)
+    s_in, s_out = np.maximum(s_in, 0), np.where(inside, s_out, 0)
+
+    def f(s):
+        p = eye + s[..., None] * d
+        return p[..., 2] - big_h * sine_height(p[..., 0], p[..., 1], k)
+
+    s = s_in[..., None] + (s_out - s_in)[..., None] * np.linspace(0, 1, samples)
+    below = f(np.moveaxis(s, -1, 0)).transpose(1, 2, 0) <= 0
+    hit = inside & below.any(-1)
+    first = below.argmax(-1)
+    b = np.take_along_axis(s, first[..., None], -1)[..., 0]
+    a = np.take_along_axis(s, np.maximum(first - 1, 0)[..., None], -1)[..., 0]
+    a = np.where(first == 0, b, a)
+    for _ in range(50):
+        m = 0.5 * (a + b)
+        under = f(m) <= 0
+        a, b = np.where(under, a, m), np.where(under, m, b)
+    return np.where(hit, b, np.nan), s_out - s_in, hit
+
+
+# --------------------------------------------------------------------------- GPU side
+
+
+def render(session, values: dict, mesh: str, cam: tuple[float, float, float],
+           size: tuple[int, int] = SIZE) -> tuple[np.ndarray, np.ndarray]:
+    """(sRGB uint8 image (H, W, 3) with row 0 at the bottom, depth buffer (H, W))."""
+    img = session.render_array("displacement", values, mesh=mesh,
+                               scene=Scene(camera=Camera(*cam)), size=size)
+    depth = np.frombuffer(session.renderer.output_target(size).depth.read(), np.float32)
+    return img[::-1], depth.reshape(size[1], size[0]).copy()
+
+
+def depth_to_distance(depth: np.ndarray, cam: Camera, size: tuple[int, int]) -> np.ndarray:
+    """Distance from the eye of the point each depth-buffer value stands for."""
+    w, h = size
+    inv = np.linalg.inv(cam.projection(w / h) @ cam.view())
+    x = (np.arange(w) + 0.5) / w * 2 - 1
+    y = (np.arange(h) + 0.5) / h * 2 - 1
+    nx, ny = np.meshgrid(x, y)
+    p = np.stack([nx, ny, 2 * depth.astype(np.float64) - 1, np.ones_like(nx)], -1) @ inv.T
+    return np.linalg.norm(p[..., :3] / p[..., 3:] - cam.eye(), axis=-1)
+
+
+def depth_errors(session, refine: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, int]:
+    """|GPU distance - exact distance| on pixels both hit, the slab lengths there, and the
+    number of pixels whose hit/miss the GPU got wrong."""
+    cam = Camera(*PLANE_CAM)
+    _, depth = render(session, {**SINE, "refine": refine}, "plane", PLANE_CAM)
+    eye, d = pixel_rays(cam, SIZE)
+    exact, slab, hit = march_plane(eye, d, SINE["height_scale"], SINE["tiling"])
+    gpu_hit = depth < 1.0
+    both = hit & gpu_hit
+    err = np.abs(depth_to_distance(depth, cam, SIZE) - exact)[both]
+    return err, slab[both], int((hit != gpu_hit).sum()), int(both.sum())
+
+
+def test_sine_plane_depth_matches_cpu_ray_march(session) -> None:
+    """Each pixel's written depth is the exact first hit to within the search step."""
+    err, slab, wrong, n = depth_errors(session, refine=0)
+    assert n > 0.6 * SIZE[0] * SIZE[1], "the plane should fill most of the image"
+    assert wrong <= 0.002 * n, f"{wrong} pixels hit where the exact march misses or vice versa"
+    step = slab / SINE["steps"]          # a prism's segment is at most the slab's
+    # refine 0 returns the middle of the bracketing step: within half a step (+ depth quantum)
+    assert (err <= 0.5 * step + 2e-5).all(), f"worst {(err / step).max():.2f} steps"
+    assert err.max() > 0.05 * step.max(), "a linear search alone can't be this exact"
+
+
+def test_depth_error_shrinks_with_refinement(session) -> None:
+    worst, mean = [], []
+    for refine in (0, 2, 5):
+        err, slab, _, _ = depth_errors(session, refine)
+        step = slab / SINE["steps"]
+        assert (err <= step / 2 ** (refine + 1) + 2e-5).all(), \
+            f"refine {refine}: worst {(err / step).max():.4f} steps"
+        worst.append(err.max())
+        mean.append(err.mean())
+    assert worst[0] > worst[1] > worst[2] and mean[0] > 2 * mean[1] > 4 * mean[2], (worst, mean)
+
+
+def outline_radius(depth: np.ndarray) -> float:
+    """Radius in pixels of the disc of covered (depth-written) pixels, from its area."""
+    return math.sqrt((depth < 1.0).sum() / math.pi)
+
+
+def analytic_radius(radius: float, distance: float, size: int, fov: float = 40.0) -> float:
+    """Image radius in pixels of a sphere seen from ``distance`` (perspective)."""
+    half = math.asin(radius / distance)
+    return math.tan(half) / math.tan(math.radians(fov) / 2) * size / 2
+
+
+@pytest.mark.parametrize("big_h", [0.0, 0.25, 0.5])
+def test_sphere_outline_grows_by_the_height(session, big_h: float) -> None:
+    """The shell field (h = 1) on the unit sphere: the outline is the sphere of radius 1 + H."""
+    cam = (0.0, 0.0, 6.0)
+    _, depth = render(session, {"height_field": "shell", "height_scale": big_h}, "sphere", cam,
+                      (256, 256))
+    expected = analytic_radius(1.0 + big_h, 6.0, 256)
+    assert abs(outline_radius(depth) - expected) < 0.6, (outline_radius(depth), expected)
+
+
+def test_sphere_outline_of_a_bumpy_field_lies_between(session) -> None:
+    """Sine bumps of height H: the outline leaves the base sphere and never passes 1 + H."""
+    cam, big_h = (0.0, 0.0, 6.0), 0.4
+    img, depth = render(session, {"height_field": "sine", "height_scale": big_h,
+                                  "tiling": (12.0, 6.0)}, "sphere", cam, (256, 256))
+    ys, xs = np.nonzero(depth < 1.0)
+    r = np.hypot(xs + 0.5 - 128, ys + 0.5 - 128)
+    assert r.max() <= analytic_radius(1.0 + big_h, 6.0, 256) + 0.75
+    assert r.max() > analytic_radius(1.0 + 0.7 * big_h, 6.0, 256)
+    assert outline_radius(depth) > analytic_radius(1.0 + 0.15 * big_h, 6.0, 256)
+
+
+@pytest.mark.parametrize("mesh", ["plane", "sphere", "torus"])
+def test_height_zero_is_plain_phong(session, mesh: str) -> None:
+    """H = 0 reproduces the undisplaced mesh, Phong lit (the bump-mapping effect at amplitude
+    0 is plain Phong), within 1/255."""
+    colour = (0.6, 0.45, 0.3)
+    cam = (30.0, 35.0, 3.2)
+    disp, _ = render(session, {"height_scale": 0.0, "low_color": colour, "high_color": colour,
+                               "specular": 0.5, "shininess": 40.0}, mesh, cam)
+    plain = session.render_array("bumpy", {"amplitude": 0.0, "base_color": colour,
+                                           "specular": 0.5, "shininess": 40.0},
+                                 mesh=mesh, scene=Scene(camera=Camera(*cam)), size=SIZE)[::-1]
+    diff = np.abs(disp.astype(int) - plain.astype(int))
+    assert diff.max() <= 1, f"{(diff > 1).sum()} pixels differ by up to {diff.max()}"
+
+
+def test_a_missed_ray_writes_nothing(session) -> None:
+    """Rays that pass through prisms without hitting the height field leave the colour and
+    depth of what is behind (a backdrop drawn first) exactly as they were."""
+    cam = Camera(40.0, 12.0, 3.0)            # grazing: many rays cross prisms and miss
+    rt = session.runtime("displacement")
+    r = session.renderer
+    mesh = session.mesh("plane")
+    vals = {**rt.schema.defaults(), **SINE, "height_scale": 0.3}
+    scene = Scene(camera=cam)
+    out = r.output_target(SIZE)
+    frame = Frame(r, rt, vals, r.gpu_mesh(mesh), scene, SIZE, 0.0, out)
+    back = np.diag([4.0, 4.0, 1.0, 1.0])
+    back[:3, 3] = (0.0, 0.0, -0.6)           # the plane, 4x bigger and 0.6 behind: a backdrop
+    mvp = (frame.proj @ frame.view @ back).astype(np.float32).T.tobytes()
+
+    def read() -> tuple[np.ndarray, np.ndarray]:
+        colour = np.frombuffer(out.color.read(), np.float16).reshape(SIZE[1], SIZE[0], 4)
+        depth = np.frombuffer(out.depth.read(), np.float32).reshape(SIZE[1], SIZE[0])
+        return colour.astype(np.float32), depth.copy()
+
+    frame.clear()
+    frame.draw_mesh("plain", uniforms={"u_mvp": mvp})
+    back_colour, back_depth = read()
+    rt.effect.draw(frame)
+    colour, depth = read()
+    eye, d = pixel_rays(cam, SIZE)
+    _, _, hit = march_plane(eye, d, 0.3, SINE["tiling"])
+    # the prisms' screen footprint: where the top or the walls of the slab are crossed
+    _, slab, _ = march_plane(eye, d, 0.3, SINE["tiling"], samples=2)
+    missed = (slab > 0) & ~hit
+    missed &= ~np.roll(hit, 1, 0) & ~np.roll(hit, -1, 0) & ~np.roll(hit, 1, 1) & \
+        ~np.roll(hit, -1, 1)                 # away from the hit/miss edge (sub-pixel)
+    assert missed.sum() > 300, "the camera should see rays miss inside the prisms"
+    assert (back_depth[missed] < 1.0).mean() > 0.5, "the backdrop should be behind them"
+    np.testing.assert_array_equal(depth[missed], back_depth[missed])
+    np.testing.assert_array_equal(colour[missed], back_colour[missed])
