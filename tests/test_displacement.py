@@ -217,3 +217,43 @@ def test_a_missed_ray_writes_nothing(session) -> None:
     assert (back_depth[missed] < 1.0).mean() > 0.5, "the backdrop should be behind them"
     np.testing.assert_array_equal(depth[missed], back_depth[missed])
     np.testing.assert_array_equal(colour[missed], back_colour[missed])
+
+
+def bilinear_repeat(a: np.ndarray, u: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """GL_LINEAR + GL_REPEAT lookup of a (H, W) array (row 0 = v 0) at texture coords u, v."""
+    h, w = a.shape
+    x, y = u * w - 0.5, v * h - 0.5
+    x0, y0 = np.floor(x).astype(int), np.floor(y).astype(int)
+    fx, fy = x - x0, y - y0
+    def at(i, j):
+        return a[j % h, i % w]
+    return (at(x0, y0) * (1 - fx) * (1 - fy) + at(x0 + 1, y0) * fx * (1 - fy)
+            + at(x0, y0 + 1) * (1 - fx) * fy + at(x0 + 1, y0 + 1) * fx * fy)
+
+
+def test_height_map_arrives_with_16_bits(session) -> None:
+    """The 16-bit height map, seen straight down on the plane: the displaced height in every
+    pixel is the map's 16-bit value there (within 1/4000), which an 8-bit copy misses by up to
+    1/510. So the shader gets more than 256 levels."""
+    from shaderplay.textures import read_data, resolve_texture
+
+    big_h, cam = 0.25, (0.0, 0.0, 3.0)
+    vals = {"height_field": "image", "tiling": (1.0, 1.0), "height_scale": big_h,
+            "steps": 32, "refine": 12}
+    _, depth = render(session, vals, "plane", cam)
+    camera = Camera(*cam)
+    eye, d = pixel_rays(camera, SIZE)
+    hit = depth < 1.0
+    p = eye + depth_to_distance(depth, camera, SIZE)[..., None] * d
+    p = p[hit & (np.abs(p[..., 0]) < 0.98) & (np.abs(p[..., 1]) < 0.98)]
+    h_gpu = p[:, 2] / big_h
+    raw = read_data(resolve_texture("displacement/rings-16bit.png", []))[..., 0]
+    assert raw.dtype == np.uint16 and len(np.unique(raw)) > 256
+    u, v = (p[:, 0] + 1) / 2, (p[:, 1] + 1) / 2
+    ref16 = bilinear_repeat(raw / 65535.0, u, v)
+    ref8 = bilinear_repeat(np.round(raw / 257.0) / 255.0, u, v)
+    assert len(h_gpu) > 0.8 * SIZE[0] * SIZE[1]
+    err16, err8 = np.abs(h_gpu - ref16), np.abs(h_gpu - ref8)
+    assert err16.max() < 1 / 4000, err16.max()
+    assert err8.max() > 1 / 1000, "the test could not tell 8 from 16 bits"
+    assert len(np.unique(np.round(h_gpu * 65535))) > 256

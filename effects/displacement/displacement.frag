@@ -38,7 +38,8 @@ uniform float u_mesh_radius;
 uniform float u_height_scale;
 uniform int u_steps;
 uniform int u_refine;
-uniform int u_display;             // 0 shaded, 1 wireframe (shaded here), 2 heat map, 3 depth
+uniform int u_display;           // 0 shaded, 1 wireframe (shaded here), 2 heat map, 3 depth:
+                                 // white at the nearest a point can be, black a radius behind
 uniform vec3 u_low_color;        // albedo at h = 0 and h = 1 (linear)
 uniform vec3 u_high_color;
 uniform float u_specular;
@@ -65,7 +66,8 @@ float exit_distance(vec3 c0, vec3 dc, out bool through_bottom) {
     // how much the normals turn over the triangle relative to its size; 0 on a flat one.
     float turn = u_height_scale * max(length(g_dn1), length(g_dn2))
                / max(min(length(g_e1), length(g_e2)), 1e-8);
-    float margin = min(u_wall_margin * turn, 0.1);
+    // (+1e-4: an entry on an edge, up to rounding outside the next wall, is not an exit)
+    float margin = min(u_wall_margin * turn, 0.1) + 1e-4;
     float g[5] = float[5](c0.x + margin, c0.y + margin, 1.0 - c0.x - c0.y + margin,
                           c0.z, 1.0 - c0.z);
     float dg[5] = float[5](dc.x, dc.y, -dc.x - dc.y, dc.z, -dc.z);
@@ -152,7 +154,8 @@ void main() {
     if (u_display == 3) {
         float r = u_mesh_radius + H;
         float near = length(u_eye_obj) - r;
-        f_color = vec4(vec3(1.0 - clamp((length(q - u_eye_obj) - near) / r, 0.0, 1.0)), 1.0);
+        float x = 1.0 - clamp((length(q - u_eye_obj) - near) / r, 0.0, 1.0);
+        f_color = vec4(vec3(pow(x, 2.2)), 1.0);   // grey steps even after the sRGB encoding
         return;
     }
     vec3 l = normalize(u_light_dir);

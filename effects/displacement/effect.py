@@ -3,8 +3,7 @@ the fragment shader ray-casts the height field inside it, so the silhouette real
 
 from __future__ import annotations
 
-from shaderplay.effect import Effect, Program
-from shaderplay.params import Bool, Color, Enum, Float, Int, Texture, Vec
+from shaderplay import Bool, Color, Effect, Enum, Float, Int, Program, Texture, Vec
 
 #: height fields in the order of heightfields.glsl's HEIGHT_FIELD
 FIELDS = ("sine", "bricks", "noise", "pyramids", "image", "shell")
@@ -30,6 +29,8 @@ class Displacement(Effect):
     description = ("Prisms extruded per triangle, the height field ray-cast inside them: "
                    "real silhouettes and intersections.")
     default_mesh = "sphere"
+    #: maps by UV; without UVs each face is box-projected (prism.glsl) and the host says so
+    needs_uvs = True
     params = [
         Enum("height_field", "bricks", FIELDS, group="Height field", extra={"host_only": True},
              help="sine: 0.5 + 0.5 sin(2 pi k u) sin(2 pi k v); bricks: the brick effect's "
@@ -85,6 +86,7 @@ class Displacement(Effect):
         """The displaced mesh (and the prism edges) over what the frame's output holds."""
         v = frame.values
         name = v["height_field"] + ("_shadow" if v["self_shadow"] else "")
-        frame.draw_mesh(name, cull=True, uniforms={"u_wall_margin": self.WALL_MARGIN})   # walls face out: the back half of every prism culled
+        # the walls face out: culling back faces skips the far half of every prism
+        frame.draw_mesh(name, cull="back", uniforms={"u_wall_margin": self.WALL_MARGIN})
         if v["display"] == "wireframe":
-            frame.draw_mesh("lines")
+            frame.draw_mesh("lines", blend="alpha", depth_write=False)
