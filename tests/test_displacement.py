@@ -79,9 +79,10 @@ def march_plane(eye: np.ndarray, d: np.ndarray, big_h: float, k: tuple[float, fl
 
 def render(session, values: dict, mesh: str, cam: tuple[float, float, float],
            size: tuple[int, int] = SIZE) -> tuple[np.ndarray, np.ndarray]:
-    """(sRGB uint8 image (H, W, 3) with row 0 at the bottom, depth buffer (H, W))."""
+    """(sRGB uint8 image (H, W, 3) with row 0 at the bottom, depth buffer (H, W)); no MSAA,
+    so every pixel's depth is the one its centre's ray wrote."""
     img = session.render_array("displacement", values, mesh=mesh,
-                               scene=Scene(camera=Camera(*cam)), size=size)
+                               scene=Scene(camera=Camera(*cam)), size=size, msaa=0)
     depth = np.frombuffer(session.renderer.output_target(size).depth.read(), np.float32)
     return img[::-1], depth.reshape(size[1], size[0]).copy()
 
@@ -176,17 +177,19 @@ def test_height_zero_is_plain_phong(session, mesh: str) -> None:
                                "specular": 0.5, "shininess": 40.0}, mesh, cam)
     plain = session.render_array("bumpy", {"amplitude": 0.0, "base_color": colour,
                                            "specular": 0.5, "shininess": 40.0},
-                                 mesh=mesh, scene=Scene(camera=Camera(*cam)), size=SIZE)[::-1]
+                                 mesh=mesh, scene=Scene(camera=Camera(*cam)), size=SIZE,
+                                 msaa=0)[::-1]
     diff = np.abs(disp.astype(int) - plain.astype(int))
     assert diff.max() <= 1, f"{(diff > 1).sum()} pixels differ by up to {diff.max()}"
 
 
-def test_a_missed_ray_writes_nothing(session) -> None:
+def test_a_missed_ray_writes_nothing(session, monkeypatch) -> None:
     """Rays that pass through prisms without hitting the height field leave the colour and
     depth of what is behind (a backdrop drawn first) exactly as they were."""
     cam = Camera(40.0, 12.0, 3.0)            # grazing: many rays cross prisms and miss
     rt = session.runtime("displacement")
     r = session.renderer
+    monkeypatch.setattr(r, "msaa", 0)        # single-sample output: texels are pixels
     mesh = session.mesh("plane")
     vals = {**rt.schema.defaults(), **SINE, "height_scale": 0.3}
     scene = Scene(camera=cam)
