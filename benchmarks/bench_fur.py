@@ -1,0 +1,113 @@
+"""Shells-and-fins fur on spot at 1280x720 against plain Phong of the same mesh, same run: the
+cost per shell (a least-squares line through 1..64 shells: slope, intercept, R^2), 16 shells +
+fins as a ratio, and the fins alone against the silhouette effect alone.
+
+Run from the repo root: ``python benchmarks/bench_fur.py [--frames N]``. A frame is render +
+``ctx.finish()`` by wall clock (GPU timer queries under-report on llvmpipe); each case's frames
+alternate with Phong frames and the ratio is the median of the pairs.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import statistics
+import sys
+import tempfile
+import time
+from collections.abc import Callable
+from pathlib import Path
+
+# a private shader cache: compile state from earlier runs must not leak into the numbers
+os.environ["MESA_SHADER_CACHE_DIR"] = tempfile.mkdtemp(prefix="shaderplay-bench-cache-")
+
+import numpy as np  # noqa: E402
+
+MODEL = Path(__file__).resolve().parents[2] / "shared" / "models" / "spot.obj"
+SIZE = (1280, 720)
+SHELLS = (1, 2, 4, 8, 16, 32, 64)
+
+
+def timed(fn: Callable[[], None], ref: Callable[[], None], frames: int) -> tuple[float, float, float]:
+    """(median ms of fn, median ms of ref, median of the per-pair ratios), after 2 warm-ups."""
+    for _ in range(2):
+        fn()
+        ref()
+    a, b = [], []
+    for _ in range(frames):
+        t0 = time.perf_counter()
+        ref()
+        t1 = time.perf_counter()
+        fn()
+        b.append(t1 - t0)
+        a.append(time.perf_counter() - t1)
+    return (statistics.median(a) * 1e3, statistics.median(b) * 1e3,
+            statistics.median(x / y for x, y in zip(a, b, strict=True)))
+
+
+def fit_line(x: np.ndarray, y: np.ndarray) -> tuple[float, float, float]:
+    """Least-squares y = slope x + intercept and its R^2."""
+    slope, intercept = np.polyfit(x, y, 1)
+    resid = y - (slope * x + intercept)
+    r2 = 1.0 - float(resid @ resid) / float(((y - y.mean()) ** 2).sum())
+    return float(slope), float(intercept), r2
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--frames", type=int, default=9)
+    args = ap.parse_args()
+    if not MODEL.is_file():
+        sys.exit(f"bench_fur: {MODEL} is absent (the shared models live next to the repository)")
+    from shaderplay.headless import Session
+    from shaderplay.meshes import load_mesh
+    from shaderplay.renderer import Frame
+    from shaderplay.scene import Camera, Scene
+
+    session = Session()
+    renderer, ctx = session.renderer, session.renderer.ctx
+    mesh = load_mesh(MODEL)
+    scene = Scene(camera=Camera.of(session.runtime("fur").effect, mesh))
+    dest = session._dest(SIZE)
+
+    def phong() -> None:
+        rt = session.runtime("silhouette")
+        fr = Frame(renderer, rt, rt.schema.defaults(), renderer.gpu_mesh(mesh), scene, SIZE, 0.0,
+                   renderer.output_target(SIZE))
+        fr.clear()
+        fr.draw_mesh("base", uniforms={"u_surface_mode": 0})
+        renderer.present_to(dest, (0, 0, *SIZE))
+        ctx.finish()
+
+    def effect(name: str, **values) -> Callable[[], None]:
+        rt = session.runtime(name)
+        vals = {**rt.schema.defaults(), **values}
+
+        def run() -> None:
+            renderer.render(rt, vals, mesh, scene, SIZE, 0.0, dest)
+            ctx.finish()
+        return run
+
+    print(f"{ctx.info['GL_RENDERER']}; spot {mesh.face_count:,} triangles, {SIZE[0]}x{SIZE[1]}, "
+          f"median of {args.frames} frames, each interleaved with a Phong frame")
+    header = f"{'case':<28} {'ms/frame':>9} {'phong ms':>9} {'x phong':>8}"
+    print(header)
+    print("-" * len(header))
+
+    def row(label: str, fn: Callable[[], None]) -> float:
+        ms, ref, ratio = timed(fn, phong, args.frames)
+        print(f"{label:<28} {ms:9.2f} {ref:9.2f} {ratio:8.2f}")
+        return ms
+
+    costs = [row(f"shells {n:>2} (no fins)", effect("fur", shells=n, fins=False))
+             for n in SHELLS]
+    row("shells 16 + fins", effect("fur", shells=16))
+    fins = row("fins alone (show=fins)", effect("fur", show="fins"))
+    sil = row("silhouette alone", effect("silhouette"))
+    slope, intercept, r2 = fit_line(np.array(SHELLS, float), np.array(costs))
+    print(f"\ncost vs shells: {slope:.3f} ms per shell + {intercept:.2f} ms, R^2 = {r2:.4f}")
+    print(f"fins alone / silhouette alone = {fins / sil:.2f}")
+
+
+if __name__ == "__main__":
+    main()
