@@ -110,6 +110,8 @@ def apply(ctx: Any, fbo: Any, state: DrawState) -> None:
         fbo.color_mask = state.color_mask
     elif n > 1:
         fbo.color_mask = (state.color_mask,) * n
+    if n:
+        fbo.use()  # moderngl 5.13 applies a bound framebuffer's new colour mask only on use()
     ctx.polygon_offset = state.polygon_offset
 
 
