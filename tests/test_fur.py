@@ -89,7 +89,7 @@ def test_one_shell_is_the_base_plus_one_layer(session) -> None:
     """shells=1: the image is the base image with one layer alpha-blended over it, the layer
     drawn alone (depth-tested against the base) — nothing else."""
     mesh = get_mesh("sphere")
-    vals = {"shells": 1, "show": "shells", "length": 0.15, "shadow": 0.0,
+    vals = {"shells": 1, "show": "shells", "length": 0.15, "shadow": 0.0, "strands": 12.0,
             "root_color": (0.5, 0.9, 0.3), "tip_color": (0.9, 0.3, 0.8)}
     fr = fur_frame(session, mesh, vals)
     fr.effect.render(fr)
@@ -107,7 +107,10 @@ def test_one_shell_is_the_base_plus_one_layer(session) -> None:
     layer = fr.read()
     a = layer[..., 3:]
     expected = layer[..., :3] * a + base * (1.0 - a)
-    assert 0.02 < (a[..., 0] > 0).mean() < 0.9, "the layer covers nothing (or everything)"
+    on_mesh = np.abs(base - base[0, 0]).max(axis=-1) > 0
+    covered = a[..., 0] > 0
+    assert covered.mean() > 0.02, "the layer covers nothing"
+    assert (on_mesh & ~covered).mean() > 0.05, "the layer is opaque: the depth pass wrote colour"
     assert np.abs(image - expected).max() < 4e-3  # half-float output
     assert (np.abs(image - base).max(axis=-1) > 1e-3).mean() > 0.02
 
