@@ -39,8 +39,12 @@ void main() {
     float a = fur_coverage(profile, cell, v_h) * v_fade * u_fin_strength;
 #else
     vec3 uvw = v_root * (u_strands / float(FUR_TILE_CELLS));
-    float profile = texture(t_strands, uvw).r;
     ivec3 size = textureSize(t_strands, 0);
+    // mip level from the *shorter* footprint axis: the usual longer one blurs the strands away
+    // on shells seen at grazing angles (near the silhouette), where a ray crosses many shells
+    vec3 dx = dFdx(uvw) * vec3(size), dy = dFdy(uvw) * vec3(size);
+    float lod = max(0.5 * log2(max(min(dot(dx, dx), dot(dy, dy)), 1e-8)), 0.0);
+    float profile = textureLod(t_strands, uvw, lod).r;
     vec4 cell = texelFetch(t_strands, min(ivec3(floor(fract(uvw) * vec3(size))), size - 1), 0);
     float a = fur_coverage(profile, cell, v_h);
 #endif

@@ -48,12 +48,16 @@ vec3 fur_shade(vec3 albedo, vec3 n, vec3 t, vec3 l, vec3 v, float h) {
     float tv = dot(t, v);
     float sin_tl = sqrt(max(1.0 - tl * tl, 0.0));
     float sin_tv = sqrt(max(1.0 - tv * tv, 0.0));
-    float facing = smoothstep(-0.3, 0.5, dot(n, l));
-    float diffuse = sin_tl * facing;
-    float spec = pow(max(sin_tl * sin_tv - tl * tv, 0.0), u_shininess) * facing;
+    float nl = dot(n, l);
+    float occlusion = fur_occlusion(h);
+    float diffuse = sin_tl * smoothstep(-0.3, 0.5, nl);
+    // direct light reaches deep strands even less than diffuse light: the highlight is shadowed
+    // twice (otherwise the roots on the silhouette, lit edge-on, glow)
+    float spec = pow(max(sin_tl * sin_tv - tl * tv, 0.0), u_shininess) * smoothstep(0.0, 0.4, nl)
+               * occlusion;
     vec3 lit = albedo * (u_ambient + (1.0 - u_ambient) * diffuse)
              + u_highlight * spec * mix(vec3(1.0), albedo, 0.4);
-    return lit * u_light_color * fur_occlusion(h);
+    return lit * u_light_color * occlusion;
 }
 
 #endif
