@@ -11,10 +11,8 @@ from __future__ import annotations
 
 import argparse
 import os
-import statistics
 import sys
 import tempfile
-import time
 from collections.abc import Callable
 from pathlib import Path
 
@@ -23,26 +21,12 @@ os.environ["MESA_SHADER_CACHE_DIR"] = tempfile.mkdtemp(prefix="shaderplay-bench-
 
 import numpy as np  # noqa: E402
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from interleaved import effect_runner, interleaved, phong_runner  # noqa: E402
+
 MODEL = Path(__file__).resolve().parents[2] / "shared" / "models" / "spot.obj"
 SIZE = (1280, 720)
 SHELLS = (1, 2, 4, 8, 16, 32, 64)
-
-
-def timed(fn: Callable[[], None], ref: Callable[[], None], frames: int) -> tuple[float, float, float]:
-    """(median ms of fn, median ms of ref, median of the per-pair ratios), after 2 warm-ups."""
-    for _ in range(2):
-        fn()
-        ref()
-    a, b = [], []
-    for _ in range(frames):
-        t0 = time.perf_counter()
-        ref()
-        t1 = time.perf_counter()
-        fn()
-        b.append(t1 - t0)
-        a.append(time.perf_counter() - t1)
-    return (statistics.median(a) * 1e3, statistics.median(b) * 1e3,
-            statistics.median(x / y for x, y in zip(a, b, strict=True)))
 
 
 def fit_line(x: np.ndarray, y: np.ndarray) -> tuple[float, float, float]:
@@ -61,32 +45,17 @@ def main() -> None:
         sys.exit(f"bench_fur: {MODEL} is absent (the shared models live next to the repository)")
     from shaderplay.headless import Session
     from shaderplay.meshes import load_mesh
-    from shaderplay.renderer import Frame
     from shaderplay.scene import Camera, Scene
 
     session = Session()
-    renderer, ctx = session.renderer, session.renderer.ctx
+    ctx = session.renderer.ctx
     mesh = load_mesh(MODEL)
     scene = Scene(camera=Camera.of(session.runtime("fur").effect, mesh))
-    dest = session._dest(SIZE)
 
-    def phong() -> None:
-        rt = session.runtime("silhouette")
-        fr = Frame(renderer, rt, rt.schema.defaults(), renderer.gpu_mesh(mesh), scene, SIZE, 0.0,
-                   renderer.output_target(SIZE))
-        fr.clear()
-        fr.draw_mesh("base", uniforms={"u_surface_mode": 0})
-        renderer.present_to(dest, (0, 0, *SIZE))
-        ctx.finish()
+    phong = phong_runner(session, mesh, scene, SIZE)
 
     def effect(name: str, **values) -> Callable[[], None]:
-        rt = session.runtime(name)
-        vals = {**rt.schema.defaults(), **values}
-
-        def run() -> None:
-            renderer.render(rt, vals, mesh, scene, SIZE, 0.0, dest)
-            ctx.finish()
-        return run
+        return effect_runner(session, name, values, mesh, scene, SIZE)
 
     print(f"{ctx.info['GL_RENDERER']}; spot {mesh.face_count:,} triangles, {SIZE[0]}x{SIZE[1]}, "
           f"median of {args.frames} frames, each interleaved with a Phong frame")
@@ -95,7 +64,7 @@ def main() -> None:
     print("-" * len(header))
 
     def row(label: str, fn: Callable[[], None]) -> float:
-        ms, ref, ratio = timed(fn, phong, args.frames)
+        ms, ref, ratio = interleaved(fn, phong, args.frames)
         print(f"{label:<28} {ms:9.2f} {ref:9.2f} {ratio:8.2f}")
         return ms
 

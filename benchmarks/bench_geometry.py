@@ -10,10 +10,8 @@ from __future__ import annotations
 
 import argparse
 import os
-import statistics
 import sys
 import tempfile
-import time
 from collections.abc import Callable
 from pathlib import Path
 
@@ -26,6 +24,7 @@ for p in (ROOT, ROOT / "benchmarks"):
         sys.path.insert(0, str(p))
 
 from bench_adjacency import best_of, torus  # noqa: E402
+from interleaved import effect_runner, interleaved, phong_runner  # noqa: E402
 from shaderplay import topology as topo  # noqa: E402
 
 MODELS = ROOT.parent / "shared" / "models"
@@ -51,33 +50,17 @@ def frame_rows(frames: int) -> None:
         return
     from shaderplay.headless import Session
     from shaderplay.meshes import load_mesh
-    from shaderplay.renderer import Frame
     from shaderplay.scene import Scene
 
     session = Session()
-    renderer, ctx = session.renderer, session.renderer.ctx
+    ctx = session.renderer.ctx
     mesh = load_mesh(bunny)
     scene = Scene()
-    dest = session._dest(SIZE)
-    out = renderer.output_target(SIZE)
 
-    def phong() -> None:
-        rt = session.runtime("silhouette")
-        fr = Frame(renderer, rt, rt.schema.defaults(), renderer.gpu_mesh(mesh), scene, SIZE,
-                   0.0, out)
-        fr.clear()
-        fr.draw_mesh("base", uniforms={"u_surface_mode": 0})
-        renderer.present_to(dest, (0, 0, *SIZE))
-        ctx.finish()
+    phong = phong_runner(session, mesh, scene, SIZE)
 
     def effect(name: str, values: dict) -> Callable[[], None]:
-        rt = session.runtime(name)
-        vals = {**rt.schema.defaults(), **values}
-
-        def run() -> None:
-            renderer.render(rt, vals, mesh, scene, SIZE, 0.0, dest)
-            ctx.finish()
-        return run
+        return effect_runner(session, name, values, mesh, scene, SIZE)
 
     print(f"{ctx.info['GL_RENDERER']}; bunny {mesh.face_count:,} triangles, "
           f"{mesh.vertex_count:,} vertices, {SIZE[0]}x{SIZE[1]}, median of {frames} frames, "
@@ -86,22 +69,8 @@ def frame_rows(frames: int) -> None:
     print(header)
     print("-" * len(header))
     for label, name, values in CASES:
-        fn = effect(name, values)
-        for _ in range(3):
-            fn()
-            phong()
-        eff, ref = [], []
-        for _ in range(frames):
-            t0 = time.perf_counter()
-            phong()
-            t1 = time.perf_counter()
-            fn()
-            t2 = time.perf_counter()
-            ref.append(t1 - t0)
-            eff.append(t2 - t1)
-        ratio = statistics.median(e / r for e, r in zip(eff, ref, strict=True))
-        print(f"{label:<26} {statistics.median(eff) * 1e3:9.2f} "
-              f"{statistics.median(ref) * 1e3:9.2f} {ratio:8.2f}")
+        eff, ref, ratio = interleaved(effect(name, values), phong, frames, warmup=3)
+        print(f"{label:<26} {eff:9.2f} {ref:9.2f} {ratio:8.2f}")
 
 
 def adjacency_rows() -> None:
