@@ -38,6 +38,15 @@ def _load_textures():
 ft = _load_textures()
 
 
+@pytest.fixture
+def single_sample(session):
+    """The output without MSAA: per-pixel identities (compositing) hold per sample only."""
+    old = session.renderer.msaa
+    session.renderer.msaa = 0
+    yield session
+    session.renderer.msaa = old
+
+
 def fur_frame(session, mesh, values=None, eye=EYES[0], time=0.0, size=SIZE):
     fr = frame_for(session, "fur", mesh, values, eye, time)
     if size != fr.size:
@@ -85,9 +94,10 @@ def test_fins_exactly_on_silhouette_edges(session, which: str) -> None:
 # --------------------------------------------------------------------------- shells
 
 
-def test_one_shell_is_the_base_plus_one_layer(session) -> None:
+def test_one_shell_is_the_base_plus_one_layer(single_sample) -> None:
     """shells=1: the image is the base image with one layer alpha-blended over it, the layer
     drawn alone (depth-tested against the base) — nothing else."""
+    session = single_sample
     mesh = get_mesh("sphere")
     vals = {"shells": 1, "show": "shells", "length": 0.15, "shadow": 0.0, "strands": 12.0,
             "root_color": (0.5, 0.9, 0.3), "tip_color": (0.9, 0.3, 0.8)}
@@ -134,9 +144,10 @@ def plane_points(fr, z: float) -> np.ndarray:
 
 
 @pytest.mark.parametrize("thickness,density", [(1.0, 1.0), (0.6, 0.7)])
-def test_shell_coverage_follows_the_strand_texture(session, thickness, density) -> None:
+def test_shell_coverage_follows_the_strand_texture(single_sample, thickness, density) -> None:
     """Seen from straight above a plane, shell i covers the share of pixels that the strand
     texture, evaluated on the CPU at the pixels' roots, says it should (within 2%)."""
+    session = single_sample
     shells, length, strands = 8, 0.1, 16.0  # 16 strands per unit: the texture is magnified
     vals = {**STRAIGHT, "shells": shells, "length": length, "strands": strands,
             "thickness": thickness, "density": density, "opacity": 1.0}
