@@ -467,6 +467,8 @@ class LiveEffect:
         self._render_error: ReloadError | None = None
         self._fallback: tuple[Any, dict[str, Any]] | None = None
         self._texture_files: dict[Path, list[str]] = {}
+        #: more files to watch (``watch --preset`` adds the preset it reads)
+        self.extra_files: list[Path] = []
 
         cls = cls or load_effect_class(name, self.folder, class_name)  # EffectError: no effect
         self.runtime = EffectRuntime(renderer, cls(), self.folder)
@@ -547,6 +549,7 @@ class LiveEffect:
                     continue
                 self._texture_files.setdefault(path, []).append(choice)
                 files.append(path)
+        files.extend(self.extra_files)
         return list(dict.fromkeys(files))
 
     # --- per frame -------------------------------------------------------------------------------
@@ -597,6 +600,9 @@ class LiveEffect:
         """Rebuild the programs using ``changed`` files (all, and effect.py, for None)."""
         t0 = time.perf_counter()
         notes: list[str] = []
+        # whatever made the last render raise (a corrupt texture, say) may be fixed now: the
+        # next render says (a stale render error would block that render forever)
+        self._render_error = None
         plugin = changed is None or self.effect_py in changed
         programs: list[str] = []
         if plugin:

@@ -51,8 +51,14 @@ def read_data(path: Path) -> np.ndarray:
     path = Path(path)
     if path.suffix.lower() == ".npy":
         try:
+            with open(path, "rb") as f:  # the header first: a shape that claims too much is
+                version = np.lib.format.read_magic(f)          # refused before any allocation
+                shape = (np.lib.format.read_array_header_1_0(f) if version == (1, 0) else
+                         np.lib.format.read_array_header_2_0(f))[0]
+            check_texel_count(path, shape[1] if len(shape) > 1 else 1, shape[0] if shape else 1,
+                              int(np.prod(shape[2:])) if len(shape) > 2 else 1)
             a = np.load(path, allow_pickle=False)
-        except (OSError, ValueError) as e:
+        except (OSError, ValueError, EOFError, MemoryError) as e:
             raise UserError(f"texture {path} could not be read as a .npy array: {e}.") from None
         if a.ndim == 2:
             a = a[..., None]
@@ -61,10 +67,22 @@ def read_data(path: Path) -> np.ndarray:
             raise UserError(f"texture {path}: a .npy texture is (H, W) or (H, W, 1..4) of uint8, "
                             f"uint16, float16 or float32; this one is {a.shape} {a.dtype}.")
         return np.ascontiguousarray(a)
+    import warnings
+
     from PIL import Image
 
     try:
-        with Image.open(path) as im:
+        with warnings.catch_warnings():
+            warnings.simplefilter("error", Image.DecompressionBombWarning)
+            im = Image.open(path)
+    except (Image.DecompressionBombError, Image.DecompressionBombWarning) as e:
+        raise UserError(f"texture {path}: {e} Image files over {MAX_TEXELS / 1e6:.0f} million "
+                        "texels (8192x8192) are refused.") from None
+    except (OSError, ValueError, SyntaxError) as e:
+        raise UserError(f"texture {path} could not be read as an image: {e}.") from None
+    try:
+        with im:
+            check_texel_count(path, *im.size)
             if im.mode in ("I;16", "I;16B", "I;16L", "I;16N"):
                 a = np.asarray(im, dtype=np.uint16)[..., None]
             elif im.mode == "I":  # 16-bit PNGs sometimes open as 32-bit int
@@ -73,9 +91,29 @@ def read_data(path: Path) -> np.ndarray:
                 a = np.asarray(im, dtype=np.float32)[..., None]
             else:
                 a = np.asarray(im.convert("RGBA"), dtype=np.uint8)
-    except (OSError, ValueError) as e:
+    except (OSError, ValueError, SyntaxError, MemoryError) as e:
         raise UserError(f"texture {path} could not be read as an image: {e}.") from None
     return np.ascontiguousarray(a[::-1])
+
+
+#: the most texels an image file may hold (2^26: 8192 x 8192); checked from the header, before
+#: a byte of pixel data is decoded
+MAX_TEXELS = 1 << 26
+
+
+def check_texel_count(path: Path, w: int, h: int, layers: int = 1) -> None:
+    if w * h * layers > MAX_TEXELS:
+        raise UserError(f"texture {path} is {w}x{h}{f'x{layers}' if layers > 1 else ''} "
+                        f"({w * h * layers / 1e6:.0f} million texels); image files over "
+                        f"{MAX_TEXELS / 1e6:.0f} million texels (8192x8192) are refused.")
+
+
+def check_gl_size(ctx: Any, path: Path, w: int, h: int) -> None:
+    """A texture wider or taller than the driver takes would silently render black."""
+    limit = int(ctx.info.get("GL_MAX_TEXTURE_SIZE", 0) or 0)
+    if limit and max(w, h) > limit:
+        raise UserError(f"texture {path} is {w}x{h}; this OpenGL driver takes textures of at "
+                        f"most {limit}x{limit} (GL_MAX_TEXTURE_SIZE).")
 
 
 def load_texture(ctx: Any, name: str, search: list[Path]) -> Any:
@@ -87,6 +125,7 @@ def load_texture(ctx: Any, name: str, search: list[Path]) -> Any:
 
     path = resolve_texture(name, search)
     a = read_data(path)
+    check_gl_size(ctx, path, a.shape[1], a.shape[0])
     # no anisotropic filtering: on llvmpipe it multiplies the cost of a gloss frame by ~5
     tex = upload_texture(ctx, a, "2d", Sampler(mipmaps=True), what=f"texture {path}")
     if a.shape[2] == 1:

@@ -48,6 +48,10 @@ def run_watch(args: Any) -> int:
     renderer.msaa = msaa
     live = LiveEffect(renderer, args.effect, entry.folder, values, entry.class_name,
                       poll=args.poll, cls=reg.load(args.effect))
+    if preset_path is not None:  # a user preset or one given by path lies outside the folder
+        preset_path = preset_path.resolve()
+        live.extra_files.append(preset_path)
+        live.watcher.set_paths(live.watch_files())
     mesh = get_mesh(args.mesh or live.effect.default_mesh)
     scene = Scene(camera=Camera.parse(args.camera) if args.camera else Camera.of(live.effect, mesh))
     writer = _Writer(live, mesh, scene, size, args, out)
@@ -65,14 +69,21 @@ def run_watch(args: Any) -> int:
             ev = live.wait(timeout=0.5)
             if ev is None:
                 continue
-            if preset_path is not None and preset_path.resolve() in ev.changed:
-                try:
-                    fresh = read_preset(preset_path, args.effect, live.schema)
+            preset_error = None
+            if preset_path is not None and preset_path in ev.changed:
+                try:  # the preset's values, then --param on top, as at the start
+                    fresh = {**live.schema.defaults(),
+                             **read_preset(preset_path, args.effect, live.schema),
+                             **live.schema.parse_assignments(args.param)}
                     live.values.update(fresh)
-                    live.values.update(live.schema.parse_assignments(args.param))
                 except UserError as e:
-                    _say(f"preset {preset_path}: {e}", err=True)
+                    preset_error = e
             reloads += 1
+            if preset_error is not None:  # the last good image stays; the next save renders
+                _say(f"error: {preset_error}")
+                if args.max_reloads and reloads >= args.max_reloads:
+                    break
+                continue
             ok = not ev.errors and writer.write()
             if ok:
                 started = ev.detected_at or writer.t_start
