@@ -9,7 +9,6 @@ preset, an unreadable mesh file, a name that is not a valid file name) becomes a
 from __future__ import annotations
 
 import time as _time
-from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Protocol
@@ -290,18 +289,15 @@ class AppState:
         """The newest message, if any."""
         return self.messages[-1] if self.messages else None
 
-    def metadata(self) -> dict[str, str]:
-        """PNG text metadata describing what is shown (same keys as ``shaderplay render``)."""
-        import json
+    def metadata(self, size: tuple[int, int] | None = None) -> dict[str, str]:
+        """PNG text metadata describing what is shown (the keys of ``shaderplay render``:
+        ``shaderplay render --from`` the PNG renders it again)."""
+        from shaderplay.pngmeta import render_metadata
 
-        schema = self.schema
-        vals: Mapping[str, Any] = self.values
-        return {
-            "shaderplay:effect": self.effect_name,
-            "shaderplay:preset": self.preset or "",
-            "shaderplay:dirty": "true" if self.dirty else "false",
-            "shaderplay:mesh": self.mesh_name,
-            "shaderplay:time": repr(float(self.clock.time)),
-            "shaderplay:camera": f"{self.scene.camera.yaw:g},{self.scene.camera.pitch:g},{self.scene.camera.distance:g}",
-            "shaderplay:params": json.dumps({p.id: p.format(vals[p.id]) for p in schema}),
-        }
+        meta = render_metadata(self.effect_name, self.preset, self.mesh_name,
+                               float(self.clock.time), self.schema, self.values, size or (0, 0),
+                               self.scene, self.msaa)
+        if size is None:
+            del meta["shaderplay:size"]
+        meta["shaderplay:dirty"] = "true" if self.dirty else "false"
+        return meta

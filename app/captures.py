@@ -91,7 +91,7 @@ def _save(state: Any, a: np.ndarray, path: Path, extra: dict[str, str]) -> Path 
     from PIL import Image
     from shaderplay.errors import UserError
 
-    meta = state.metadata()
+    meta = state.metadata((a.shape[1], a.shape[0]))
     meta.update(extra)
     try:
         save_png(Image.fromarray(a, "RGB"), path, meta)
@@ -138,7 +138,7 @@ class SequenceJob:
         from PIL import Image
         from shaderplay.errors import UserError
 
-        meta = state.metadata()
+        meta = state.metadata((a.shape[1], a.shape[0]))
         meta.update({"shaderplay:time": repr(t), "shaderplay:capture": "sequence",
                      "shaderplay:frame": str(self.done)})
         path = self.folder / f"{self.stem}-{self.done:04d}.png"

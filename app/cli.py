@@ -26,7 +26,7 @@ def _add_scene_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--param", "-p", action="append", default=[], metavar="ID=VALUE",
                    help="set a parameter, e.g. brick_size=0.3,0.15 or brick_color=#ff4d33")
     p.add_argument("--preset", help="a preset name of the effect, or a path to a preset .json")
-    p.add_argument("--mesh", help="built-in mesh (sphere, torus, cube, plane) or a mesh file")
+    p.add_argument("--mesh", help="built-in mesh (sphere, torus, cube, plane, spot) or a mesh file")
     p.add_argument("--effects-dir", action="append", default=[], type=Path, metavar="DIR",
                    help="extra folder of effect plugins (repeatable)")
     p.add_argument("--msaa", default="4", metavar="N",
@@ -55,9 +55,15 @@ def build_parser() -> argparse.ArgumentParser:
     sub.add_parser("info", help="versions, GL renderer, and which window/headless paths work")
 
     p = sub.add_parser("render", help="render an effect headless to a PNG")
-    p.add_argument("effect")
+    p.add_argument("effect", nargs="?", default=None,
+                   help="the effect (optional with --from)")
     _add_scene_args(p)
     _add_render_args(p)
+    p.add_argument("--from", dest="from_png", type=Path, metavar="PNG",
+                   help="render again what a shaderplay PNG shows (effect, values, mesh, camera, "
+                        "light, time, size and MSAA from its metadata); options given override")
+    # unset (None) unless given, so --from can tell what to take from the PNG
+    p.set_defaults(size=None, time=None, msaa=None)
 
     p = sub.add_parser("run", help="open the interactive window")
     p.add_argument("effect", nargs="?", default=None)
@@ -129,27 +135,56 @@ def cmd_list(args) -> int:
 
 def cmd_render(args) -> int:
     from shaderplay.headless import RenderRequest, Session, save_png
+    from shaderplay.pngmeta import read_text, render_metadata, request_from_png
     from shaderplay.registry import discover
     from shaderplay.scene import Camera, Scene
 
-    size = parse_size(args.size)
-    msaa = parse_msaa(args.msaa)
-    scene = Scene(camera=Camera.parse(args.camera)) if args.camera else None
-    reg = discover(args.effects_dir, want=args.effect)
+    source = read_text(args.from_png) if args.from_png else None
+    effect = args.effect or (source or {}).get("effect")
+    if effect is None:
+        raise UserError("name an effect (shaderplay list shows them) or give --from PNG.")
+    if source is not None and effect != source["effect"]:
+        raise UserError(f"--from {args.from_png} shows effect '{source['effect']}', not "
+                        f"'{effect}': leave the effect out.")
+    if source is not None and args.preset:
+        raise UserError("--from takes every value from the PNG: use --param to change some, "
+                        "not --preset.")
+    reg = discover(args.effects_dir, want=effect)
     for prob in reg.problems:
         print(f"warning: {prob}", file=sys.stderr)
     for note in reg.notes:
         print(f"note: {note}", file=sys.stderr)
-    values = resolve_values(reg, args.effect, args.param, args.preset)
-    out = output_path(args.out, args.effect)
+    if source is not None:
+        base, _ = request_from_png(args.from_png, reg, source)
+        values = dict(base.values)
+        from shaderplay.params import Schema
+        values.update(Schema(reg.load(effect).params).parse_assignments(args.param))
+    else:
+        base = RenderRequest(effect, size=(512, 512), msaa=4)
+        values = resolve_values(reg, effect, args.param, args.preset)
+    size = parse_size(args.size) if args.size else base.size
+    msaa = parse_msaa(args.msaa) if args.msaa is not None else \
+        (base.msaa if base.msaa is not None else 4)
+    time_s = float(args.time) if args.time is not None else base.time
+    mesh = args.mesh or base.mesh
+    scene = base.scene
+    if args.camera:
+        cam = Camera.parse(args.camera)
+        if scene is None:
+            scene = Scene(camera=cam)
+        else:  # the PNG's light, background, target and field of view stay
+            scene.camera.yaw, scene.camera.pitch, scene.camera.distance = \
+                cam.yaw, cam.pitch, cam.distance
+    default_out = args.from_png.with_name(args.from_png.stem + "-again.png") \
+        if args.from_png else None
+    out = output_path(args.out or default_out, effect)
     session = Session(reg)
-    img = session.render_image(RenderRequest(args.effect, values, args.mesh, scene, size,
-                                             args.time, msaa))
-    schema = session.runtime(args.effect).schema
-    meta = {"shaderplay:effect": args.effect, "shaderplay:preset": args.preset or "",
-            "shaderplay:mesh": args.mesh or session.runtime(args.effect).effect.default_mesh,
-            "shaderplay:time": repr(args.time), "shaderplay:msaa": str(msaa),
-            "shaderplay:params": json.dumps({p.id: p.format(values[p.id]) for p in schema})}
+    rt = session.runtime(effect)
+    mesh = mesh or rt.effect.default_mesh
+    scene = scene or Scene(camera=Camera.of(rt.effect, session.mesh(mesh)))
+    img = session.render_image(RenderRequest(effect, values, mesh, scene, size, time_s, msaa))
+    meta = render_metadata(effect, args.preset if source is None else source.get("preset"),
+                           mesh, time_s, rt.schema, values, size, scene, msaa)
     save_png(img, out, meta)
     print(f"wrote {out} ({size[0]}x{size[1]})")
     return 0

@@ -7,7 +7,6 @@ source line and Python tracebacks go to stderr. A failed reload keeps the last g
 
 from __future__ import annotations
 
-import json
 import signal
 import sys
 import time
@@ -137,13 +136,12 @@ class _Writer:
         a = self.snap.render(self.args.time)
         if a is None:
             return False
-        schema = self.live.schema
-        meta = {"shaderplay:effect": self.args.effect,
-                "shaderplay:preset": self.args.preset or "",
-                "shaderplay:mesh": self.args.mesh or self.live.effect.default_mesh,
-                "shaderplay:time": repr(self.args.time),
-                "shaderplay:params": json.dumps({p.id: p.format(self.live.values[p.id])
-                                                 for p in schema})}
+        from shaderplay.pngmeta import render_metadata
+
+        meta = render_metadata(self.args.effect, self.args.preset,
+                               self.args.mesh or self.live.effect.default_mesh, self.args.time,
+                               self.live.schema, self.live.values, self.snap.size,
+                               self.snap.scene, self.live.renderer.msaa)
         save_png(Image.fromarray(a, "RGB"), self.out, meta)
         return True
 

@@ -44,8 +44,16 @@ def regen(request) -> bool:
     return bool(request.config.getoption("--regen-goldens"))
 
 
+#: real meshes the repository ships (assets/meshes), used instead of ../shared/models' copies so
+#: the tests that need them run in any clone (spot: turned to face +z, otherwise the same file)
+SHIPPED_MODELS = {"spot.obj": ROOT / "assets" / "meshes" / "spot.obj"}
+
+
 def shared_model(name: str) -> Path:
-    """A real mesh from ../shared/models, or skip (a user's clone has no ../shared)."""
+    """A real mesh: a shipped one, else from ../shared/models, else skip (a user's clone has no
+    ../shared)."""
+    if name in SHIPPED_MODELS:
+        return SHIPPED_MODELS[name]
     p = SHARED_MODELS / name
     if not p.is_file():
         pytest.skip(f"{p} not present (the shared test models live outside the repository)")

@@ -393,3 +393,25 @@ def test_hud_records_timings(fresh):
     s = app.stats
     assert s.count > 4 and s.mean("gl", 3) > 0 and s.mean("gui", 3) > 0
     assert s.mean("overhead", 3) >= 0
+
+
+def test_capture_rerenders_from_its_png(fresh, tmp_path):
+    """An F12 capture after orbiting, panning, zooming and moving the light: `render --from`
+    the PNG gives the same pixels (camera target, light, MSAA and time are in its metadata)."""
+    st = fresh.state
+    st.set_value("brick_color", (0.2, 0.5, 0.3))
+    st.scene.camera.orbit(47.25, -13.5)
+    st.scene.camera.pan(0.07, -0.03)
+    st.scene.camera.zoom(1.13)
+    st.scene.light.direction = (-0.3, 0.8, 0.2)
+    st.clock.time = 2.25
+    st.msaa = 2
+    ours = tmp_path / "capture.png"
+    assert fresh.capture_render(ours, size=(150, 110)) == ours
+    res = subprocess.run([sys.executable, "-m", "shaderplay.cli", "render", "--from", str(ours),
+                          "--out", str(tmp_path / "again.png")],
+                         cwd=ROOT, capture_output=True, text=True, timeout=120)
+    assert res.returncode == 0, res.stderr
+    a, b = np.asarray(Image.open(ours)), np.asarray(Image.open(tmp_path / "again.png"))
+    assert a.shape == (110, 150, 3) and np.array_equal(a, b)
+    st.msaa = 4

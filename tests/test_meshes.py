@@ -90,3 +90,20 @@ def test_adjacency_is_cached_per_mesh():
     m = get_mesh("torus")
     a = m.adjacency()
     assert a.shape == (m.face_count, 6) and m.adjacency() is a
+
+
+def test_spot_is_shipped_and_faces_the_default_camera():
+    """`--mesh spot` works in any clone; its head (the top of the mesh: horns) is on the +z side,
+    which the default camera (yaw 30) looks at."""
+    from shaderplay.meshes import mesh_names
+    from shaderplay.scene import Camera
+
+    assert "spot" in mesh_names()
+    m = get_mesh("spot")
+    assert m.has_uvs and m.face_count == 5856
+    p = m.positions
+    head = p[p[:, 1] > np.percentile(p[:, 1], 97)]       # horns and ears
+    tail = p[p[:, 2] < np.percentile(p[:, 2], 2)]
+    assert head[:, 2].mean() > 0.2 and tail[:, 2].mean() < -0.8
+    eye = Camera().eye()
+    assert eye[2] > 0 and np.dot(eye / np.linalg.norm(eye), [0.0, 0.0, 1.0]) > 0.8

@@ -119,9 +119,11 @@ def cube(split: bool = False) -> tuple[np.ndarray, np.ndarray]:
 
 
 def load(name: str) -> tuple[np.ndarray, np.ndarray]:
-    """Load a shared test model unprocessed (seams and duplicates kept)."""
+    """Load a real test model unprocessed (seams and duplicates kept): shipped, or shared."""
+    from tests.conftest import shared_model
+
     trimesh = pytest.importorskip("trimesh")
-    m = trimesh.load(MODELS / name, process=False, force="mesh")
+    m = trimesh.load(shared_model(name), process=False, force="mesh")
     return np.asarray(m.vertices), np.asarray(m.faces)
 
 
@@ -417,7 +419,6 @@ def test_gs_view_of_boundary_is_flipped_face() -> None:
 # --------------------------------------------------------------------------- real models
 
 
-@needs_models
 def test_spot_seams_weld_closed() -> None:
     pos, faces = load("spot.obj")
     res = topo.build_adjacency(faces, pos)
@@ -457,7 +458,6 @@ def test_fandisk_creases() -> None:
     assert len(topo.crease_edges(pos, faces, 10.0)) >= len(creases)
 
 
-@needs_models
 @pytest.mark.parametrize(
     "name", ["spot.obj", "teapot.obj", "fandisk.obj", "cow.obj", "suzanne.obj"]
 )
