@@ -78,7 +78,11 @@ def make_state(*, cull: str | bool = "none", depth_test: bool = True, depth_func
 
 
 def apply(ctx: Any, fbo: Any, state: DrawState) -> None:
-    """Set ``state`` on the context and on the bound framebuffer ``fbo`` (bound already)."""
+    """Set ``state`` on the context and on the framebuffer ``fbo``, and bind ``fbo``.
+
+    moderngl keeps the depth and colour masks per framebuffer and sends them to GL only when it
+    is bound (``use()``), so the masks are set first and the framebuffer bound after them.
+    """
     import moderngl
 
     flags = moderngl.PROGRAM_POINT_SIZE
@@ -102,7 +106,6 @@ def apply(ctx: Any, fbo: Any, state: DrawState) -> None:
             ctx.blend_func = moderngl.ONE, moderngl.ONE
         else:
             ctx.blend_func = tuple(state.blend)
-    # moderngl keeps the masks per framebuffer and applies them when it is bound
     fbo.depth_mask = state.depth_write
     # a framebuffer made with raw GL (cube maps, layered depth) reports no attachments
     n = len(fbo.color_attachments or ())
@@ -113,6 +116,9 @@ def apply(ctx: Any, fbo: Any, state: DrawState) -> None:
     if n:
         fbo.use()  # moderngl 5.13 applies a bound framebuffer's new colour mask only on use()
     ctx.polygon_offset = state.polygon_offset
+    vp = ctx.viewport
+    fbo.use()
+    ctx.viewport = vp  # use() resets the viewport to the whole framebuffer
 
 
 def restore(ctx: Any, fbo: Any) -> None:

@@ -770,9 +770,9 @@ def live_gl_objects() -> dict[str, int]:
     """Live (not released) moderngl objects by type, found through the garbage collector."""
     import moderngl
 
-    kinds = (moderngl.Program, moderngl.Buffer, moderngl.VertexArray, moderngl.Texture,
-             moderngl.TextureArray, moderngl.Framebuffer, moderngl.Renderbuffer,
-             moderngl.Sampler, moderngl.Query)
+    kinds = (moderngl.Program, moderngl.ComputeShader, moderngl.Buffer, moderngl.VertexArray,
+             moderngl.Texture, moderngl.TextureArray, moderngl.Texture3D, moderngl.TextureCube,
+             moderngl.Framebuffer, moderngl.Renderbuffer, moderngl.Sampler, moderngl.Query)
     gc.collect()  # dropped objects in reference cycles are released by their __del__
     out: dict[str, int] = {}
     for obj in gc.get_objects():

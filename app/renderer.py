@@ -715,6 +715,27 @@ class Frame:
         finally:
             self._end(rt)
 
+    def draw_vertices(self, program: str, count: int, mode: str = "triangles",
+                      target: RenderTarget | None = None,
+                      uniforms: Mapping[str, Any] | None = None,
+                      textures: Mapping[str, Any] | None = None,
+                      buffers: Mapping[str, Any] | None = None, instances: int = 1,
+                      **state: Any) -> None:
+        """``count`` attribute-less vertices as ``mode`` primitives (``triangles``, ``lines``,
+        ``points``): the vertex shader makes them from gl_VertexID (and gl_InstanceID)."""
+        import moderngl
+
+        gl_mode = {"triangles": moderngl.TRIANGLES, "lines": moderngl.LINES,
+                   "points": moderngl.POINTS}.get(mode)
+        if gl_mode is None:
+            raise ValueError(f"draw_vertices mode {mode!r} is not triangles, lines or points")
+        prog = self.program(program, uniforms, textures, buffers)
+        rt = self._begin(target, state)
+        try:
+            self.renderer.empty_vao(prog).render(gl_mode, vertices=count, instances=instances)
+        finally:
+            self._end(rt)
+
     def dispatch(self, program: str, groups: tuple[int, int, int] | int,
                  uniforms: Mapping[str, Any] | None = None,
                  textures: Mapping[str, Any] | None = None,
