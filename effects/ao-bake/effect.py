@@ -69,7 +69,7 @@ class AoBake(Effect):
                    "(beyond the tangent plane)."),
         Int("reference_rays", 256, min=16, max=4096, group="Reference",
             help="Embree rays per vertex of the CPU reference (views reference and error)."),
-        Enum("view", "colour", VIEWS, extra={"host_only": True},
+        Enum("view", "colour", VIEWS, extra={"host_only": True}, uniform="u_view_choice",
              help="colour: base colour x A; ao: A alone (pixel value = A); lit: Lambert + ambient, both x A; "
                   "effect: another effect's look x A; reference: the CPU rays' A; error: "
                   "|GPU - reference| (black 0, red 0.05, yellow 0.1+)."),
