@@ -235,6 +235,9 @@ def main(argv: list[str] | None = None) -> int:
         if args.command is None:
             args = build_parser().parse_args(["run", *(argv or sys.argv[1:])])
         command = args.command
+        from shaderplay.registry import install_interrupt_counter
+
+        install_interrupt_counter()  # a plugin raising KeyboardInterrupt is not the user's Ctrl+C
         code = _dispatch(args)
         sys.stdout.flush()
         return code

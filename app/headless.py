@@ -87,13 +87,20 @@ class Session:
 
     def _build_runtime(self, name: str, runtime_cls: Any) -> Any:
         if name not in self.runtimes:
+            from shaderplay.registry import call_plugin
+
             cls = self.registry.load(name)
-            rt = runtime_cls(self.renderer, cls(), self.registry.entry(name).folder)
+            folder = self.registry.entry(name).folder
+            rt = runtime_cls(self.renderer, call_plugin(name, folder, "__init__", cls), folder)
             result = rt.build()
             if not result.ok:
                 rt.release()
                 raise next(iter(result.errors.values()))
-            rt.effect.on_load()
+            try:
+                call_plugin(name, folder, "on_load", rt.effect.on_load)
+            except BaseException:
+                rt.release()
+                raise
             self.runtimes[name] = rt
         return self.runtimes[name]
 
@@ -131,11 +138,15 @@ class Session:
         from shaderplay.scene import Camera
 
         scene = scene or Scene(camera=Camera.of(rt.effect, m))
+        from shaderplay.registry import interrupt_count, is_plugin_fault
+
+        before = interrupt_count()
         try:
             self.renderer.render(rt, vals, m, scene, size, time, dest)
-        except UserError:
-            raise
-        except Exception as e:  # the plugin's render() raised: one located message, no traceback
+        except BaseException as e:  # noqa: BLE001 - the plugin's render() raised (SystemExit
+            # too): one located message, no traceback
+            if not is_plugin_fault(e, before):
+                raise
             from shaderplay.errors import EffectError
             from shaderplay.reload import python_error
 

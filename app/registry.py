@@ -14,12 +14,13 @@ import importlib.util
 import os
 import sys
 import traceback
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 from shaderplay.effect import Effect
-from shaderplay.errors import EffectError
+from shaderplay.errors import EffectError, UserError
 from shaderplay.paths import EFFECTS_DIR
 
 BUILTIN_DIR = EFFECTS_DIR
@@ -184,22 +185,98 @@ def load_effect_class(name: str, folder: Path, class_name: str | None = None) ->
         module = importlib.util.module_from_spec(spec)
         sys.modules[mod_name] = module
         spec.loader.exec_module(module)
-    except Exception as err:  # a plugin's bug must not take the host down
+    except BaseException as err:  # noqa: BLE001 - a plugin's bug, even SystemExit or
+        # KeyboardInterrupt raised by its code, must not take the host down
         sys.modules.pop(mod_name, None)
-        raise EffectError(f"effect '{name}' failed to import from {path}: "
+        raise EffectError(f"effect '{name}' failed to import from "
+                          f"{plugin_location(err, folder) or path}: "
                           + plugin_traceback(err, folder)) from None
-    candidates = [v for k, v in vars(module).items()
-                  if isinstance(v, type) and issubclass(v, Effect) and v is not Effect
-                  and v.__module__ == mod_name and (class_name is None or k == class_name)]
+    try:
+        candidates = [v for k, v in vars(module).items()
+                      if isinstance(v, type) and issubclass(v, Effect) and v is not Effect
+                      and v.__module__ == mod_name and (class_name is None or k == class_name)]
+    except BaseException as err:  # noqa: BLE001 - a metaclass whose checks raise
+        raise EffectError(f"effect '{name}': {path}: its classes cannot be inspected: "
+                          + plugin_traceback(err, folder)) from None
     if len(candidates) != 1:
         found = ", ".join(c.__name__ for c in candidates) or "none"
         raise EffectError(f"effect '{name}': {path} must define exactly one Effect subclass "
                           f"(found {found}).")
     cls = candidates[0]
-    cls.name = name
-    cls.folder = folder
-    _check_class(cls, path)
+    try:
+        cls.name = name
+        cls.folder = folder
+        _check_class(cls, path)
+    except EffectError:
+        raise
+    except BaseException as err:  # noqa: BLE001 - malformed declarations of any kind
+        raise EffectError(f"effect '{name}' ({plugin_location(err, folder) or path}): its "
+                          "declarations are malformed: "
+                          + plugin_traceback(err, folder)) from None
     return cls
+
+
+# --- plugin code runs guarded ------------------------------------------------------------------
+#: how many times the user pressed Ctrl+C (counted by the handler install_interrupt_counter
+#: puts in place): a KeyboardInterrupt raised while the count did not move was raised by code
+_INTERRUPTS = [0]
+
+
+def install_interrupt_counter() -> None:
+    """Count real Ctrl+C presses (main thread only; the default handler's behaviour is kept)."""
+    import signal
+
+    def on_sigint(signum: int, frame: Any) -> None:
+        _INTERRUPTS[0] += 1
+        raise KeyboardInterrupt
+
+    try:
+        if signal.getsignal(signal.SIGINT) is signal.default_int_handler:
+            signal.signal(signal.SIGINT, on_sigint)
+    except ValueError:  # not the main thread
+        pass
+
+
+def interrupt_count() -> int:
+    return _INTERRUPTS[0]
+
+
+def is_user_interrupt(err: BaseException, interrupts_before: int) -> bool:
+    """The user's own Ctrl+C (pressed since ``interrupts_before = interrupt_count()``)."""
+    return isinstance(err, KeyboardInterrupt) and _INTERRUPTS[0] != interrupts_before
+
+
+def is_plugin_fault(err: BaseException, interrupts_before: int) -> bool:
+    """True for anything a plugin's code raised -- SystemExit and KeyboardInterrupt included --
+    but not for the user's own Ctrl+C, nor for the host's located errors passing through."""
+    return not isinstance(err, UserError) and not is_user_interrupt(err, interrupts_before)
+
+
+def call_plugin(name: str, folder: Path, what: str, fn: Callable[..., Any], *args: Any) -> Any:
+    """Run a plugin's ``fn`` (``__init__``, ``on_load``, ...); whatever it raises becomes one
+    :class:`EffectError` located at its innermost frame in the plugin's folder."""
+    before = _INTERRUPTS[0]
+    try:
+        return fn(*args)
+    except BaseException as err:  # noqa: BLE001 - see is_plugin_fault
+        if not is_plugin_fault(err, before):
+            raise
+        where = plugin_location(err, folder) or str(folder / "effect.py")
+        raise EffectError(f"effect '{name}': {what} raised at {where}: "
+                          + plugin_traceback(err, folder)) from None
+
+
+def plugin_location(err: BaseException, folder: Path) -> str | None:
+    """``file:line`` of the innermost traceback frame inside the plugin's folder."""
+    if isinstance(err, SyntaxError) and err.filename and err.lineno:
+        return f"{err.filename}:{err.lineno}"
+    try:
+        root = folder.resolve()
+        frames = [f for f in traceback.extract_tb(err.__traceback__)
+                  if Path(f.filename).resolve().is_relative_to(root)]
+    except (OSError, RuntimeError, ValueError):
+        return None
+    return f"{frames[-1].filename}:{frames[-1].lineno}" if frames else None
 
 
 def plugin_traceback(err: BaseException, folder: Path) -> str:
@@ -213,14 +290,28 @@ def plugin_traceback(err: BaseException, folder: Path) -> str:
     return f"{type(err).__name__}: {err}" + (f"\n{text}" if text else "")
 
 
+def _shown(value: Any) -> str:
+    text = repr(value)
+    return text if len(text) <= 60 else text[:57] + "..."
+
+
 def _check_class(cls: type[Effect], path: Path) -> None:
     """Validate the declarations before any GL work (npe2-style manifest check)."""
-    from shaderplay.params import Schema
+    from shaderplay.effect import Program
+    from shaderplay.params import Param, Schema
 
     problems = []
-    if not cls.programs:
+    programs, params = cls.programs, cls.params
+    if not isinstance(programs, Mapping) or not all(
+            isinstance(k, str) and isinstance(v, Program) for k, v in programs.items()):
+        raise EffectError(f"effect '{cls.name}' ({path}): programs must be a dict of name -> "
+                          f"Program(...), not {_shown(programs)}.")
+    if not isinstance(params, list | tuple) or not all(isinstance(p, Param) for p in params):
+        raise EffectError(f"effect '{cls.name}' ({path}): params must be a list of parameters "
+                          f"(Float(...), Color(...), ...), not {_shown(params)}.")
+    if not programs:
         problems.append("declares no programs")
-    for pname, prog in cls.programs.items():
+    for pname, prog in programs.items():
         for stage, f in prog.stages().items():
             if not (path.parent / f).is_file() and not (Path(__file__).parent / "glsl" / f).is_file():
                 problems.append(f"program '{pname}' {stage} shader '{f}' does not exist")

@@ -35,6 +35,7 @@ from typing import Any
 
 from shaderplay.errors import EffectError, ParamError
 from shaderplay.glnames import gl_name_mark, leaked_gl_names, release_failed_program  # noqa: F401
+from shaderplay.registry import call_plugin, interrupt_count, is_user_interrupt
 from shaderplay.shaders import ShaderCompileError, ShaderError, display_path
 
 log = logging.getLogger("shaderplay")
@@ -403,8 +404,8 @@ def _first_line(err: BaseException) -> str:
     if isinstance(err, EffectError):
         text = str(err).splitlines()[0]
         # "effect 'x' failed to import from /p/effect.py: ValueError: boom" -> the reason
-        _, sep, rest = text.partition(".py: ")
-        return rest if sep else text
+        m = re.search(r"\.py(?::\d+)?: ", text)
+        return text[m.end():] if m else text
     return f"{type(err).__name__}: {err}"
 
 
@@ -471,10 +472,16 @@ class LiveEffect:
         self.extra_files: list[Path] = []
 
         cls = cls or load_effect_class(name, self.folder, class_name)  # EffectError: no effect
-        self.runtime = EffectRuntime(renderer, cls(), self.folder)
+        # the plugin's __init__/on_load raising anything is an EffectError (located)
+        self.runtime = EffectRuntime(renderer, call_plugin(name, self.folder, "__init__", cls),
+                                     self.folder)
         self.runtime.build()
         self._seen_builds = self.runtime.build_count
-        self._on_load(self.runtime)
+        try:
+            self._on_load(self.runtime)
+        except BaseException:
+            self.runtime.release()
+            raise
         self.values: dict[str, Any] = self.runtime.schema.defaults()
         if values:
             self.values.update(Schema(cls.params).validate(values))
@@ -644,7 +651,7 @@ class LiveEffect:
 
     def _on_load(self, rt: Any) -> None:
         if not rt.errors:
-            rt.effect.on_load()
+            call_plugin(self.name, self.folder, "on_load", rt.effect.on_load)
 
     def _reload_plugin(self, notes: list[str]) -> list[str]:
         from shaderplay.registry import load_effect_class
@@ -656,6 +663,7 @@ class LiveEffect:
             self._plugin_error = python_error(e, self.folder)
             return []
         new = None
+        before = interrupt_count()
         try:
             new = EffectRuntime(self.renderer, cls(), self.folder)
             # the programs the old effect drew: a new effect.py with broken shaders is refused
@@ -666,9 +674,11 @@ class LiveEffect:
                 new.release()
                 return []
             new.effect.on_load()
-        except Exception as e:
+        except BaseException as e:  # noqa: BLE001 - SystemExit from a plugin too
             if new is not None:
                 new.release()
+            if is_user_interrupt(e, before):
+                raise
             self._plugin_error = python_error(e, self.folder)
             return []
         self._plugin_error = None
@@ -691,10 +701,13 @@ class LiveEffect:
     def render(self, dest_fbo: Any, mesh: Any, scene: Any, size: tuple[int, int],
                time_s: float = 0.0, viewport: tuple[int, int, int, int] | None = None) -> bool:
         """Draw a frame through the renderer; False (and an error) if the effect's render raised."""
+        before = interrupt_count()
         try:
             self.renderer.render(self.runtime, self.values, mesh, scene, size, time_s, dest_fbo,
                                  viewport)
-        except Exception as e:
+        except BaseException as e:  # noqa: BLE001 - a plugin's SystemExit too
+            if is_user_interrupt(e, before):
+                raise
             if isinstance(e, ShaderError) and self.runtime.errors:
                 return False  # a program that never built: already in errors
             err = python_error(e, self.folder, "render",

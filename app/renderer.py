@@ -806,13 +806,20 @@ class Renderer:
             if self.registry is None:
                 raise EffectError(f"cannot compose effect {name!r}: this renderer was given no "
                                   "effect registry to load it from")
+            from shaderplay.registry import call_plugin
+
             cls = self.registry.load(name)
-            rt = EffectRuntime(self, cls(), self.registry.entry(name).folder)
+            folder = self.registry.entry(name).folder
+            rt = EffectRuntime(self, call_plugin(name, folder, "__init__", cls), folder)
             result = rt.build()
             if not result.ok:
                 rt.release()
                 raise next(iter(result.errors.values()))
-            rt.effect.on_load()
+            try:
+                call_plugin(name, folder, "on_load", rt.effect.on_load)
+            except BaseException:
+                rt.release()
+                raise
             self._composed[name] = rt
         return rt
 
