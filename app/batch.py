@@ -104,6 +104,17 @@ def render_metadata(effect: str, preset: str | None, mesh: str, time_s: float, s
     return meta
 
 
+def kept_key(path: Path) -> str | None:
+    """The request key a kept PNG was made from (None: no such file, or not ours)."""
+    from PIL import Image
+
+    try:
+        with Image.open(path) as im:
+            return im.text.get(KEY)
+    except (OSError, ValueError):
+        return None
+
+
 def read_kept(path: Path, key: str) -> np.ndarray | None:
     """The pixels of a kept PNG if it exists and was made from the same request."""
     from PIL import Image
@@ -183,24 +194,35 @@ def run_jobs(session: Any, jobs: Sequence[Job], indices: Iterable[int],
     return out
 
 
+def _written_since(path: Path, t: float) -> bool:
+    try:
+        return path.stat().st_mtime >= t
+    except OSError:
+        return False
+
+
 def run_local_shards(argv: Sequence[str], n: int, jobs: Sequence[Job],
                      progress: Progress | None = None) -> None:
     """Run ``shaderplay ARGV --shard i/n`` for i = 1..n as local processes and wait; the
     progress bar counts the kept images as they appear. A failing part is reported."""
     env = dict(os.environ)
+    start = time.time() - 1.0  # file times are coarser than the clock on some file systems
+    # already there and still valid: the parts skip these, so count them as done now
+    seen = {k for k, job in enumerate(jobs)
+            if job.path is not None and kept_key(job.path) == job.key} if progress else set()
     procs = []
     for i in range(1, n + 1):
         cmd = [sys.executable, "-m", "shaderplay.cli", *argv, "--shard", f"{i}/{n}"]
         procs.append(subprocess.Popen(cmd, env=env, stdout=subprocess.DEVNULL,
                                       stderr=subprocess.PIPE, text=True))
-    seen: set[int] = set()
     errors: list[str] = []
     try:
         while True:
             running = [p for p in procs if p.poll() is None]
             if progress is not None:
                 for k, job in enumerate(jobs):
-                    if k not in seen and job.path is not None and job.path.exists():
+                    if k not in seen and job.path is not None and _written_since(job.path,
+                                                                                 start):
                         seen.add(k)
                 progress.update(len(seen))
             if not running:

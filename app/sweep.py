@@ -182,6 +182,11 @@ class Grid:
 
 def add_arguments(p: Any) -> None:
     """The options ``sweep`` adds to the scene and render options (see cli.py)."""
+    p.description = ("Render a grid over one or two parameters as a contact sheet. "
+                     "--param NAME=FROM:TO:N is an axis (log spacing for log parameters; "
+                     "an empty FROM or TO is the slider's end); --param NAME=* (or "
+                     "NAME=a:b) sweeps an enum's or bool's choices; any other --param "
+                     "ID=VALUE fixes a value.")
     p.set_defaults(size="256x256")
     p.add_argument("--keep", type=Path, metavar="DIR",
                    help="also write every image, with full metadata, into DIR (reused by a "
