@@ -6,6 +6,7 @@ the next effect, and wind that moves only the hair."""
 from __future__ import annotations
 
 import importlib.util
+import json
 
 import numpy as np
 import pytest
@@ -99,7 +100,10 @@ def test_one_shell_is_the_base_plus_one_layer(single_sample) -> None:
     drawn alone (depth-tested against the base) — nothing else."""
     session = single_sample
     mesh = get_mesh("sphere")
-    vals = {"shells": 1, "show": "shells", "length": 0.15, "shadow": 0.0, "strands": 12.0,
+    # straight strands: a bent shell can fold over itself near the silhouette, where blending
+    # then composites it twice (a fold is two layers)
+    vals = {**STRAIGHT, "shells": 1, "show": "shells", "length": 0.15, "shadow": 0.0,
+            "strands": 12.0,
             "root_color": (0.5, 0.9, 0.3), "tip_color": (0.9, 0.3, 0.8)}
     fr = fur_frame(session, mesh, vals)
     fr.effect.render(fr)
@@ -196,13 +200,16 @@ def test_next_effect_renders_as_before(session) -> None:
             assert np.array_equal(session.render_array(n, size=SIZE), img), n
 
 
-def test_wind_moves_only_the_hair(session) -> None:
-    """Two times of the windy preset differ, and only where there is hair at either time (the
-    skin and the background stay); without wind the times are identical."""
+@pytest.mark.parametrize("preset", ["long-fur", "ghost"])
+def test_wind_moves_only_the_hair(session, preset: str) -> None:
+    """Two times of an animated (windy) preset differ, and only where there is hair at either
+    time (the skin and the background stay); without wind the times are identical."""
     mesh = get_mesh("sphere")
-    vals = {"wind": 1.2, "wind_frequency": 0.7, "length": 0.2}
+    vals = json.loads((ROOT / "effects" / "fur" / "presets" / f"{preset}.json").read_text())
+    vals = vals["values"]
+    assert vals["wind"] > 0
     imgs = []
-    for t in (0.0, 0.6):
+    for t in (0.0, 0.8):
         fr = fur_frame(session, mesh, vals, time=t)
         fr.effect.render(fr)
         imgs.append(fr.read()[..., :3])

@@ -9,10 +9,12 @@ uniform float u_density;     // share of strands kept
 uniform float u_thickness;   // strand radius at the root, share of its cell
 
 // Alpha of a strand texel: `profile` = 1 - d / R (filtered), `cell` = (_, id, length, tint) of
-// the strand owning the texel (fetched). Covered where profile > 1 - t (1 - (h / length)^2):
-// the radius shrinks to zero at the strand's tip (fur_textures.strand_coverage on the CPU).
+// the strand owning the texel (fetched). The strand grows if the density cut keeps it
+// (id < density) and it is longer than h; it covers where the profile exceeds
+// 1 - t (1 - (h / length)^2), so its radius shrinks to zero at its tip
+// (fur_textures.strand_coverage on the CPU). Antialiased symmetrically: alpha 0.5 at the edge.
 float fur_coverage(float profile, vec4 cell, float h) {
-    float w = max(0.5 * fwidth(profile), 1e-3);  // antialiasing, symmetric: alpha 0.5 at the edge
+    float w = max(0.5 * fwidth(profile), 1e-3);  // before any branch: derivatives stay defined
     float r = h / max(cell.b, 1e-3);
     float thr = 1.0 - u_thickness * (1.0 - r * r);
     float a = smoothstep(thr - w, thr + w, profile);

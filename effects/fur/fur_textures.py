@@ -28,8 +28,10 @@ CELL = 8
 STRAND_SIZE = 64
 #: radius of a strand's profile sphere (cell units)
 R_MAX = 0.5
-#: jitter of a fin strand inside its cell (cell units, +-): fin strands never overlap
+#: jitter of a fin strand inside its cell (cell units, +-) and its profile's half-width: fin
+#: strands never overlap
 JITTER = 0.06
+FIN_R_MAX = 0.5 - JITTER
 #: strand length range (relative to the fur length)
 MIN_LENGTH = 0.6
 #: fin texture: strands along the edge
@@ -101,7 +103,7 @@ def fin_texture(strands: int = FIN_STRANDS, seed: int = 1) -> np.ndarray:
     ci = np.floor(u).astype(np.int64)
     a, b = _cell_values(np.stack([np.arange(strands), np.zeros(strands, np.int64)], -1), seed)
     centre = np.arange(strands) + 0.5 + (a[:, 0] - 0.5) * (2.0 * JITTER)
-    profile = np.maximum(0.0, 1.0 - np.abs(u - centre[ci]) / (0.5 - JITTER))
+    profile = np.maximum(0.0, 1.0 - np.abs(u - centre[ci]) / FIN_R_MAX)
     out = np.empty((1, w, 4), np.uint8)
     out[0, :, 0] = _to_u8(profile)
     out[0, :, 1] = _to_u8(_strand_ids(b[ci]))
@@ -186,8 +188,8 @@ def strand_coverage(tex: np.ndarray, uvw: np.ndarray, h: float, thickness: float
                     density: float) -> np.ndarray:
     """Boolean (...): does a strand cover these texture points at shell height h?
 
-    The shader's test (fur.glsl ``fur_strand_alpha`` > 0.5): the cell's strand survives the
-    density cut (id < density), is longer than h, and its profile exceeds the thinning
+    The shader's test (fur_shade.glsl, fur_coverage > 0.5): the strand survives
+    the density cut (id < density), is longer than h, and its profile exceeds the thinning
     threshold ``1 - t (1 - (h / length)^2)``."""
     profile = sample_trilinear(tex[..., :1], uvw)[..., 0]
     cell = fetch_cell(tex, uvw)
