@@ -358,6 +358,8 @@ class Panels:
         if self.show_editor:
             self.editor.draw(*self.editor_rect)
             self._editor_splitter()
+        else:  # a closed editor has no keyboard: the shortcuts work again (W, Space, ...)
+            self.editor.focused = False
         self.sweep.draw(self.viewport)
         self._overlay()
         if self.show_help:

@@ -306,3 +306,43 @@ def test_external_change_to_a_dirty_tab_asks_and_keeps_the_edits(fresh):
 
 def _center(r) -> tuple[float, float]:
     return ((r[0] + r[2]) / 2, (r[1] + r[3]) / 2)
+
+
+def test_keys_reach_the_viewport_after_the_editor_closes(fresh):
+    """F4 (close) with the text focused, then W and Space work, through the real key path;
+    F4 twice (open, close) likewise; with the editor open, a click in the 3D view gives the
+    keyboard back to the shortcuts too."""
+    app, fx = fresh
+    ed, st, keys = app.panels.editor, app.state, app.gui.events.keys
+
+    def focus_editor() -> None:
+        x1, y1, x2, y2 = ed.rects["text"]
+        click(app, x1 + 120, y1 + 30)
+        assert ed.focused and app.gui.io.want_capture_keyboard
+
+    def shortcuts_work() -> None:
+        wire, playing = st.wireframe, st.clock.playing
+        tap(app, keys.W, "w")
+        tap(app, keys.SPACE, " ")
+        assert st.wireframe != wire, "W did nothing"
+        assert st.clock.playing != playing, "Space did nothing"
+        tap(app, keys.W, "w")
+        tap(app, keys.SPACE, " ")
+
+    focus_editor()
+    tap(app, keys.F4)
+    assert not app.panels.show_editor
+    shortcuts_work()
+    tap(app, keys.F4)                      # F4 twice: open (the editor takes the keyboard) ...
+    assert app.panels.show_editor
+    tap(app, keys.F4)                      # ... and close
+    assert not app.panels.show_editor
+    shortcuts_work()
+    tap(app, keys.F4)
+    focus_editor()
+    vx, vy, vw, vh = app.panels.viewport
+    click(app, vx + vw / 2, vy + vh / 3)   # into the 3D view
+    frames(app)
+    assert not ed.focused
+    shortcuts_work()
+    assert not any(t.dirty for t in ed.tabs), "a shortcut key was typed into the editor"
