@@ -315,6 +315,8 @@ class Panels:
 
         #: the Sweep window (View > Sweep): thumbnails over one or two parameters
         self.sweep = SweepPanel(host)
+        #: what quitting would lose, while the "Quit?" question is open (empty: closed)
+        self.quit_prompt: list[str] = []
         #: what the viewport's error strip says (tests read it)
         self.overlay_lines: list[str] = []
         self._plot_spec = implot.Spec()
@@ -361,6 +363,7 @@ class Panels:
         else:  # a closed editor has no keyboard: the shortcuts work again (W, Space, ...)
             self.editor.focused = False
         self.sweep.draw(self.viewport)
+        self._quit_popup()
         self._overlay()
         if self.show_help:
             self._help_window()
@@ -405,8 +408,8 @@ class Panels:
             if imgui.menu_item(f"{icon('film')}  Image sequence", "", False)[0]:
                 h.start_sequence()
             imgui.separator()
-            if imgui.menu_item("Quit", "Ctrl+Q", False)[0]:
-                h.quit()
+            if imgui.menu_item("Quit", "Esc, Ctrl+Q", False)[0]:
+                h.request_quit()
             imgui.end_menu()
         if imgui.begin_menu("View"):
             self.show_left = imgui.menu_item("Effect panel", "F1", self.show_left)[1]
@@ -1045,6 +1048,50 @@ class Panels:
         imgui.pop_style_color(2)
         return hgt
 
+    def _quit_popup(self) -> None:
+        """Asked on Esc / Ctrl+Q when something is unsaved: quit anyway, save and quit, cancel."""
+        name = "Quit shaderplay?"
+        is_open = imgui.is_popup_open(name)
+        if not self.quit_prompt and not is_open:
+            return
+        if self.quit_prompt and not is_open:
+            imgui.open_popup(name)
+        io = imgui.get_io()
+        imgui.set_next_window_pos(imgui.ImVec2(io.display_size.x / 2, io.display_size.y / 2),
+                                  imgui.Cond_.appearing, imgui.ImVec2(0.5, 0.5))
+        if imgui.begin_popup_modal(name, None, imgui.WindowFlags_.always_auto_resize)[0]:
+            if not self.quit_prompt:  # cancelled with Esc (handled by the window)
+                imgui.close_current_popup()
+                imgui.end_popup()
+                return
+            imgui.text("Quitting now loses:")
+            for r in self.quit_prompt:
+                imgui.bullet_text(r)
+            imgui.spacing()
+            if imgui.button("Quit without saving"):
+                self.quit_prompt = []
+                imgui.close_current_popup()
+                self.host.quit()
+            self.rects["quit.discard"] = _rect()
+            tabs = [t for t in self.editor.tabs if t.dirty]
+            if tabs:
+                imgui.same_line()
+                if imgui.button("Save files and quit"):
+                    for t in tabs:
+                        self.editor.save(t)
+                    self.quit_prompt = []
+                    imgui.close_current_popup()
+                    self.host.request_quit()  # quits, or asks again about what is left
+                self.rects["quit.save"] = _rect()
+                imgui.set_item_tooltip("Save every changed editor tab, then quit (asks again "
+                                       "if preset changes are still unsaved).")
+            imgui.same_line()
+            if imgui.button("Cancel (Esc)"):
+                self.quit_prompt = []
+                imgui.close_current_popup()
+            self.rects["quit.cancel"] = _rect()
+            imgui.end_popup()
+
     def _help_window(self) -> None:
         imgui.set_next_window_size(imgui.ImVec2(420, 0), imgui.Cond_.appearing)
         opened, self.show_help = imgui.begin("Keys and mouse", self.show_help)
@@ -1056,7 +1103,8 @@ class Panels:
                 ("F5", "reload shaders and effect.py"), ("F12", "capture the render (no GUI)"),
                 ("Shift+F12", "capture the window"), ("F1 / F2 / F3", "effect / scene panel, HUD"),
                 ("F4", "code editor"), ("Ctrl+S", "save the file in the editor"),
-                ("Ctrl+click a slider", "type an exact value"), ("Ctrl+Q", "quit"),
+                ("Ctrl+click a slider", "type an exact value"),
+                ("Esc, Ctrl+Q", "quit (asks when a preset or a file is unsaved)"),
             ]:
                 imgui.text_colored(ACCENT, f"{k:<22}")
                 imgui.same_line(170)

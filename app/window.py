@@ -242,6 +242,8 @@ class ShaderplayApp(mglw.WindowConfig):
         self._window_capture: Path | None | bool = None
         self._query: Any = None
         self.frame_index = 0
+        #: quit() was called: the window closes at the end of the frame
+        self.quit_pending = False
         self.effect_ok = False
         self.viewport_px = (0, 0, 1, 1)
         self.last_frame_pixels: np.ndarray | None = None
@@ -251,6 +253,9 @@ class ShaderplayApp(mglw.WindowConfig):
         from shaderplay.gui import Panels, setup_style
         from shaderplay.imgui_backend import ImguiLayer
 
+        # Esc is ours (quit, asking first when something is unsaved), not the window's
+        if hasattr(wnd, "exit_key"):
+            wnd.exit_key = None
         self.gui = ImguiLayer.from_window(wnd, ini_filename=None)
         setup_style(self.gui.io)
         self.panels = Panels(self)
@@ -428,8 +433,27 @@ class ShaderplayApp(mglw.WindowConfig):
         self.state.info(f"writing {self.sequence.frames} frames to {self.sequence.folder}")
 
     def quit(self) -> None:
-        """Close the window."""
-        self.wnd.close()
+        """Close the window without asking, at the end of this frame (closing releases the
+        imgui context, which must not happen inside a frame: File > Quit is clicked in one)."""
+        self.quit_pending = True
+
+    def unsaved(self) -> list[str]:
+        """What quitting now would throw away: preset changes, editor tabs not saved."""
+        out = []
+        st = self.state
+        if st.dirty:
+            out.append(f"changed values not saved in a preset ('{st.preset or 'defaults'}' *)")
+        out += [f"{t.path.name}: edits not saved (code editor)"
+                for t in self.panels.editor.tabs if t.dirty]
+        return out
+
+    def request_quit(self) -> None:
+        """Esc, Ctrl+Q, File > Quit: quit, or ask first when something is unsaved."""
+        reasons = self.unsaved()
+        if reasons:
+            self.panels.quit_prompt = reasons
+        else:
+            self.quit()
 
     # --- frame ---------------------------------------------------------------------------------
     def _viewport_pixels(self) -> tuple[int, int, int, int]:
@@ -517,6 +541,8 @@ class ShaderplayApp(mglw.WindowConfig):
                         gui=(t_gui_cpu - t_gui) * 1e3, overhead=(cpu - effect_cpu) * 1e3,
                         gl=gl_ms, query=query_ms)
         self.frame_index += 1
+        if self.quit_pending:
+            self.wnd.close()
 
     # --- events: imgui first; the camera and shortcuts get what imgui does not want ----------
     def on_resize(self, width: int, height: int) -> None:
@@ -556,11 +582,16 @@ class ShaderplayApp(mglw.WindowConfig):
         elif key == k.F3:
             self.panels.show_hud = not self.panels.show_hud
         elif ctrl and key == k.Q:
-            self.quit()
-        if wants or ctrl:
+            self.request_quit()
+        elif key == k.ESCAPE and self.panels.quit_prompt:
+            self.panels.quit_prompt = []  # Esc again: cancel
             return
+        if wants or ctrl:
+            return  # Esc in a text field, a popup or the editor is theirs (cancel, close)
         cam = st.scene.camera
-        if key == k.SPACE:
+        if key == k.ESCAPE:
+            self.request_quit()
+        elif key == k.SPACE:
             st.clock.toggle()
         elif key == k.F:
             st.frame_mesh()

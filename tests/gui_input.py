@@ -56,3 +56,10 @@ def click(app: Any, x: float, y: float, button: Any = None) -> None:
     frames(app)
     app.on_mouse_release_event(x, y, b)
     frames(app)
+
+
+def escape_gui(app: Any) -> None:
+    """Esc for imgui (cancel a text field, close a popup) — only while imgui has the keyboard,
+    because Esc with nothing to cancel quits the app."""
+    if app.gui.io.want_capture_keyboard or app.gui.io.want_text_input:
+        tap(app, app.gui.events.keys.ESCAPE)

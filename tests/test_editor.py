@@ -17,7 +17,7 @@ import pytest
 from shaderplay.shaders import display_path
 from shaderplay.window import AppOptions, ShaderplayApp
 
-from tests.gui_input import click, frames, mods, tap
+from tests.gui_input import click, escape_gui, frames, mods, tap
 
 FIXTURE = Path(__file__).resolve().parent / "reload_fixture" / "brickcopy"
 SIZE = (1100, 720)
@@ -112,7 +112,7 @@ def fresh(env):
     app.state.clock.time, app.state.clock.playing = 0.0, False
     app.panels.show_editor = True
     app.panels.show_hud = False
-    tap(app, app.gui.events.keys.ESCAPE)
+    escape_gui(app)
     settle(app, 0.1)
     assert not app.live.errors
     return app, fx

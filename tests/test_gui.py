@@ -19,7 +19,7 @@ from PIL import Image
 from shaderplay.presets import user_preset_dir
 from shaderplay.window import AppOptions, ShaderplayApp
 
-from tests.gui_input import center, click, frames, mods, tap, type_text  # noqa: F401
+from tests.gui_input import center, click, escape_gui, frames, mods, tap, type_text  # noqa: F401
 
 ROOT = Path(__file__).resolve().parents[1]
 SIZE = (1000, 640)
@@ -57,7 +57,7 @@ def fresh(app):
     app.state.wireframe = False
     app.state.clock.time, app.state.clock.playing = 0.0, False
     app.on_mouse_position_event(5, SIZE[1] - 5, 0, 0)
-    tap(app, app.gui.events.keys.ESCAPE)
+    escape_gui(app)
     frames(app, 2)
     return app
 

@@ -1,0 +1,109 @@
+"""Esc and Ctrl+Q quit at once when nothing is unsaved, and ask first when a preset's values or
+an editor tab are unsaved: quit without saving, save the files and quit, or stay (Esc again).
+Driven through the app's own key and mouse events."""
+
+from __future__ import annotations
+
+import shutil
+from pathlib import Path
+
+import pytest
+from shaderplay.window import AppOptions, ShaderplayApp
+
+from tests.gui_input import center, click, frames, mods, tap
+
+FIXTURE = Path(__file__).resolve().parent / "reload_fixture" / "brickcopy"
+SIZE = (1100, 720)
+
+
+@pytest.fixture
+def app(tmp_path):
+    from moderngl_window.context.headless import Window
+
+    shutil.copytree(FIXTURE, tmp_path / "brickcopy")
+    try:
+        wnd = Window(size=SIZE, backend="egl", gl_version=(4, 1))
+    except Exception as exc:  # pragma: no cover - no EGL at all
+        pytest.skip(f"no headless EGL context: {exc}")
+    a = ShaderplayApp(ctx=wnd.ctx, wnd=wnd, options=AppOptions(
+        effect="brickcopy", effects_dirs=[tmp_path], watch=False, fixed_dt=1 / 60,
+        backend="headless"))
+    a.t = 0.0
+    frames(a, 2)
+    yield a
+    a.shutdown()
+    wnd.destroy()
+
+
+def press(app, key, modifiers=None) -> None:
+    """Key down, then one frame (the one at whose end the window closes if it quits)."""
+    app.on_key_event(key, app.gui.events.keys.ACTION_PRESS, modifiers or mods())
+    frames(app)
+
+
+def press_button(app, rect: str) -> None:
+    """Click a button of the question; the frame of the release is the last one."""
+    x, y = center(app.panels.rects[rect])
+    app.on_mouse_position_event(x, y, 0, 0)
+    frames(app)
+    app.on_mouse_press_event(x, y, app.wnd.mouse.left)
+    frames(app)
+    app.on_mouse_release_event(x, y, app.wnd.mouse.left)
+    frames(app)
+
+
+def test_esc_quits_at_once_when_nothing_is_unsaved(app):
+    assert not app.unsaved()
+    press(app, app.gui.events.keys.ESCAPE)
+    assert app.wnd.is_closing
+
+
+def test_esc_asks_about_unsaved_preset_values(app):
+    keys = app.gui.events.keys
+    app.state.set_value("specular", 0.9)
+    tap(app, keys.ESCAPE)
+    assert not app.wnd.is_closing
+    assert any("preset" in r for r in app.panels.quit_prompt)
+    assert "quit.discard" in app.panels.rects and "quit.save" not in app.panels.rects
+    tap(app, keys.ESCAPE)                       # Esc again: stay
+    frames(app, 2)
+    assert not app.panels.quit_prompt and not app.wnd.is_closing
+    app.on_key_event(keys.LEFT_CTRL, keys.ACTION_PRESS, mods())
+    tap(app, keys.Q, None, mods(ctrl=True))     # Ctrl+Q asks too
+    app.on_key_event(keys.LEFT_CTRL, keys.ACTION_RELEASE, mods(ctrl=True))
+    assert app.panels.quit_prompt and not app.wnd.is_closing
+    frames(app)
+    click(app, *center(app.panels.rects["quit.cancel"]))
+    assert not app.panels.quit_prompt and not app.wnd.is_closing
+    frames(app)
+    tap(app, keys.ESCAPE)
+    assert app.panels.quit_prompt, "Esc after Cancel did not ask again"
+    press_button(app, "quit.discard")
+    assert app.wnd.is_closing
+
+
+def test_esc_asks_about_unsaved_editor_tabs_and_can_save_them(app, tmp_path):
+    keys = app.gui.events.keys
+    tap(app, keys.F4)
+    frames(app, 2)
+    ed = app.panels.editor
+    tab = ed.select("brick.frag")
+    frames(app, 2)
+    x1, y1, x2, y2 = ed.rects["text"]
+    click(app, x1 + 120, y1 + 30)
+    tap(app, keys.SLASH, "/")
+    tap(app, keys.SLASH, "/")
+    assert tab.dirty
+    tap(app, keys.ESCAPE)                       # Esc in the editor is the editor's
+    assert not app.panels.quit_prompt and not app.wnd.is_closing
+    vx, vy, vw, vh = app.panels.viewport
+    click(app, vx + vw / 2, vy + vh / 3)
+    frames(app)
+    tap(app, keys.ESCAPE)
+    assert [r for r in app.panels.quit_prompt if "brick.frag" in r]
+    assert not app.wnd.is_closing
+    frames(app)
+    press_button(app, "quit.save")
+    assert app.wnd.is_closing
+    assert (tmp_path / "brickcopy" / "brick.frag").read_text() == tab.text()
+    assert "//" in tab.text()
