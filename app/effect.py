@@ -123,6 +123,8 @@ class Effect:
     default_camera: ClassVar[tuple[float, float, float]] = (30.0, 20.0, 3.2)
     #: the effect changes with time (fur, animated noise): the window keeps redrawing
     animated: ClassVar[bool] = False
+    #: short status lines an effect may set in render() (timings...); the window's HUD shows them
+    hud_lines: ClassVar[tuple[str, ...]] = ()
 
     def render(self, frame: Frame) -> None:
         """Draw one frame. The default: clear, then the mesh with program ``main``."""

@@ -999,6 +999,9 @@ class Panels:
                 imgui.text_colored(DIM, f"t = {st.clock.time:7.3f} s"
                                         f"{'' if st.clock.playing else '  (paused)'}")
                 imgui.text_colored(DIM, f"{st.mesh_name}  {h.viewport_px[2]}x{h.viewport_px[3]}")
+                live = getattr(h, "live", None)  # an effect's own HUD lines (timings...)
+                for line in getattr(getattr(live, "effect", None), "hud_lines", None) or ():
+                    imgui.text_colored(DIM, str(line))
             imgui.end()
         msg = st.last_message
         if msg is not None and time.monotonic() - msg.at < (8.0 if msg.level == "error" else 4.0):
