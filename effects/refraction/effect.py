@@ -11,34 +11,13 @@ the dynamic environment, its objects); (3) front faces with the refraction shade
 """
 
 import time
-from pathlib import Path
 
-import numpy as np
+from shaderplay import Bool, Color, Effect, Enum, Float, Int, Program, Sampler, Target
 from shaderplay.cubemaps import cube_view_proj
-from shaderplay.effect import Bake, Effect, Program, Target
-from shaderplay.params import Bool, Color, Enum, Float, Int
+from shaderplay.effect import Bake
 from shaderplay.scene import gl_bytes
 
-
-def _load_reference():
-    """``from .reference import ...`` once folder plugins are packages (API item E); by path
-    until then."""
-    try:
-        from . import reference
-        return reference
-    except ImportError:
-        import importlib.util
-        import sys
-
-        name = "shaderplay_effects.refraction_reference"
-        spec = importlib.util.spec_from_file_location(name, Path(__file__).with_name("reference.py"))
-        mod = importlib.util.module_from_spec(spec)
-        sys.modules[name] = mod
-        spec.loader.exec_module(mod)
-        return mod
-
-
-reference = _load_reference()
+from . import reference
 
 ENVIRONMENTS = ("sky", "studio", "checker", "courtyard", "dynamic")
 SOURCES = {"sky": "sky", "studio": "studio", "checker": "checker",
@@ -119,7 +98,6 @@ class Refraction(Effect):
         #: last measured time of the dynamic cube map (ms), per way of drawing it
         self.cube_ms: dict[str, float] = {}
         self.hud_lines: list[str] = []
-        self._reference_key = None
 
     def bake_thickness(self, job):
         """Wyman's d_N: the distance through the mesh along each vertex's inverted normal."""
@@ -133,29 +111,25 @@ class Refraction(Effect):
         env_name = v["environment"]
         env = frame.cubemap(SOURCES[env_name], size=v["env_size"])
         dynamic = env_name == "dynamic"
-        view_proj = gl_bytes(frame.proj @ frame.view)
-        inv_view_proj = gl_bytes(np.linalg.inv(frame.proj @ frame.view))
         scene_uniforms = {"u_floor": int(dynamic), "u_floor_y": FLOOR_Y, "u_orbit": v["orbit"]}
         looked_up = self.dynamic_cube(frame, env, scene_uniforms) if dynamic else env
 
         back = frame.target("back")
         frame.clear(back, color=(0.0, 0.0, 0.0, 0.0))
-        _draw_culled(frame, "back", "front", target=back)
+        frame.draw_mesh("back", target=back, cull="front")
 
         frame.clear()
         if v["background"]:
             frame.draw_fullscreen("backdrop", uniforms={
-                **scene_uniforms, "u_inv_view_proj": inv_view_proj,
-                "u_origin": tuple(float(x) for x in frame.eye_world)},
+                **scene_uniforms, "u_origin": tuple(float(x) for x in frame.eye_world)},
                 textures={"t_env": env})
             if dynamic:
-                frame.draw_mesh("objects", instances=4,
-                                uniforms={**scene_uniforms, "u_view_proj": view_proj})
+                frame.draw_mesh("objects", instances=4, uniforms=scene_uniforms)
         textures = {"t_back": back.color, "t_env": looked_up}
         if v["view"] == "error":
             textures["t_reference"] = self.exact_exits(frame)
-        _draw_culled(frame, "refract_dispersion" if v["dispersion"] else "refract", "back",
-                     uniforms={"u_view_proj": view_proj}, textures=textures)
+        frame.draw_mesh("refract_dispersion" if v["dispersion"] else "refract", cull="back",
+                        textures=textures)
 
     def dynamic_cube(self, frame, sky, scene_uniforms):
         """The scene around the object's centre in a cube map: one layered pass or six."""
@@ -191,36 +165,14 @@ class Refraction(Effect):
     def exact_exits(self, frame):
         """Exact exit directions (CPU ray tracing) for the error view, per camera and IOR."""
         m = frame.mesh.mesh
-        w, h = frame.size
-        key = (id(m), frame.view.tobytes(), frame.proj.tobytes(), frame.model.tobytes(),
-               (w, h), float(frame.values["ior"]))
-        cache = frame.runtime.textures
-        name = "\0refraction:reference"
-        if self._reference_key != key or name not in cache:
-            data = reference.exit_directions(m, frame.view @ frame.model, frame.proj, (w, h),
-                                   frame.values["ior"])
-            data[..., :3] = data[..., :3] @ frame.model[:3, :3].T
-            old = cache.pop(name, None)
-            if old is not None:
-                old.release()
-            tex = frame.ctx.texture((w, h), 4, np.ascontiguousarray(data).tobytes(), dtype="f4")
-            import moderngl
-            tex.filter = (moderngl.NEAREST, moderngl.NEAREST)
-            cache[name] = tex
-            self._reference_key = key
-        return cache[name]
+        size = frame.size
+        key = hash((frame.view.tobytes(), frame.proj.tobytes(), frame.model.tobytes(), size,
+                    float(frame.values["ior"])))
 
-
-def _draw_culled(frame, program, cull, **kw):
-    """Draw with front- or back-face culling (API item A's cull="front"; until it lands on
-    this checkout, moderngl's cull_face around a culled draw)."""
-    import inspect
-
-    if inspect.signature(frame.draw_mesh).parameters["cull"].default == "none":
-        frame.draw_mesh(program, cull=cull, **kw)
-        return
-    frame.ctx.cull_face = cull
-    try:
-        frame.draw_mesh(program, cull=True, **kw)
-    finally:
-        frame.ctx.cull_face = "back"
+        def exits():
+            d = reference.exit_directions(m, frame.view @ frame.model, frame.proj, size,
+                                          frame.values["ior"])
+            d[..., :3] = d[..., :3] @ frame.model[:3, :3].T
+            return d
+        return frame.texture_from_array("exact-exits", exits, version=key, per_mesh=True,
+                                        sampler=Sampler(wrap="clamp", filter="nearest"))

@@ -62,7 +62,8 @@ void main() {
     else if (u_show == 3) c = heat(e.len / (2.0 * u_mesh_radius));
     else if (u_show == 4) {
         vec4 ref = texture(t_reference, uv);
-        if (ref.a < 0.5 || e.tir) c = vec3(0.15, 0.0, 0.25);  // no exact refracted exit here
+        if (ref.a < 0.5) c = vec3(0.15, 0.0, 0.25);     // exact ray: TIR or no exit (purple)
+        else if (e.tir) c = vec3(0.1, 0.35, 1.0);       // TIR here only, a wrong exit (blue)
         else c = heat(degrees(acos(clamp(dot(normalize(ref.xyz), e.dir), -1.0, 1.0)))
                       / u_error_scale);
     } else if (u_show == 5) c = e.dir;  // raw, for the tests (linear output holds negatives)
