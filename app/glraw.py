@@ -205,9 +205,19 @@ class _bound_array:
         gl().glBindTexture(GL_TEXTURE_2D_ARRAY, self.prev)
 
 
-def live_names(last: int = 8192) -> dict[str, int]:
-    """Live texture and framebuffer names in [1, last) of the current context (leak tests:
-    moderngl's own object count does not see the objects made here)."""
+def _next_name(gen: Any, delete: Any) -> int:
+    name = _u(0)
+    gen(1, ctypes.byref(name))
+    delete(1, ctypes.byref(name))
+    return name.value
+
+
+def live_names(last: int | None = None) -> dict[str, int]:
+    """Live texture and framebuffer names of the current context, probed up to the next free
+    name (Mesa hands out increasing names) or ``last`` (leak tests: moderngl's own object count
+    does not see the objects made here)."""
     g = gl()
-    return {"textures": sum(1 for n in range(1, last) if g.glIsTexture(n)),
-            "framebuffers": sum(1 for n in range(1, last) if g.glIsFramebuffer(n))}
+    tex_end = last or _next_name(g.glGenTextures, g.glDeleteTextures) + 64
+    fbo_end = last or _next_name(g.glGenFramebuffers, g.glDeleteFramebuffers) + 64
+    return {"textures": sum(1 for n in range(1, tex_end) if g.glIsTexture(n)),
+            "framebuffers": sum(1 for n in range(1, fbo_end) if g.glIsFramebuffer(n))}

@@ -138,12 +138,17 @@ def test_hundred_reloads_leave_gl_objects_unchanged(fx):
                       values={"show": 4})
     snap = Snapshot(live, get_mesh("sphere"), size=(32, 16))
     try:
-        assert snap.render() is not None
-        before = (glraw.live_names(), live_gl_objects())
+        for _ in range(3):  # first reloads: one-time objects (caches) settle
+            assert live.reload_now().ok and snap.render() is not None
+
+        def counts():  # moderngl's count first: its gc pass frees other tests' dropped objects
+            objects = live_gl_objects()
+            return objects, glraw.live_names()
+        before = counts()
         for _ in range(100):
             assert live.reload_now().ok
             assert snap.render() is not None
-        after = (glraw.live_names(), live_gl_objects())
+        after = counts()
     finally:
         snap.release()
         live.close()
