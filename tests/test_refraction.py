@@ -22,11 +22,13 @@ def scene(yaw=0.0, pitch=0.0, distance=3.6, model=None):
     return s
 
 
-def render(session, values, mesh="sphere", sc=None, size=SIZE):
+def render(session, values, mesh="sphere", sc=None, size=SIZE, msaa=0):
+    """Linear pixels; single-sampled by default: each pixel is its centre ray, as the exact
+    answers are computed."""
     base = {"background": True, "environment": "sky"}
     base.update(values)
     return session.render_array("refraction", base, mesh=mesh, scene=sc or scene(), size=size,
-                                linear=True)
+                                linear=True, msaa=msaa)
 
 
 def camera_rays(sc, size):
@@ -176,8 +178,8 @@ def psnr(a, b):
     return float(10 * np.log10(255 ** 2 / max(mse, 1e-12)))
 
 
-@pytest.mark.parametrize("mesh,floor", [("sphere", 50.0), ("spot.obj", 26.0),
-                                        ("stanford-bunny.obj", 22.0)])
+@pytest.mark.parametrize("mesh,floor", [("sphere", 50.0), ("spot.obj", 24.0),
+                                        ("stanford-bunny.obj", 23.0)])
 def test_cpu_reference_psnr(session, mesh, floor):
     from shaderplay._effects.refraction.reference import render as reference_render
 

@@ -1,8 +1,8 @@
 #version 410 core
 // Pass 1 (front faces culled): the nearest back face's outward world normal and its view depth
 // (the positive view-space distance along the camera axis; 0 where no back face was drawn).
-in vec3 v_world;
-in vec3 v_normal;
+centroid in vec3 v_world;
+centroid in vec3 v_normal;
 uniform mat4 u_view;
 out vec4 f_back;
 void main() {

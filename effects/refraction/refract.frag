@@ -3,9 +3,9 @@
 // lookups mixed with Schlick's Fresnel, Beer-Lambert absorption; debug views (u_show).
 #include "refract.glsl"
 
-in vec3 v_world;
-in vec3 v_normal;
-in float v_thickness;
+centroid in vec3 v_world;
+centroid in vec3 v_normal;
+centroid in float v_thickness;
 
 uniform vec3 u_eye_world;
 uniform mat4 u_view;

@@ -8,9 +8,9 @@ uniform mat4 u_mvp;
 uniform mat4 u_model;
 uniform mat3 u_normal_matrix;
 
-out vec3 v_world;
-out vec3 v_normal;
-out float v_thickness;
+centroid out vec3 v_world;
+centroid out vec3 v_normal;
+centroid out float v_thickness;
 
 void main() {
     v_world = (u_model * vec4(in_position, 1.0)).xyz;
