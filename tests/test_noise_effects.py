@@ -285,6 +285,9 @@ def _capture(session, generator: int, seed: int, count: int, first: int = 0) -> 
     prog["u_generator"].value = generator
     prog["u_seed"].value = seed
     ctx = session.renderer.ctx
+    # a standalone context has no default framebuffer: with none bound, Mesa skips the draw
+    # (zeros), and only an earlier test's render in the same worker process had left one bound
+    session.renderer.output_target((8, 8)).fbo.use()
     vao = ctx.vertex_array(prog, [])
     buf = ctx.buffer(reserve=count * 12)
     try:

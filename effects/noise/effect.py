@@ -19,7 +19,7 @@ class NoiseExplorer(Effect):
                   "n(x) along y = 0 over the lattice grid; mesh: a solid texture on the mesh."),
         Enum("noise_type", "gradient-quintic", TYPES, group="Noise",
              help="value (Catmull-Rom), gradient with cubic or quintic blending, simplex."),
-        Int("dimension", 2, min=1, max=4, group="Noise",
+        Int("dimension", 2, min=1, max=4, group="Noise", extra={"host_only": True},
             help="Noise dimension: 1D x, 2D (x, y), 3D (x, y, z), 4D (x, y, z, time)."),
         Float("frequency", 4.0, min=0.01, max=256.0, soft_min=0.25, soft_max=50.0, log=True,
               group="Noise", help="Lattice cells per object unit (the slice spans 2 units)."),
@@ -40,15 +40,20 @@ class NoiseExplorer(Effect):
         Float("speed", 0.25, min=0.0, max=10.0, soft_max=2.0, group="Time",
               help="t = time_offset + speed * u_time (seconds): the animation."),
     ]
+    # one program per dimension (EXPLORER_DIM): each holds only its dimension's noise
+    # functions, a quarter of the code llvmpipe compiles (and runs) with a uniform dimension
     programs = {
-        "view": Program("fullscreen.vert", "view.frag"),
-        "solid": Program("mesh.vert", "solid.frag"),
+        **{f"view{d}": Program("fullscreen.vert", "view.frag", defines={"EXPLORER_DIM": d})
+           for d in range(1, 5)},
+        **{f"solid{d}": Program("mesh.vert", "solid.frag", defines={"EXPLORER_DIM": d})
+           for d in range(1, 5)},
     }
 
     def render(self, frame: Frame) -> None:
         """Slice and graph are full-screen passes; mesh draws the solid texture."""
         frame.clear()
+        dim = int(frame.values["dimension"])
         if frame.values["view"] == "mesh":
-            frame.draw_mesh("solid")
+            frame.draw_mesh(f"solid{dim}")
         else:
-            frame.draw_fullscreen("view")
+            frame.draw_fullscreen(f"view{dim}")

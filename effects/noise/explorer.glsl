@@ -9,7 +9,13 @@
 #include "fbm.glsl"
 
 uniform int u_noise_type;      // 0 value, 1 gradient cubic, 2 gradient quintic, 3 simplex
+// The dimension (1..4) is a compile-time variant, EXPLORER_DIM (effect.py builds one program per
+// dimension): as a uniform, every program held all four dimensions' noise functions, and
+// llvmpipe JIT-compiled (and ran) them all.
+#ifndef EXPLORER_DIM
 uniform int u_dimension;       // 1..4
+#define EXPLORER_DIM u_dimension
+#endif
 uniform float u_frequency;     // lattice cells per object unit
 uniform int u_octaves;
 uniform float u_persistence;   // gain
@@ -20,30 +26,30 @@ uniform float u_time;
 
 // one octave of the selected noise (1D simplex is the 2D simplex along y = 0)
 float explorer_base(vec4 p) {
-    if (u_dimension <= 1) {
+    if (EXPLORER_DIM <= 1) {
         if (u_noise_type == 0) return value_noise(p.x);
         if (u_noise_type == 3) return simplex_noise(vec2(p.x, 0.0));
         return gradient_noise(p.x, u_noise_type - 1);
     }
-    if (u_dimension == 2) return noise_by_type(p.xy, u_noise_type);
-    if (u_dimension == 3) return noise_by_type(p.xyz, u_noise_type);
+    if (EXPLORER_DIM == 2) return noise_by_type(p.xy, u_noise_type);
+    if (EXPLORER_DIM == 3) return noise_by_type(p.xyz, u_noise_type);
     return noise_by_type(p, u_noise_type);
 }
 
 vec4 explorer_point(vec3 q) {
     float t = u_time_offset + u_speed * u_time;
-    if (u_dimension <= 1) return vec4(q.x * u_frequency + t, 0.0, 0.0, 0.0);
-    if (u_dimension == 2) return vec4(q.x * u_frequency + t, q.y * u_frequency, 0.0, 0.0);
-    if (u_dimension == 3) return vec4(q * u_frequency + vec3(0.0, 0.0, t), 0.0);
+    if (EXPLORER_DIM <= 1) return vec4(q.x * u_frequency + t, 0.0, 0.0, 0.0);
+    if (EXPLORER_DIM == 2) return vec4(q.x * u_frequency + t, q.y * u_frequency, 0.0, 0.0);
+    if (EXPLORER_DIM == 3) return vec4(q * u_frequency + vec3(0.0, 0.0, t), 0.0);
     return vec4(q * u_frequency, t);
 }
 
 // the fbm shift restricted to the used components (fbm.glsl's SP_FBM_SHIFT)
 vec4 explorer_shift() {
     vec4 s = SP_FBM_SHIFT;
-    if (u_dimension <= 1) return vec4(s.x, 0.0, 0.0, 0.0);
-    if (u_dimension == 2) return vec4(s.xy, 0.0, 0.0);
-    if (u_dimension == 3) return vec4(s.xyz, 0.0);
+    if (EXPLORER_DIM <= 1) return vec4(s.x, 0.0, 0.0, 0.0);
+    if (EXPLORER_DIM == 2) return vec4(s.xy, 0.0, 0.0);
+    if (EXPLORER_DIM == 3) return vec4(s.xyz, 0.0);
     return s;
 }
 

@@ -15,11 +15,22 @@ uniform vec2 u_resolution;
 in vec2 v_uv;
 out vec4 f_color;
 
-const vec3 OCTAVE_COLORS[10] = vec3[10](
-    vec3(0.90, 0.20, 0.15), vec3(0.95, 0.55, 0.10), vec3(0.85, 0.80, 0.10),
-    vec3(0.30, 0.80, 0.20), vec3(0.10, 0.70, 0.70), vec3(0.20, 0.45, 0.95),
-    vec3(0.55, 0.30, 0.95), vec3(0.90, 0.30, 0.75), vec3(0.60, 0.60, 0.60),
-    vec3(0.70, 0.45, 0.30));
+// octave k's curve colour (a switch, not a const array: an array indexed by the octave loop's
+// counter makes Mesa unroll the loop, inlining every noise function ten times over)
+vec3 octave_color(int k) {
+    switch (k) {
+        case 0: return vec3(0.90, 0.20, 0.15);
+        case 1: return vec3(0.95, 0.55, 0.10);
+        case 2: return vec3(0.85, 0.80, 0.10);
+        case 3: return vec3(0.30, 0.80, 0.20);
+        case 4: return vec3(0.10, 0.70, 0.70);
+        case 5: return vec3(0.20, 0.45, 0.95);
+        case 6: return vec3(0.55, 0.30, 0.95);
+        case 7: return vec3(0.90, 0.30, 0.75);
+        case 8: return vec3(0.60, 0.60, 0.60);
+        default: return vec3(0.70, 0.45, 0.30);
+    }
+}
 
 const float GRAPH_RANGE = 1.25;   // the graph shows values in [-1.25, 1.25]
 
@@ -41,25 +52,6 @@ float curve_alpha(vec3 rows, float py, float w) {
     return clamp(0.5 * w + 0.5 - d, 0.0, 1.0);
 }
 
-// every octave's contribution gain^k n_k / norm at x (the fbm is their sum)
-void octave_terms(float x, out float terms[SP_FBM_MAX_OCTAVES], out float total) {
-    vec4 p = explorer_point(vec3(x, 0.0, 0.0));
-    vec4 shift = explorer_shift();
-    float norm = explorer_norm();
-    float amp = 1.0;
-    total = 0.0;
-    for (int k = 0; k < SP_FBM_MAX_OCTAVES; ++k) {
-        terms[k] = 0.0;
-        if (k >= u_octaves) continue;
-        float n = explorer_base(p);
-        total += amp * n;
-        terms[k] = amp * n / norm;
-        amp *= u_persistence;
-        p = p * u_lacunarity + shift;
-    }
-    total = norm > 0.0 ? total / norm : 0.0;
-}
-
 vec3 graph(vec2 px) {
     // background and grid: lattice lines of the first octave, y = 0 and y = +-1
     vec3 c = vec3(0.012, 0.013, 0.018);
@@ -73,20 +65,35 @@ vec3 graph(vec2 px) {
     c = mix(c, vec3(0.10), clamp(1.0 - gy0, 0.0, 1.0));
     c = mix(c, vec3(0.045), clamp(1.0 - gy1, 0.0, 1.0));
 
-    float t0[SP_FBM_MAX_OCTAVES], t1[SP_FBM_MAX_OCTAVES], t2[SP_FBM_MAX_OCTAVES];
-    float s0, s1, s2;
-    octave_terms(graph_x(px.x - 1.0), t0, s0);
-    octave_terms(x, t1, s1);
-    octave_terms(graph_x(px.x + 1.0), t2, s2);
-    if (u_show_octaves) {
-        for (int k = 0; k < SP_FBM_MAX_OCTAVES; ++k) {
-            if (k >= u_octaves) break;
-            vec3 rows = vec3(graph_row(t0[k]), graph_row(t1[k]), graph_row(t2[k]));
+    // the fbm at the pixel column and its two neighbours, octave by octave: octave k's share
+    // is gain^k n_k / norm (drawn as its own curve), the sum is the fbm. One loop over the
+    // octaves, one over the three columns: neither is unrolled, so the noise functions are
+    // compiled once here, not once per octave and column.
+    vec4 shift = explorer_shift();
+    float norm = explorer_norm();
+    vec4 p0 = explorer_point(vec3(graph_x(px.x - 1.0), 0.0, 0.0));
+    vec4 p1 = explorer_point(vec3(x, 0.0, 0.0));
+    vec4 p2 = explorer_point(vec3(graph_x(px.x + 1.0), 0.0, 0.0));
+    float amp = 1.0;
+    vec3 total = vec3(0.0);
+    for (int k = 0; k < SP_FBM_MAX_OCTAVES; ++k) {
+        if (k >= u_octaves) break;
+        vec3 n;
+        for (int j = 0; j < 3; ++j) n[j] = explorer_base(j == 0 ? p0 : (j == 1 ? p1 : p2));
+        total += amp * n;
+        if (u_show_octaves) {
+            vec3 t = amp * n / norm;
+            vec3 rows = vec3(graph_row(t.x), graph_row(t.y), graph_row(t.z));
             float a = curve_alpha(rows, px.y, max(1.0, 0.6 * u_line_width));
-            c = mix(c, OCTAVE_COLORS[k] * 0.8, a);
+            c = mix(c, octave_color(k) * 0.8, a);
         }
+        amp *= u_persistence;
+        p0 = p0 * u_lacunarity + shift;
+        p1 = p1 * u_lacunarity + shift;
+        p2 = p2 * u_lacunarity + shift;
     }
-    vec3 rows = vec3(graph_row(s0), graph_row(s1), graph_row(s2));
+    total = norm > 0.0 ? total / norm : vec3(0.0);
+    vec3 rows = vec3(graph_row(total.x), graph_row(total.y), graph_row(total.z));
     c = mix(c, vec3(0.95), curve_alpha(rows, px.y, u_line_width));
     return c;
 }
