@@ -1,19 +1,32 @@
-"""Hot-reload latency: file replaced -> first frame rendered with the new program.
+"""Hot-reload latency of every shipped effect, beside the driver's floor for the same sources.
 
-    python benchmarks/bench_reload.py [--edits 60] [--size 512x512]
+    python benchmarks/bench_reload.py [--edits 5] [--size 256x256] [--effects brick,noise]
+                                      [--no-watch]
 
-The first 5 reloads of each case are not counted (a process's first reloads pay one-time
-costs). Edits a temporary copy of the plain brick effect (tests/reload_fixture) (atomic rename, like vim/VS Code), each edit a new
-constant so every reload is a real, cold compile (private Mesa shader cache). In-process: a
-LiveEffect driven by a simulated 60 Hz frame loop (update + render + glFinish per frame) and by
-a tight loop (update every 1 ms: the mechanism's own floor). External: ``shaderplay watch`` in a
-subprocess, file replaced -> PNG replaced (its inode changes).
+For each built-in effect (a temporary copy of its folder), the file edited is the effect's own
+shader of a program its default frame draws (the fragment shader, else the geometry shader).
+Every edit is a new constant in the code (the output scaled by 1 - k*1e-6), so every compile is
+cold: the process has a private Mesa shader cache and no source repeats. The first reload of
+each effect is not counted (one-time costs). Per edit:
+
+* **ours**: file replaced -> the first frame with the new program rendered and finished, in a
+  LiveEffect driven by a 60 Hz frame loop (update + render + glFinish per frame), as the window
+  does; **longest frame** is the longest update+render+finish in that time (the freeze a user
+  sees while the reload compiles on the GL thread).
+* **floor**: the same preprocessed sources (again with a constant not compiled before), bare
+  moderngl on the same context: ``ctx.program`` + one draw of the mesh (or the full-screen
+  triangle) into a half-float target + glFinish. The driver's own cost; ours minus floor is
+  what the host adds (median of the per-edit differences, measured back to back).
+* **watch**: ``shaderplay watch`` in a subprocess, file replaced -> PNG replaced.
+
+Wall clock; on a busy machine compare within a row (the floor is measured beside each edit).
 """
 
 from __future__ import annotations
 
 import argparse
 import os
+import re
 import shutil
 import statistics
 import subprocess
@@ -27,20 +40,13 @@ os.environ["MESA_SHADER_CACHE_DIR"] = tempfile.mkdtemp(prefix="shaderplay-bench-
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
-LINE = "vec4(color * v_light_intensity, 1.0)"
-#: reloads done before measuring: a process's first reloads are ~3x slower (first JITs,
-#: first-time code paths), which would otherwise land on whichever case runs first
-WARMUP = 5
+
+_K = iter(range(1, 10**9))
 
 
-_EDITS = iter(range(10**9))
-
-
-def edit_text(good: str, i: int) -> str:
-    """A source no earlier edit of this run produced: every compile misses Mesa's disk cache
-    (reusing the constants of an earlier case would make later cases look ~3x faster)."""
-    k = next(_EDITS)
-    return good.replace(LINE, f"vec4(color * v_light_intensity * {0.5 + k * 1e-5:.6f}, 1.0)")
+def pct(xs: list[float], q: float) -> float:
+    xs = sorted(xs)
+    return xs[min(len(xs) - 1, int(round(q * (len(xs) - 1))))]
 
 
 def save_atomic(path: Path, text: str) -> float:
@@ -50,70 +56,177 @@ def save_atomic(path: Path, text: str) -> float:
     return time.perf_counter()
 
 
-def copy_effect(base: Path, name: str) -> Path:
-    d = base / "fx" / name
-    shutil.copytree(ROOT / "tests" / "reload_fixture" / "brickcopy", d)
-    return d
+# --- what to edit ----------------------------------------------------------------------------
+_MARK = "/*sp-bench*/"
 
 
-def pct(xs: list[float], q: float) -> float:
-    xs = sorted(xs)
-    return xs[min(len(xs) - 1, int(round(q * (len(xs) - 1))))]
+def _main_end(text: str) -> int:
+    """Index of the closing brace of ``void main()``."""
+    m = re.search(r"\bvoid\s+main\s*\(\s*(void)?\s*\)\s*\{", text)
+    if m is None:
+        raise ValueError("no main()")
+    depth, i = 1, m.end()
+    while depth:
+        c = text[i]
+        depth += c == "{"
+        depth -= c == "}"
+        i += 1
+    return i - 1
 
 
-def in_process(base: Path, edits: int, size: tuple[int, int], poll: bool, fps: float | None,
-               name: str) -> dict:
+def edited(text: str, suffix: str, k: int) -> str:
+    """``text`` with one new constant in its code (a cold compile, an invisible change)."""
+    factor = f"{1.0 - k * 1e-6:.7f}"
+    if suffix == ".frag":
+        out = re.search(r"\bout\s+vec4\s+(\w+)\s*;", text).group(1)
+        end = _main_end(text)
+        return text[:end] + f"    {out} *= {factor}; {_MARK}\n" + text[end:]
+    if suffix == ".geom":
+        return re.sub(r"(\bEmitVertex\s*\(\s*\)\s*;)",
+                      rf"gl_Position.xy *= {factor}; {_MARK} \1", text)
+    end = _main_end(text)
+    return text[:end] + f"    gl_Position.xy *= {factor}; {_MARK}\n" + text[end:]
+
+
+def pick_file(runtime, folder: Path) -> tuple[str, Path]:
+    """(program, file): the effect's own shader of a program its default frame drew."""
+    for stage in ("fragment", "geometry", "vertex"):
+        for pname in sorted(runtime.drawn):
+            f = runtime.effect.programs[pname].stages().get(stage)
+            if f and (folder / f).is_file():
+                return pname, folder / f
+    raise ValueError("no own shader file among the programs drawn")
+
+
+# --- the driver's floor ----------------------------------------------------------------------
+class Floor:
+    """Bare moderngl: compile the given sources, draw once, finish (same context, own objects)."""
+
+    def __init__(self, ctx, gpu_mesh, size: tuple[int, int]) -> None:
+        self.ctx, self.gm, self.size = ctx, gpu_mesh, size
+        self.tex = ctx.texture(size, 4, dtype="f2")
+        self.depth = ctx.depth_texture(size)
+        self.fbo = ctx.framebuffer([self.tex], self.depth)
+        mesh = gpu_mesh.mesh
+        self.adj = ctx.buffer(mesh.adjacency().astype("u4").tobytes())
+
+    def run(self, sources: dict[str, str]) -> float:
+        import moderngl
+
+        ctx = self.ctx
+        t0 = time.perf_counter()
+        prog = ctx.program(**{f"{s}_shader": t for s, t in sources.items()})
+        gs = sources.get("geometry", "")
+        fmt = {"in_position": "3f", "in_normal": "3f", "in_uv": "2f"}
+        content = [(self.gm.vbos[n], fmt[n], n) for n in fmt if n in prog]
+        if content:
+            if re.search(r"layout\s*\(\s*triangles_adjacency", gs):
+                vao = ctx.vertex_array(prog, content, index_buffer=self.adj, index_element_size=4)
+                mode = moderngl.TRIANGLES_ADJACENCY
+            elif re.search(r"layout\s*\(\s*points\s*\)\s*in", gs):
+                vao, mode = ctx.vertex_array(prog, content), moderngl.POINTS
+            else:
+                vao = ctx.vertex_array(prog, content, index_buffer=self.gm.ibo,
+                                       index_element_size=4)
+                mode = moderngl.TRIANGLES
+            count = -1
+        else:
+            vao = ctx.vertex_array(prog, [])
+            mode, count = ((moderngl.TRIANGLES, 3) if "gl_VertexID" in sources["vertex"]
+                           and "fullscreen" in sources["vertex"] else (moderngl.POINTS, 4096))
+        self.fbo.use()
+        ctx.viewport = (0, 0, *self.size)
+        ctx.enable_only(moderngl.DEPTH_TEST | moderngl.PROGRAM_POINT_SIZE)
+        vao.render(mode, vertices=count)
+        ctx.finish()
+        ms = (time.perf_counter() - t0) * 1e3
+        vao.release()
+        prog.release()
+        return ms
+
+    def release(self) -> None:
+        for o in (self.fbo, self.tex, self.depth, self.adj):
+            o.release()
+
+
+# --- in process ------------------------------------------------------------------------------
+def in_process(name: str, src_folder: Path, base: Path, edits: int, size: tuple[int, int],
+               fps: float = 60.0) -> dict:
     from shaderplay.headless import get_renderer
     from shaderplay.meshes import get_mesh
     from shaderplay.reload import LiveEffect
-    from shaderplay.scene import Scene
+    from shaderplay.scene import Camera, Scene
 
-    d = copy_effect(base, name)
+    d = base / "inproc" / name
+    shutil.copytree(src_folder, d)
     renderer = get_renderer()
     ctx = renderer.ctx
-    live = LiveEffect(renderer, name, d, poll=poll)
+    live = LiveEffect(renderer, name, d)
     rb = ctx.renderbuffer(size, 4)
     fbo = ctx.framebuffer(color_attachments=[rb])
-    mesh, scene = get_mesh("sphere"), Scene()
-    frag = d / "brick.frag"
-    good = frag.read_text()
-    period = 1.0 / fps if fps else 0.001
-    lat, detect, build, frame = [], [], [], []
-    for _ in range(3):  # warm the mesh and the render path
+    mesh = get_mesh(live.effect.default_mesh)
+    scene = Scene(camera=Camera.of(live.effect, mesh))
+    for _ in range(3):
         live.render(fbo, mesh, scene, size)
+        live.update()
     ctx.finish()
-    for i in range(-WARMUP, edits):  # the first reloads of a process pay one-time costs
-        t_replace = save_atomic(frag, edit_text(good, i + WARMUP))
-        next_frame = time.perf_counter()
+    pname, path = pick_file(live.runtime, d)
+    floor = Floor(ctx, renderer.gpu_mesh(mesh), size)
+    good = path.read_text()
+    period = 1.0 / fps
+    lat, longest, floors, builds = [], [], [], []
+    for i in range(edits + 1):
+        k = next(_K)
+        t_replace = save_atomic(path, edited(good, path.suffix, k))
+        next_frame, worst = time.perf_counter(), 0.0
         while True:
+            t_f = time.perf_counter()
             ev = live.update()
-            t_built = time.perf_counter()
             live.render(fbo, mesh, scene, size)
             ctx.finish()
             t_done = time.perf_counter()
+            worst = max(worst, t_done - t_f)
             if ev is not None:
-                assert ev.ok, [str(e) for e in ev.errors]
+                if not ev.ok:
+                    raise RuntimeError(f"{name}: {[str(e) for e in ev.errors]}")
                 break
             next_frame += period
             time.sleep(max(0.0, next_frame - time.perf_counter()))
-        time.sleep(0.03)
-        if i < 0:
+        for _ in range(3):  # the frames after: stale variants build here (one a frame)
+            t_f = time.perf_counter()
+            live.update()
+            live.render(fbo, mesh, scene, size)
+            ctx.finish()
+            worst = max(worst, time.perf_counter() - t_f)
+            time.sleep(period)
+        sources = {s: p.text for s, p in live.runtime.builds[pname].sources.items()}
+        k2 = next(_K)
+        old = f"{1.0 - k * 1e-6:.7f}"
+        sources = {s: t.replace(old, f"{1.0 - k2 * 1e-6:.7f}") for s, t in sources.items()}
+        f_ms = floor.run(sources)
+        if i == 0:
             continue
         lat.append((t_done - t_replace) * 1e3)
-        detect.append(((t_built - ev.build_ms / 1e3) - t_replace) * 1e3)
-        build.append(ev.build_ms)
-        frame.append((t_done - t_built) * 1e3)
+        longest.append(worst * 1e3)
+        floors.append(f_ms)
+        builds.append(ev.build_ms)
+    floor.release()
     live.close()
     fbo.release()
     rb.release()
-    return {"lat": lat, "detect": detect, "build": build, "frame": frame}
+    return {"file": f"{path.parent.name}/{path.name}", "program": pname, "lat": lat,
+            "floor": floors, "longest": longest, "build": builds}
 
 
-def external(base: Path, edits: int, size: tuple[int, int], poll: bool, name: str) -> dict:
-    d = copy_effect(base, name)
+# --- shaderplay watch ------------------------------------------------------------------------
+def external(name: str, src_folder: Path, base: Path, rel_file: str, edits: int,
+             size: tuple[int, int]) -> list[float]:
+    fx = base / f"watch-{name}"
+    d = fx / f"bench-{name}"
+    shutil.copytree(src_folder, d)
     out = base / f"{name}.png"
-    cmd = [sys.executable, "-m", "shaderplay.cli", "watch", name, "--effects-dir", str(d.parent),
-           "--out", str(out), "--size", f"{size[0]}x{size[1]}"] + (["--poll"] if poll else [])
+    cmd = [sys.executable, "-m", "shaderplay.cli", "watch", f"bench-{name}", "--effects-dir",
+           str(fx), "--out", str(out), "--size", f"{size[0]}x{size[1]}"]
     proc = subprocess.Popen(cmd, cwd=ROOT, stdout=subprocess.PIPE, text=True)
     lines: list[str] = []
     cv = threading.Condition()
@@ -128,65 +241,82 @@ def external(base: Path, edits: int, size: tuple[int, int], poll: bool, name: st
 
     def wait_lines(n: int) -> None:
         with cv:
-            if not cv.wait_for(lambda: len(lines) >= n, timeout=30):
-                raise RuntimeError(f"shaderplay watch gave no output: {lines}")
+            if not cv.wait_for(lambda: len(lines) >= n, timeout=60):
+                raise RuntimeError(f"shaderplay watch {name} gave no output: {lines}")
 
     wait_lines(1)
-    frag = d / "brick.frag"
-    good = frag.read_text()
-    lat, reported = [], []
-    for i in range(edits + WARMUP):
-        ino = out.stat().st_ino
-        t_replace = save_atomic(frag, edit_text(good, i))
-        while True:
-            try:
-                if os.stat(out).st_ino != ino:
-                    break
-            except FileNotFoundError:
-                pass
-            time.sleep(0.0005)
-        t_png = time.perf_counter()
-        wait_lines(i + 2)
-        msg = lines[i + 1]
-        if not msg.startswith("reloaded"):
-            raise RuntimeError(msg)
-        time.sleep(0.03)
-        if i < WARMUP:
-            continue
-        lat.append((t_png - t_replace) * 1e3)
-        reported.append(float(msg.split(" in ")[1].split()[0]))
-    proc.terminate()
-    proc.wait(10)
-    return {"lat": lat, "reported": reported}
+    path = d / Path(rel_file).name
+    good = path.read_text()
+    lat = []
+    try:
+        for i in range(edits + 1):
+            ino = out.stat().st_ino
+            time.sleep(0.6)  # let watch finish the stale variants of the last reload
+            t_replace = save_atomic(path, edited(good, path.suffix, next(_K)))
+            while True:
+                try:
+                    if os.stat(out).st_ino != ino:
+                        break
+                except FileNotFoundError:
+                    pass
+                time.sleep(0.0005)
+            t_png = time.perf_counter()
+            wait_lines(i + 2)
+            if not lines[i + 1].startswith("reloaded"):
+                raise RuntimeError(lines[i + 1])
+            if i:
+                lat.append((t_png - t_replace) * 1e3)
+    finally:
+        proc.terminate()
+        proc.wait(10)
+    return lat
 
 
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("--edits", type=int, default=60)
-    ap.add_argument("--size", default="512x512")
+    ap.add_argument("--edits", type=int, default=5)
+    ap.add_argument("--size", default="256x256")
+    ap.add_argument("--effects", default="", help="comma-separated (default: every built-in)")
+    ap.add_argument("--no-watch", action="store_true", help="skip the shaderplay watch column")
     a = ap.parse_args()
     size = tuple(int(x) for x in a.size.split("x"))
-    base = Path(tempfile.mkdtemp(prefix="shaderplay-bench-"))
-    rows = []
     from shaderplay.headless import get_context
-    print(f"renderer: {get_context().info['GL_RENDERER']}; {os.cpu_count()} CPUs; "
-          f"{a.edits} edits of brick.frag at {size[0]}x{size[1]}, cold shader cache\n")
-    for label, poll, fps in (("in-process, 60 Hz frame loop, events", False, 60.0),
-                             ("in-process, tight loop, events", False, None),
-                             ("in-process, 60 Hz frame loop, polling", True, 60.0)):
-        r = in_process(base, a.edits, size, poll, fps, f"b{len(rows)}")
-        rows.append((label, r["lat"],
-                     f"detect+coalesce {statistics.median(r['detect']):.1f}, build "
-                     f"{statistics.median(r['build']):.1f}, first frame "
-                     f"{statistics.median(r['frame']):.1f} (medians)"))
-    for label, poll in (("shaderplay watch: file -> PNG, events", False),
-                        ("shaderplay watch: file -> PNG, polling", True)):
-        r = external(base, a.edits, size, poll, f"b{len(rows)}")
-        rows.append((label, r["lat"], f"its own report: median {statistics.median(r['reported']):.0f}"))
-    print(f"{'path':<42} {'n':>3} {'median':>8} {'p95':>8} {'max':>8}   (ms)")
-    for label, lat, note in rows:
-        print(f"{label:<42} {len(lat):>3} {statistics.median(lat):8.1f} {pct(lat, 0.95):8.1f} "
-              f"{max(lat):8.1f}   {note}")
+    from shaderplay.registry import discover
+
+    reg = discover(entry_points=False)
+    names = [n for n in reg.names() if reg.entry(n).origin == "built-in"] if not a.effects \
+        else a.effects.split(",")
+    base = Path(tempfile.mkdtemp(prefix="shaderplay-bench-"))
+    print(f"renderer: {get_context().info['GL_RENDERER']}; {os.cpu_count()} CPUs; load "
+          f"{os.getloadavg()[0]:.1f}; {a.edits} edits per effect at {size[0]}x{size[1]}, "
+          "every compile cold; medians in ms\n")
+    head = (f"{'effect':<13} {'file edited':<26} {'ours':>7} {'floor':>7} {'host+':>6} "
+            f"{'longest':>8} {'watch':>7} {'w p95':>7}")
+    print(head)
+    print("-" * len(head))
+    rows = []
+    for name in names:
+        folder = reg.entry(name).folder
+        try:
+            r = in_process(name, folder, base, a.edits, size)
+        except Exception as e:  # one effect's problem must not hide the others' rows
+            print(f"{name:<13} failed: {e}")
+            continue
+        w = [] if a.no_watch else external(name, folder, base, r["file"], a.edits, size)
+        host = statistics.median(x - f for x, f in zip(r["lat"], r["floor"], strict=True))
+        wm = f"{statistics.median(w):7.0f} {pct(w, 0.95):7.0f}" if w else f"{'-':>7} {'-':>7}"
+        print(f"{name:<13} {r['file']:<26} {statistics.median(r['lat']):7.0f} "
+              f"{statistics.median(r['floor']):7.0f} {host:6.0f} "
+              f"{statistics.median(r['longest']):8.0f} {wm}", flush=True)
+        rows.append((name, r, w))
+    if rows:
+        allw = [statistics.median(w) for _, _, w in rows if w]
+        print(f"\nmedian over effects: ours {statistics.median(statistics.median(r['lat']) for _, r, _ in rows):.0f}, "
+              f"floor {statistics.median(statistics.median(r['floor']) for _, r, _ in rows):.0f}"
+              + (f", watch {statistics.median(allw):.0f}; slowest watch {max(allw):.0f}" if allw else ""))
+    print("ours: file replaced -> first new frame finished (60 Hz loop); floor: bare compile + "
+          "first draw of the same sources; host+: median of ours - floor per edit; longest: "
+          "the longest frame meanwhile; watch: file replaced -> PNG replaced")
     shutil.rmtree(base, ignore_errors=True)
     return 0
 
