@@ -64,9 +64,14 @@ float warped_noise(vec3 p) {
     vec3 q = contract(p) * u_frequency + vec3(0.0, 0.0, u_speed * u_time);
     for (int i = 0; i < 4; ++i) {
         if (i >= u_warp_iterations || u_warp_strength == 0.0) break;
-        vec3 o = vec3(fbm(q + vec3(1.7, 9.2, 3.1), u_noise_type, u_octaves),
-                      fbm(q + vec3(8.3, 2.8, 5.9), u_noise_type, u_octaves),
-                      fbm(q + vec3(4.4, 6.6, 0.7), u_noise_type, u_octaves));
+        // the three fbm offsets in a loop, not three calls: llvmpipe then compiles fbm (and
+        // every noise type behind it) once here instead of three times (JIT time ~1/2)
+        vec3 o;
+        for (int j = 0; j < 3; ++j) {
+            vec3 offset = j == 0 ? vec3(1.7, 9.2, 3.1) : (j == 1 ? vec3(8.3, 2.8, 5.9)
+                                                                 : vec3(4.4, 6.6, 0.7));
+            o[j] = fbm(q + offset, u_noise_type, u_octaves);
+        }
         q += u_warp_strength * o;
     }
     return fbm(q, u_noise_type, u_octaves);
