@@ -74,6 +74,9 @@ class SweepPanel:
         self.rendered = 0  # thumbnails rendered so far (tests, stats)
         self.last_export: Path | None = None
         self.preview: dict[str, Any] | None = None
+        #: the cell under the mouse this frame and its tooltip (None when none)
+        self.hovered: int | None = None
+        self.hover_text = ""
         self._sig: Any = None
         self._effect: str | None = None
         self._atlas: tuple[Any, Any, Any] | None = None  # texture, fbo, imgui ref
@@ -397,6 +400,7 @@ class SweepPanel:
         t = float(self.thumb)
         ctrl = imgui.get_io().key_ctrl
         two = len(g.axes) > 1
+        self.hovered, self.hover_text = None, ""
         imgui.text_colored(ACCENT, g.axes[0].title + "  ->"
                            + (f"     {g.axes[1].title} (down)" if two else ""))
         if not imgui.begin_table("##sweep.grid", g.cols + (1 if two else 0), _GRID):
@@ -431,8 +435,10 @@ class SweepPanel:
                     vals = "\n".join(f"{pid} = {self.host.state.schema[pid].format(v)}"
                                      for pid, v in g.swept(k).items())
                     pending = "" if k in self.done else "\n(rendering...)"
-                    imgui.set_tooltip(f"{vals}{pending}\nclick: take these values   "
-                                      "Ctrl+click: open large")
+                    self.hovered = k
+                    self.hover_text = (f"{vals}{pending}\nclick: take these values   "
+                                       "Ctrl+click: open large")
+                    imgui.set_tooltip(self.hover_text)
         imgui.pop_style_var()
         imgui.end_table()
 

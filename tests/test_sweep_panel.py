@@ -93,6 +93,16 @@ def test_a_changed_value_re_renders_the_grid(app, panel, session):
     assert np.array_equal(panel.cell_pixels(1), want)
 
 
+def test_hover_shows_the_values_and_changes_nothing(app, panel):
+    panel.finish()
+    before = dict(app.state.values)
+    app.on_mouse_position_event(*center(panel.rects["sweep.1.1"]), 0, 0)
+    frames(app, 2)
+    assert panel.hovered == 4
+    assert panel.hover_text.startswith("specular = 0.5\nlighting = unlit\n")
+    assert app.state.values == before
+
+
 def test_click_takes_the_thumbnails_values(app, panel):
     panel.finish()
     frames(app)
