@@ -70,7 +70,8 @@ def build_parser() -> argparse.ArgumentParser:
     _add_scene_args(p)
     p.add_argument("--window", default=None,
                    help="moderngl-window backend: glfw (default), pyglet, headless, ...")
-    p.add_argument("--size", default="1280x800", help="window size WxH")
+    p.add_argument("--size", default=None,
+                   help="window size WxH (default: as the window was left, else 1280x800)")
     p.add_argument("--frames", type=int, default=0, help="render N frames, then exit")
     p.add_argument("--screenshot", type=Path, help="with --frames: save the window to this PNG")
 

@@ -264,7 +264,7 @@ _FLT_MIN_WIDTH = 1.17549435e-38  # -FLT_MIN item width: right-align to the colum
 
 def _tooltip(p: Param) -> str:
     """Help text, the accepted range and the default of a parameter."""
-    lines = [p.help] if p.help else []
+    lines = [p.label] + ([p.help] if p.help else [])  # the label in full, if the column cuts it
     lines.append(f"range: {p.range_text()}")
     if p.soft_min is not None and (p.soft_min, p.soft_max) != (p.min, p.max):
         lines.append(f"slider: {p.format(p.soft_min)} .. {p.format(p.soft_max)} "
@@ -282,6 +282,7 @@ class Panels:
     """Every panel of the app; reads and changes ``host.state`` and calls the host's actions."""
 
     MENU_FALLBACK = 22.0
+    LEFT_W = 370.0
 
     def __init__(self, host: Any) -> None:
         self.host = host
@@ -290,8 +291,11 @@ class Panels:
         self.show_right = True
         self.show_hud = True
         self.show_help = False
-        self.left_w = 370.0
+        self.left_w = self.LEFT_W
         self.right_w = 330.0
+        #: the left panel's width was dragged (it no longer widens to fit long labels)
+        self.left_sized_by_user = False
+        self.label_w = 120.0
         self.menu_h = self.MENU_FALLBACK
         self.preset_name = ""
         self.rename_to = ""
@@ -463,6 +467,7 @@ class Panels:
             dx = imgui.get_io().mouse_delta.x
             if which == "left":
                 self.left_w = float(_clip(self.left_w + dx, 260, 700))
+                self.left_sized_by_user = True
             else:
                 self.right_w = float(_clip(self.right_w - dx, 260, 700))
 
@@ -729,16 +734,22 @@ class Panels:
             return
         if self._groups is None or self._groups[0] is not schema:
             self._groups = (schema, schema.groups())
+            # the label column fits the longest label (in full), and the panel widens to keep
+            # room for the widgets (unless its width was dragged)
+            self.label_w = max(imgui.calc_text_size(p.label).x for p in schema) + 8.0
+            if not self.left_sized_by_user:
+                self.left_w = float(_clip(max(self.LEFT_W, self.label_w + 250.0), 260, 700))
         values = st.values
         thumbnail = h.thumbnail
         reset_size = imgui.ImVec2(imgui.get_frame_height(), 0)
+        label_w = min(self.label_w, imgui.get_content_region_avail().x * 0.55)
         for group, params in self._groups[1].items():
             if not self._section(f"{group}##group.{group}"):
                 continue
             if not imgui.begin_table(f"##params.{group}", 3, _TABLE):
                 continue
-            imgui.table_setup_column("label", _COL_STRETCH, 0.36)
-            imgui.table_setup_column("widget", _COL_STRETCH, 0.64)
+            imgui.table_setup_column("label", _COL_FIXED, label_w)
+            imgui.table_setup_column("widget", _COL_STRETCH, 1.0)
             imgui.table_setup_column("reset", _COL_FIXED, reset_size.x)
             for p in params:
                 self._param_row(p, eff, st, values, thumbnail, reset_size)
@@ -853,42 +864,54 @@ class Panels:
         if not self._section("Camera"):
             return
         cam = st.scene.camera
-        imgui.push_item_width(-_FLT_MIN_WIDTH)
-        _, v = imgui.drag_float3("##camera", [cam.yaw, cam.pitch, cam.distance], 0.25,
-                                 0.0, 0.0, "%.1f")
+        v = _drag_row("camera", [cam.yaw, cam.pitch, cam.distance],
+                      ("yaw %.1f", "pitch %.1f", "dist %.2f"), (0.25, 0.25, 0.01), (
+                          "yaw: degrees around the up axis (0: looking from +z, the front)",
+                          "pitch: degrees above the horizon", "distance to the target"),
+                      self.rects)
         cam.yaw, cam.pitch = v[0] % 360.0, float(_clip(v[1], -89, 89))
         cam.distance = float(_clip(v[2], 0.2, 100))
-        imgui.set_item_tooltip("yaw, pitch (degrees), distance")
-        _, cam.fov = imgui.slider_float("##fov", cam.fov, 10, 100, "FOV %.0f deg")
-        imgui.pop_item_width()
+        imgui.set_next_item_width(-_FLT_MIN_WIDTH)
+        _, cam.fov = imgui.drag_float("##fov", cam.fov, 0.25, 10, 100, "field of view %.0f deg")
+        cam.fov = float(_clip(cam.fov, 10, 100))
         if imgui.button(f"{icon('frame')} Frame (F)"):
             st.frame_mesh()
         imgui.same_line()
         if imgui.button(f"{icon('reset')} Reset (Home)"):
             st.reset_camera()
-        imgui.text_disabled("drag: orbit   right/middle drag: pan   wheel: zoom")
+        imgui.same_line()
+        imgui.text_disabled("(?)")
+        imgui.set_item_tooltip("In the 3D view: drag to orbit, right/middle drag to pan, wheel "
+                               "to zoom; arrows orbit, Page Up/Down zoom.")
 
     def _light_section(self) -> None:
         st = self.host.state
         if not self._section("Light & background"):
             return
         light = st.scene.light
-        imgui.push_item_width(-_FLT_MIN_WIDTH)
-        _, d = imgui.slider_float3("##light.dir", list(light.direction), -1.0, 1.0, "%.2f")
+        imgui.align_text_to_frame_padding()
+        imgui.text("Light from")
+        imgui.same_line()
+        tip = "{} of the direction towards the light (world space; drag, Ctrl+click to type)"
+        d = _drag_row("light", list(light.direction), ("x %.2f", "y %.2f", "z %.2f"),
+                      (0.01,) * 3, tuple(tip.format(a) for a in "xyz"), self.rects,
+                      (-1.0, 1.0))
         if math.hypot(*d) > 1e-6:  # np.linalg.norm costs ~20x more for three floats
             light.direction = tuple(d)
-        imgui.set_item_tooltip("direction towards the light (world space x, y, z)")
+        imgui.push_item_width(-_FLT_MIN_WIDTH)
         _, light.ambient = imgui.slider_float("##ambient", light.ambient, 0.0, 1.0,
                                               "ambient %.2f")
         imgui.pop_item_width()
         _, c = imgui.color_edit3("Light colour", list(light.color),
-                                 _COLOR_FLOAT)
+                                 _COLOR_FLOAT | _COLOR_NO_INPUTS)
         light.color = tuple(c)
+        imgui.same_line(0, imgui.get_style().item_spacing.x * 3)
         _, bg = imgui.color_edit3("Background", list(st.scene.background),
-                                  _COLOR_FLOAT)
+                                  _COLOR_FLOAT | _COLOR_NO_INPUTS)
         st.scene.background = tuple(bg)
-        _, st.scene.headlight = imgui.checkbox("Headlight (light follows camera)",
-                                               st.scene.headlight)
+        _, st.scene.headlight = imgui.checkbox("Headlight", st.scene.headlight)
+        imgui.set_item_tooltip("The light follows the camera (from the eye's direction).")
+        imgui.same_line()
         if imgui.button(f"{icon('reset')} Reset light"):
             st.reset_light()
 
@@ -896,6 +919,8 @@ class Panels:
         clock = self.host.state.clock
         if not self._section("Time"):
             return
+        animated = self.host.effect_animated()
+        imgui.begin_disabled(not animated)
         if imgui.button(f"{icon('pause', '||') if clock.playing else icon('play', '>')}"
                         f"##play", imgui.ImVec2(imgui.get_frame_height() * 1.6, 0)):
             clock.toggle()
@@ -912,10 +937,13 @@ class Panels:
         if ch:
             clock.time = max(0.0, t)
         imgui.set_item_tooltip("Scrub (Ctrl+click to type an exact time)")
-        imgui.set_next_item_width(-_FLT_MIN_WIDTH)
-        _, clock.speed = imgui.slider_float("##speed", clock.speed, 0.0, 4.0, "speed %.2fx")
-        if not self.host.effect_animated():
-            imgui.text_disabled("this effect does not animate")
+        imgui.end_disabled()
+        if animated:
+            imgui.set_next_item_width(-_FLT_MIN_WIDTH)
+            _, clock.speed = imgui.slider_float("##speed", clock.speed, 0.0, 4.0,
+                                                "speed %.2fx")
+        else:
+            imgui.text_disabled("this effect does not animate: time stands still")
 
     def _capture_section(self) -> None:
         st, h = self.host.state, self.host
@@ -968,7 +996,10 @@ class Panels:
             "Waits for the GL to finish after the effect and after the GUI each frame, so the GL "
             "time is real wall time (and the frame rate drops a little).\nGPU timer queries "
             "under-report 10-70x on software renderers such as llvmpipe: trust the finish time.")
-        if implot.begin_plot("##frametimes", imgui.ImVec2(-1, 130), _PLOT):
+        # the plot takes what is left of the panel (60..130 px): not cut off at the bottom
+        plot_h = float(_clip(imgui.get_content_region_avail().y
+                             - 2 * imgui.get_style().item_spacing.y, 60, 130))
+        if implot.begin_plot("##frametimes", imgui.ImVec2(-1, plot_h), _PLOT):
             frame, first, offset = s.ring("frame")  # the ring buffers as they are: no copies
             n = len(frame)
             implot.setup_axes("", "ms", _AXIS_NO_TICKS, _AXIS_AUTO_FIT)
@@ -1113,6 +1144,26 @@ class Panels:
                 imgui.same_line(170)
                 imgui.text(what)
         imgui.end()
+
+
+def _drag_row(name: str, values: list[float], formats: tuple[str, ...],
+              speeds: tuple[float, ...], tips: tuple[str, ...], rects: dict,
+              bounds: tuple[float, float] = (0.0, 0.0)) -> list[float]:
+    """Labelled drags side by side in the rest of the line (a drag has no grab covering the
+    value, and each value says what it is); their rectangles go to ``rects[name.i]``."""
+    spacing = imgui.get_style().item_inner_spacing.x
+    n = len(values)
+    each = max(30.0, (imgui.get_content_region_avail().x - (n - 1) * spacing) / n)
+    out = list(values)
+    for i in range(n):
+        if i:
+            imgui.same_line(0, spacing)
+        imgui.set_next_item_width(each)
+        _, out[i] = imgui.drag_float(f"##{name}.{i}", out[i], speeds[i], bounds[0], bounds[1],
+                                     formats[i])
+        rects[f"{name}.{i}"] = _rect()
+        imgui.set_item_tooltip(tips[i])
+    return out
 
 
 def _mono_text(text: str, color: Any) -> None:

@@ -57,6 +57,10 @@ class AppOptions:
     watch: bool = True
     #: fixed time step (seconds) instead of the real frame time (scripted runs, tests)
     fixed_dt: float | None = None
+    #: keep the layout (window size/position, panels, imgui.ini) in the XDG config folder
+    persist: bool = False
+    #: where to put the window (the saved position), if anywhere
+    position: tuple[int, int] | None = None
     #: the registry ``resolve_options`` already discovered (reused instead of a second scan)
     registry: Any = field(default=None, repr=False, compare=False)
 
@@ -256,9 +260,20 @@ class ShaderplayApp(mglw.WindowConfig):
         # Esc is ours (quit, asking first when something is unsaved), not the window's
         if hasattr(wnd, "exit_key"):
             wnd.exit_key = None
-        self.gui = ImguiLayer.from_window(wnd, ini_filename=None)
+        from shaderplay import layout
+
+        ini = None
+        if self.opts.persist:
+            ini = layout.imgui_ini()
+            try:
+                ini.parent.mkdir(parents=True, exist_ok=True)
+            except OSError:
+                ini = None
+        self.gui = ImguiLayer.from_window(wnd, ini_filename=ini)
         setup_style(self.gui.io)
         self.panels = Panels(self)
+        if self.opts.persist:
+            layout.apply_panels(self.panels, layout.load())
 
     # --- effect (the seam: self.live is the one object owning the EffectRuntime) -------------
     def open_effect(self, name: str, values: dict[str, Any] | None = None,
@@ -484,7 +499,7 @@ class ShaderplayApp(mglw.WindowConfig):
         t0 = time.perf_counter()
         st, ctx = self.state, self.ctx
         dt = self.opts.fixed_dt if self.opts.fixed_dt is not None else frame_time
-        if self.frame_index > 0:
+        if self.frame_index > 0 and self.effect_animated():  # time stands still otherwise
             st.clock.advance(dt)
         if self.watching:
             ev = self.live.update()
@@ -674,7 +689,11 @@ class ShaderplayApp(mglw.WindowConfig):
         if self._wire is not None:
             self._wire.release()
         self._query = None
-        self.gui.shutdown()
+        if self.opts.persist:
+            from shaderplay import layout
+
+            layout.save(self.panels, self.wnd, window_geometry=self.opts.backend != "headless")
+        self.gui.shutdown()  # writes imgui.ini (when persisting)
 
 
 # --- entry point -------------------------------------------------------------------------------
@@ -720,9 +739,15 @@ def resolve_options(args: Any) -> AppOptions:
         frames = frames or 5
     if backend == "headless" and frames == 0:
         frames = 1
+    from shaderplay import layout
+
+    persist = backend != "headless"
+    saved = layout.load() if persist else {}
+    size_text = getattr(args, "size", None)
+    size = parse_size(size_text) if size_text else (layout.saved_size(saved) or (1280, 800))
     return AppOptions(effect=effect, values=values, preset=getattr(args, "preset", None),
                       mesh=mesh, effects_dirs=dirs, frames=frames, screenshot=shot,
-                      size=parse_size(getattr(args, "size", "1280x800") or "1280x800"),
+                      size=size, persist=persist, position=layout.saved_position(saved),
                       msaa=parse_msaa(getattr(args, "msaa", 4)),
                       backend=backend, watch=frames == 0,
                       fixed_dt=1 / 60 if frames else None, registry=reg)
@@ -766,6 +791,11 @@ def create_window(opts: AppOptions, preload: bool = False) -> Any:
                             "'shaderplay info' shows what works here.") from None
     for w in said:  # warnings of a window that did open are shown as usual
         warnings.showwarning(w.message, w.category, w.filename, w.lineno)
+    if opts.position is not None and opts.backend == "glfw":
+        try:
+            wnd.position = opts.position
+        except Exception:  # a window manager may refuse: it stays where it opened
+            pass
     mglw.activate_context(window=wnd)
     return wnd
 

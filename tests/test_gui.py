@@ -415,3 +415,50 @@ def test_capture_rerenders_from_its_png(fresh, tmp_path):
     a, b = np.asarray(Image.open(ours)), np.asarray(Image.open(tmp_path / "again.png"))
     assert a.shape == (110, 150, 3) and np.array_equal(a, b)
     st.msaa = 4
+
+
+def test_parameter_labels_fit_their_column(fresh):
+    """Every effect's labels are shown in full: the label column is as wide as the longest."""
+    from imgui_bundle import imgui
+
+    app = fresh
+    for name in ("brick", "silhouette", "warped-noise", "gloss"):
+        assert app.open_effect(name)
+        frames(app, 2)
+        longest = max(imgui.calc_text_size(p.label).x for p in app.state.schema)
+        assert app.panels.label_w >= longest
+        assert app.panels.left_w >= app.panels.label_w + 200  # room for the widgets
+    assert app.open_effect("brick")
+    frames(app, 2)
+
+
+def test_time_stands_still_for_an_effect_that_does_not_animate(fresh):
+    app = fresh
+    st = app.state
+    st.clock.playing = True
+    t0 = st.clock.time
+    frames(app, 5)
+    assert not app.effect_animated() and st.clock.time == t0
+    assert app.open_effect("noise")
+    frames(app, 5)
+    assert app.effect_animated() and st.clock.time > t0
+    assert app.open_effect("brick")
+    st.clock.playing = False
+    frames(app, 2)
+
+
+def test_light_direction_fields_are_labelled_and_typed_into(fresh):
+    """Three labelled drags (x, y, z): Ctrl+click types an exact value."""
+    app = fresh
+    keys = app.gui.events.keys
+    assert {"light.0", "light.1", "light.2"} <= set(app.panels.rects)
+    ctrl_click(app, *center(app.panels.rects["light.1"]))
+    assert app.gui.io.want_text_input
+    app.on_key_event(keys.LEFT_CTRL, keys.ACTION_PRESS, mods())
+    tap(app, keys.A, None, mods(ctrl=True))
+    app.on_key_event(keys.LEFT_CTRL, keys.ACTION_RELEASE, mods(ctrl=True))
+    type_text(app, "-0.25")
+    tap(app, keys.ENTER)
+    frames(app, 2)
+    assert app.state.scene.light.direction[1] == pytest.approx(-0.25)
+    app.state.reset_light()

@@ -85,3 +85,45 @@ def test_render_never_imports_the_gui_stack(tmp_path):
     res = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True,
                          timeout=120)
     assert res.returncode == 0, res.stdout + res.stderr
+
+
+def test_layout_kept_between_runs_in_the_xdg_config_folder(xvfb, tmp_path):
+    """Window size and position, panel widths and which panels show are saved on exit into
+    $XDG_CONFIG_HOME/shaderplay (imgui.ini too), never the working directory, and used by the
+    next run (an explicit --size wins)."""
+    import json
+
+    config, work = tmp_path / "config", tmp_path / "work"
+    work.mkdir()
+    env = {**os.environ, "DISPLAY": xvfb, "XDG_CONFIG_HOME": str(config)}
+    env.pop("WAYLAND_DISPLAY", None)
+
+    def run(*args: str) -> subprocess.CompletedProcess:
+        return subprocess.run([sys.executable, "-m", "shaderplay.cli", "run", "brick", *args],
+                              cwd=work, env=env, capture_output=True, text=True, timeout=120)
+
+    res = run("--frames", "3")
+    assert res.returncode == 0, res.stderr
+    saved = config / "shaderplay" / "window.json"
+    assert saved.is_file() and (config / "shaderplay" / "imgui.ini").is_file()
+    assert list(work.iterdir()) == []
+    data = json.loads(saved.read_text())
+    assert data["size"] == [1280, 800] and data["panels"]["show_left"] is True
+    # as a user leaves it: smaller, moved, a narrow left panel, no scene panel
+    data.update(size=[900, 600], position=[40, 30])
+    data["panels"].update(left_w=300.0, show_right=False, left_sized_by_user=True)
+    saved.write_text(json.dumps(data))
+    shot = tmp_path / "shot.png"
+    res = run("--frames", "3", "--screenshot", str(shot))
+    assert res.returncode == 0, res.stderr
+    assert Image.open(shot).size == (900, 600)
+    again = json.loads(saved.read_text())
+    assert again["size"] == [900, 600] and again["position"] == [40, 30]
+    assert again["panels"]["left_w"] == 300.0 and again["panels"]["show_right"] is False
+    a = np.asarray(Image.open(shot).convert("RGB")).astype(int)
+    panel = a[300, 880]  # where the scene panel would be: the viewport's effect instead
+    assert tuple(panel) != tuple(a[300, 150])
+    res = run("--frames", "2", "--size", "700x500", "--screenshot", str(shot))
+    assert res.returncode == 0, res.stderr
+    assert Image.open(shot).size == (700, 500)
+    assert list(work.iterdir()) == []

@@ -1,0 +1,94 @@
+"""The window's layout kept between runs: window size and position, panel widths, the code
+editor's height, which panels are shown, and imgui's own ``imgui.ini`` (floating windows such as
+Sweep and Help) — all in ``$XDG_CONFIG_HOME/shaderplay/`` (``~/.config/shaderplay/``), never in
+the working directory. A missing or unreadable file is the default layout, silently.
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+import os
+from pathlib import Path
+from typing import Any
+
+log = logging.getLogger("shaderplay")
+
+#: Panels attributes kept (name -> type)
+PANEL_KEYS = {"left_w": float, "right_w": float, "editor_frac": float, "show_left": bool,
+              "show_right": bool, "show_hud": bool, "show_editor": bool,
+              "left_sized_by_user": bool}
+
+
+def config_dir() -> Path:
+    """``$XDG_CONFIG_HOME/shaderplay`` (``~/.config/shaderplay`` when unset)."""
+    base = os.environ.get("XDG_CONFIG_HOME") or str(Path.home() / ".config")
+    return Path(base) / "shaderplay"
+
+
+def layout_file() -> Path:
+    return config_dir() / "window.json"
+
+
+def imgui_ini() -> Path:
+    return config_dir() / "imgui.ini"
+
+
+def load() -> dict[str, Any]:
+    """The saved layout ({} when there is none or it cannot be read)."""
+    try:
+        data = json.loads(layout_file().read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return {}
+    return data if isinstance(data, dict) else {}
+
+
+def saved_size(data: dict[str, Any]) -> tuple[int, int] | None:
+    size = data.get("size")
+    if isinstance(size, list) and len(size) == 2 and all(isinstance(v, int) for v in size) \
+            and all(200 <= v <= 16384 for v in size):
+        return size[0], size[1]
+    return None
+
+
+def saved_position(data: dict[str, Any]) -> tuple[int, int] | None:
+    pos = data.get("position")
+    if isinstance(pos, list) and len(pos) == 2 and all(isinstance(v, int) for v in pos) \
+            and all(-16384 <= v <= 16384 for v in pos):
+        return pos[0], pos[1]
+    return None
+
+
+def apply_panels(panels: Any, data: dict[str, Any]) -> None:
+    """Set the saved panel sizes and visibility (wrong types are ignored)."""
+    for key, kind in PANEL_KEYS.items():
+        v = (data.get("panels") or {}).get(key) if isinstance(data.get("panels"), dict) else None
+        if isinstance(v, bool) if kind is bool else (isinstance(v, int | float)
+                                                     and not isinstance(v, bool)):
+            setattr(panels, key, kind(v))
+    panels.left_w = min(max(panels.left_w, 260.0), 700.0)
+    panels.right_w = min(max(panels.right_w, 260.0), 700.0)
+    panels.editor_frac = min(max(panels.editor_frac, 0.15), 0.85)
+
+
+def save(panels: Any, wnd: Any, window_geometry: bool) -> None:
+    """Write the layout atomically (a failure is logged, never raised: quitting goes on)."""
+    data = load()
+    data["panels"] = {k: getattr(panels, k) for k in PANEL_KEYS}
+    if window_geometry:
+        try:
+            data["size"] = [int(v) for v in wnd.size]
+            pos = getattr(wnd, "position", None)
+            if pos is not None:
+                data["position"] = [int(v) for v in pos]
+        except Exception as e:  # a backend without these: keep the rest
+            log.info("window geometry not saved: %s", e)
+    path = layout_file()
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        tmp.write_text(json.dumps(data, indent=2) + "\n", encoding="utf-8")
+        os.replace(tmp, path)
+    except OSError as e:
+        tmp.unlink(missing_ok=True)
+        log.warning("could not save the window layout to %s: %s", path, e.strerror or e)
