@@ -332,6 +332,8 @@ def test_wireframe_overlay_draws_over_the_effect(fresh):
 
 def test_time_play_pause_and_fixed_step(fresh):
     app = fresh
+    assert app.open_effect("noise")  # animated (brick's time stands still)
+    frames(app, 2)
     clock = app.state.clock
     tap(app, app.gui.events.keys.SPACE, " ")
     assert clock.playing
@@ -344,6 +346,7 @@ def test_time_play_pause_and_fixed_step(fresh):
     tap(app, app.gui.events.keys.SPACE, " ")
     assert not clock.playing
     clock.speed = 1.0
+    assert app.open_effect("brick")
 
 
 def test_captures_render_window_and_sequence(fresh, tmp_path):
