@@ -12,6 +12,8 @@ import pytest
 from shaderplay.renderer import Frame
 from shaderplay.scene import Camera, Scene
 
+from tests.conftest import shared_model
+
 SIZE = (128, 128)
 #: the plane seen about 45 degrees off its normal, every pixel's ray inside the slab
 PLANE_CAM = (30.0, 35.0, 3.0)
@@ -98,9 +100,10 @@ def depth_to_distance(depth: np.ndarray, cam: Camera, size: tuple[int, int]) -> 
     return np.linalg.norm(p[..., :3] / p[..., 3:] - cam.eye(), axis=-1)
 
 
-def depth_errors(session, refine: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, int]:
-    """|GPU distance - exact distance| on pixels both hit, the slab lengths there, and the
-    number of pixels whose hit/miss the GPU got wrong."""
+def depth_errors(session, refine: int) -> tuple[np.ndarray, np.ndarray, int, int]:
+    """|GPU distance - exact distance| on pixels both hit, the search step there (the ray's
+    way through the height range H, over the step count), and the numbers of pixels whose
+    hit/miss the GPU got wrong and that both hit."""
     cam = Camera(*PLANE_CAM)
     _, depth = render(session, {**SINE, "refine": refine}, "plane", PLANE_CAM)
     eye, d = pixel_rays(cam, SIZE)
@@ -108,15 +111,15 @@ def depth_errors(session, refine: int) -> tuple[np.ndarray, np.ndarray, np.ndarr
     gpu_hit = depth < 1.0
     both = hit & gpu_hit
     err = np.abs(depth_to_distance(depth, cam, SIZE) - exact)[both]
-    return err, slab[both], int((hit != gpu_hit).sum()), int(both.sum())
+    step = SINE["height_scale"] / np.abs(d[..., 2]) / SINE["steps"]
+    return err, step[both], int((hit != gpu_hit).sum()), int(both.sum())
 
 
 def test_sine_plane_depth_matches_cpu_ray_march(session) -> None:
     """Each pixel's written depth is the exact first hit to within the search step."""
-    err, slab, wrong, n = depth_errors(session, refine=0)
+    err, step, wrong, n = depth_errors(session, refine=0)
     assert n > 0.6 * SIZE[0] * SIZE[1], "the plane should fill most of the image"
     assert wrong <= 0.002 * n, f"{wrong} pixels hit where the exact march misses or vice versa"
-    step = slab / SINE["steps"]          # a prism's segment is at most the slab's
     # refine 0 returns the middle of the bracketing step: within half a step (+ depth quantum)
     assert (err <= 0.5 * step + 2e-5).all(), f"worst {(err / step).max():.2f} steps"
     assert err.max() > 0.05 * step.max(), "a linear search alone can't be this exact"
@@ -125,8 +128,7 @@ def test_sine_plane_depth_matches_cpu_ray_march(session) -> None:
 def test_depth_error_shrinks_with_refinement(session) -> None:
     worst, mean = [], []
     for refine in (0, 2, 5):
-        err, slab, _, _ = depth_errors(session, refine)
-        step = slab / SINE["steps"]
+        err, step, _, _ = depth_errors(session, refine)
         assert (err <= step / 2 ** (refine + 1) + 2e-5).all(), \
             f"refine {refine}: worst {(err / step).max():.4f} steps"
         worst.append(err.max())
@@ -260,3 +262,30 @@ def test_height_map_arrives_with_16_bits(session) -> None:
     assert err16.max() < 1 / 4000, err16.max()
     assert err8.max() > 1 / 1000, "the test could not tell 8 from 16 bits"
     assert len(np.unique(np.round(h_gpu * 65535))) > 256
+
+
+def test_fallback_projection_on_a_mesh_without_uvs(session) -> None:
+    """The plane's own UVs are (x + 1) / 2, (y + 1) / 2, which is also what the box projection
+    gives it: without UVs it renders the same image."""
+    from shaderplay.meshes import Mesh
+
+    plane = session.mesh("plane")
+    session.meshes["plane-without-uvs"] = Mesh("plane-without-uvs", plane.positions,
+                                               plane.normals, plane.faces, None)
+    for field in ("sine", "bricks"):
+        vals = {**SINE, "height_field": field}
+        with_uvs, d1 = render(session, vals, "plane", PLANE_CAM)
+        without, d2 = render(session, vals, "plane-without-uvs", PLANE_CAM)
+        assert np.abs(with_uvs.astype(int) - without.astype(int)).max() <= 1
+        np.testing.assert_allclose(d1, d2, atol=1e-6)
+
+
+def test_spot_silhouette_grows(session) -> None:
+    """On a real mesh with UVs (spot) the shell field makes the outline bigger: the displaced
+    silhouette covers more pixels than the undisplaced one, and all of it."""
+    spot = str(shared_model("spot.obj"))
+    cam = (30.0, 20.0, 3.4)
+    _, flat = render(session, {"height_field": "shell", "height_scale": 0.0}, spot, cam)
+    _, grown = render(session, {"height_field": "shell", "height_scale": 0.05}, spot, cam)
+    assert (grown < 1).sum() > 1.1 * (flat < 1).sum()
+    assert ((flat < 1) & ~(grown < 1)).sum() <= 2

@@ -8,22 +8,16 @@
 // by u_refine bisections (relief mapping). A miss is discarded -- no colour, no depth; a hit
 // writes its own depth, so displaced surfaces intersect correctly. The shading normal comes
 // from the height field's gradient (central differences); SELF_SHADOW marches towards the light.
+#extension GL_ARB_conservative_depth : enable
 #include "heightfields.glsl"
+#include "prism.glsl"
 #include "phong.glsl"
 
 #define MAX_STEPS 256
 #define MAX_REFINE 16
 
 in vec3 g_coord;
-in vec3 g_object;
-flat in vec3 g_p0;
-flat in vec3 g_e1;
-flat in vec3 g_e2;
-flat in vec3 g_n0;
-flat in vec3 g_dn1;
-flat in vec3 g_dn2;
-flat in vec2 g_uv0;
-flat in vec4 g_duv;
+flat in int g_face;
 
 uniform mat4 u_mvp;
 uniform mat4 u_model;
@@ -47,6 +41,9 @@ uniform float u_shininess;
 uniform float u_wall_margin;     // margin per unit of turn (effect.py)
 
 out vec4 f_color;
+// a hit lies on the ray beyond where it entered the prism: the written depth never is nearer
+// than the rasterised one, so the early depth test may still reject hidden prism fragments
+layout(depth_greater) out float gl_FragDepth;
 
 vec3 prism_position(vec3 c) {
     vec3 n = g_n0 + c.x * g_dn1 + c.y * g_dn2;
@@ -89,6 +86,7 @@ vec3 heat(float x) {  // blue -> cyan -> green -> yellow -> red
 }
 
 void main() {
+    prism_load(g_face);
     float H = u_height_scale;
     vec3 c0 = g_coord;
     vec3 c = vec3(c0.xy, 0.0);
@@ -97,23 +95,26 @@ void main() {
     int steps = clamp(u_steps, 1, MAX_STEPS);
     int used = 0;
     if (H > 0.0) {
-        vec3 d = normalize(g_object - u_eye_obj);
+        vec3 d = normalize(prism_position(c0) - u_eye_obj);
         vec3 dc = inverse(J) * d;
         bool through_bottom;
         float s_exit = exit_distance(c0, dc, through_bottom);
-        float ds = s_exit / float(steps);
+        // the step count spans the height range (relief mapping): a prism the ray crosses
+        // from top to bottom gets all of them, one it clips at a corner only its share
+        int n = clamp(int(ceil(s_exit * abs(dc.z) * float(steps))), 1, steps);
+        float ds = s_exit / float(n);
         float below = -1.0, above = 0.0;
         if (c0.z <= height_at(c0.xy)) {
             below = 0.0;                   // entered under the surface: through a wall
         } else {
             for (int i = 1; i <= MAX_STEPS; ++i) {
-                if (i > steps) break;
+                if (i > n) break;
                 used = i;
                 float s = float(i) * ds;
                 vec3 ci = c0 + s * dc;
                 // at the bottom up to rounding: a ray reaching it (h = 0 there) must not slip
                 // through as a miss
-                if (i == steps && through_bottom) ci.z = 0.0;
+                if (i == n && through_bottom) ci.z = 0.0;
                 if (ci.z <= height_at(ci.xy)) { below = s; break; }
                 above = s;
             }

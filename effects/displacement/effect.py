@@ -3,7 +3,9 @@ the fragment shader ray-casts the height field inside it, so the silhouette real
 
 from __future__ import annotations
 
-from shaderplay import Bool, Color, Effect, Enum, Float, Int, Program, Texture, Vec
+from shaderplay import Bool, Color, Effect, Enum, Float, Int, Program, Sampler, Texture, Vec
+
+from .prisms import face_table
 
 #: height fields in the order of heightfields.glsl's HEIGHT_FIELD
 FIELDS = ("sine", "bricks", "noise", "pyramids", "image", "shell")
@@ -87,6 +89,10 @@ class Displacement(Effect):
         v = frame.values
         name = v["height_field"] + ("_shadow" if v["self_shadow"] else "")
         # the walls face out: culling back faces skips the far half of every prism
-        frame.draw_mesh(name, cull="back", uniforms={"u_wall_margin": self.WALL_MARGIN})
+        faces = frame.texture_from_array("prism_faces", lambda: face_table(frame.mesh_data),
+                                         sampler=Sampler(filter="nearest", wrap="clamp"),
+                                         per_mesh=True)
+        frame.draw_mesh(name, cull="back", uniforms={"u_wall_margin": self.WALL_MARGIN},
+                        textures={"t_faces": faces})
         if v["display"] == "wireframe":
             frame.draw_mesh("lines", blend="alpha", depth_write=False)

@@ -7,7 +7,6 @@ layout(line_strip, max_vertices = 14) out;
 
 in vec3 v_object[];
 in vec3 v_object_normal[];
-in vec2 v_uv[];
 
 uniform mat4 u_mvp;
 uniform float u_height_scale;
