@@ -3,7 +3,12 @@ script in the same run (target: at most 2x the baseline's wall time).
 
     python benchmarks/bench_startup.py [--runs 7]
 
-Each run uses a fresh, empty Mesa shader cache (MESA_SHADER_CACHE_DIR), so compiles are cold.
+Cold: each run uses a fresh, empty Mesa shader cache (MESA_SHADER_CACHE_DIR), so compiles are
+cold; warm: a shader cache filled by earlier runs (the normal case after the first start).
+Python bytecode is cached in both (a private PYTHONPYCACHEPREFIX filled by unmeasured runs, as
+for an installed app after its first start; PYTHONDONTWRITEBYTECODE in the environment would
+otherwise make every run compile shaderplay's sources, ~0.2 s). Then where the time of one
+warm ``render brick`` goes: ``-X importtime`` per top-level import, and the rest.
 """
 
 from __future__ import annotations
@@ -20,10 +25,15 @@ from pathlib import Path
 HERE = Path(__file__).resolve().parent
 
 
+PYC = tempfile.mkdtemp(prefix="shaderplay-bench-pyc-")
+ENV = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
+ENV["PYTHONPYCACHEPREFIX"] = PYC
+
+
 def timed(cmd: list[str], cache: str | None = None) -> float:
     """Wall time of one process; a fresh empty shader cache unless ``cache`` is given."""
     with tempfile.TemporaryDirectory() as fresh:
-        env = {**os.environ, "MESA_SHADER_CACHE_DIR": cache or fresh}
+        env = {**ENV, "MESA_SHADER_CACHE_DIR": cache or fresh}
         t0 = time.perf_counter()
         subprocess.run(cmd, check=True, env=env, stdout=subprocess.DEVNULL)
         return time.perf_counter() - t0
@@ -59,6 +69,30 @@ def main() -> None:
         for name, ts in results.items():
             med = statistics.median(ts)
             print(f"{name:<44} {med:9.3f} {min(ts):7.3f} {med / base:11.2f}")
+    breakdown(cases["shaderplay render brick (512x512)"], warm_dir)
+
+
+def breakdown(cmd: list[str], cache: str) -> None:
+    """-X importtime of one warm run: the top-level imports' cumulative times, and the rest."""
+    env = {**ENV, "MESA_SHADER_CACHE_DIR": cache}
+    t0 = time.perf_counter()
+    r = subprocess.run([cmd[0], "-X", "importtime", *cmd[1:]], env=env, capture_output=True,
+                       text=True, check=True)
+    wall = time.perf_counter() - t0
+    top: dict[str, float] = {}
+    for line in r.stderr.splitlines():
+        if not line.startswith("import time:") or "|" not in line:
+            continue
+        _, cum, name = line.split("|")
+        if not cum.strip().isdigit() or name.startswith("  ") or not name.strip():
+            continue  # nested: counted in its top-level import
+        top[name.strip()] = int(cum) / 1e6
+    total = sum(top.values())
+    print(f"\nwhere one warm `render brick` goes (-X importtime, one run, {wall:.3f} s in all):")
+    for name, t in sorted(top.items(), key=lambda kv: -kv[1])[:8]:
+        print(f"  import {name:<38} {t:7.3f} s")
+    print(f"  {'all imports':<45} {total:7.3f} s")
+    print(f"  {'the rest (interpreter, context, compile, render, PNG)':<45} {wall - total:7.3f} s")
 
 
 if __name__ == "__main__":

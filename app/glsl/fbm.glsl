@@ -19,24 +19,34 @@
 #include "simplex_noise.glsl"
 
 #define SP_FBM_MAX_OCTAVES 10
+
+// SP_NOISE_TYPE (0..3), when defined, fixes the type of every noise_by_type/fbm/turbulence call
+// at compile time (their type argument is ignored): an effect that builds one program per noise
+// type compiles one noise function instead of all of them (llvmpipe JIT-compiles and runs every
+// branch of a runtime type switch: ~2.5x the code of one type).
+#ifdef SP_NOISE_TYPE
+#define SP_TYPE(t) SP_NOISE_TYPE
+#else
+#define SP_TYPE(t) (t)
+#endif
 #define SP_FBM_SHIFT vec4(19.19, 7.31, 13.73, 3.17)
 
 float noise_by_type(vec2 p, int type) {
-    if (type == 0) return value_noise(p);
-    if (type == 1) return gradient_noise(p, 0);
-    if (type == 2) return gradient_noise(p, 1);
+    if (SP_TYPE(type) == 0) return value_noise(p);
+    if (SP_TYPE(type) == 1) return gradient_noise(p, 0);
+    if (SP_TYPE(type) == 2) return gradient_noise(p, 1);
     return simplex_noise(p);
 }
 float noise_by_type(vec3 p, int type) {
-    if (type == 0) return value_noise(p);
-    if (type == 1) return gradient_noise(p, 0);
-    if (type == 2) return gradient_noise(p, 1);
+    if (SP_TYPE(type) == 0) return value_noise(p);
+    if (SP_TYPE(type) == 1) return gradient_noise(p, 0);
+    if (SP_TYPE(type) == 2) return gradient_noise(p, 1);
     return simplex_noise(p);
 }
 float noise_by_type(vec4 p, int type) {
-    if (type == 0) return value_noise(p);
-    if (type == 1) return gradient_noise(p, 0);
-    if (type == 2) return gradient_noise(p, 1);
+    if (SP_TYPE(type) == 0) return value_noise(p);
+    if (SP_TYPE(type) == 1) return gradient_noise(p, 0);
+    if (SP_TYPE(type) == 2) return gradient_noise(p, 1);
     return simplex_noise(p);
 }
 

@@ -23,7 +23,7 @@ class Marble(Effect):
         Float("noise_frequency", 2.0, min=0.05, max=64.0, soft_max=16.0, log=True, group="Noise",
               help="Turbulence lattice cells per object unit."),
         Int("octaves", 5, min=1, max=10, group="Noise", help="Turbulence octaves."),
-        Enum("noise_type", "gradient-quintic", NOISE_TYPES, group="Noise",
+        Enum("noise_type", "gradient-quintic", NOISE_TYPES, group="Noise", extra={"host_only": True},
              help="Noise summed by the turbulence."),
         Color("color_base", (0.93, 0.91, 0.86), label="Base colour", group="Colours",
               help="Ramp start: the stone between veins (sRGB)."),
@@ -37,4 +37,12 @@ class Marble(Effect):
         Float("shininess", 48.0, min=1.0, max=1024.0, log=True, group="Lighting",
               help="Phong exponent."),
     ]
-    programs = {"main": Program("mesh.vert", "marble.frag")}
+    # one program per noise type (SP_NOISE_TYPE, built on first use): a uniform type made
+    # llvmpipe compile and run all three noise functions
+    programs = {f"main_{t}": Program("mesh.vert", "marble.frag", defines={"SP_NOISE_TYPE": i})
+                for i, t in enumerate(NOISE_TYPES)}
+
+    def render(self, frame) -> None:
+        """Clear, then the mesh with the program of the chosen noise type."""
+        frame.clear()
+        frame.draw_mesh(f"main_{frame.values['noise_type']}")

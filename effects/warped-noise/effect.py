@@ -26,7 +26,8 @@ class WarpedNoise(Effect):
         Float("frequency", 3.0, min=0.05, max=64.0, soft_max=16.0, log=True, group="Noise",
               help="Lattice cells per object unit."),
         Int("octaves", 4, min=1, max=10, group="Noise", help="fBm octaves."),
-        Enum("noise_type", "simplex", NOISE_TYPES, group="Noise", help="The fBm's noise."),
+        Enum("noise_type", "simplex", NOISE_TYPES, group="Noise", help="The fBm's noise.",
+             extra={"host_only": True}),
         Float("warp_strength", 0.5, min=0.0, max=4.0, group="Domain warp",
               help="k: how far the fBm moves the domain (noise cells); 0 turns warping off."),
         Int("warp_iterations", 1, min=0, max=4, group="Domain warp",
@@ -48,15 +49,20 @@ class WarpedNoise(Effect):
         Color("color_high", (0.98, 0.92, 0.7), label="High colour", group="Colours",
               help="Ramp at n = 1 (sRGB)."),
     ]
+    # one program per view and noise type (SP_NOISE_TYPE, built on first use): a uniform type
+    # made llvmpipe compile and run all three noise functions in every fbm
     programs = {
-        "plane": Program("fullscreen.vert", "plane.frag"),
-        "solid": Program("mesh.vert", "solid.frag"),
+        **{f"plane_{t}": Program("fullscreen.vert", "plane.frag", defines={"SP_NOISE_TYPE": i})
+           for i, t in enumerate(NOISE_TYPES)},
+        **{f"solid_{t}": Program("mesh.vert", "solid.frag", defines={"SP_NOISE_TYPE": i})
+           for i, t in enumerate(NOISE_TYPES)},
     }
 
     def render(self, frame: Frame) -> None:
         """The 2D view is a full-screen pass, the mesh view a solid texture."""
         frame.clear()
+        kind = frame.values["noise_type"]
         if frame.values["view"] == "mesh":
-            frame.draw_mesh("solid")
+            frame.draw_mesh(f"solid_{kind}")
         else:
-            frame.draw_fullscreen("plane")
+            frame.draw_fullscreen(f"plane_{kind}")

@@ -24,7 +24,7 @@ class Wood(Effect):
         Float("grain_frequency", 2.0, min=0.05, max=64.0, soft_max=16.0, log=True,
               group="Grain", help="Distortion noise lattice cells per object unit."),
         Int("octaves", 3, min=1, max=10, group="Grain", help="Distortion fBm octaves."),
-        Enum("noise_type", "gradient-quintic", NOISE_TYPES, group="Grain",
+        Enum("noise_type", "gradient-quintic", NOISE_TYPES, group="Grain", extra={"host_only": True},
              help="Noise of the distortion."),
         Float("fiber", 0.15, min=0.0, max=1.0, group="Grain",
               help="Darkening by fine fibres running along the axis."),
@@ -38,4 +38,12 @@ class Wood(Effect):
         Float("shininess", 24.0, min=1.0, max=1024.0, log=True, group="Lighting",
               help="Phong exponent."),
     ]
-    programs = {"main": Program("mesh.vert", "wood.frag")}
+    # one program per noise type (SP_NOISE_TYPE, built on first use): a uniform type made
+    # llvmpipe compile and run all three noise functions
+    programs = {f"main_{t}": Program("mesh.vert", "wood.frag", defines={"SP_NOISE_TYPE": i})
+                for i, t in enumerate(NOISE_TYPES)}
+
+    def render(self, frame) -> None:
+        """Clear, then the mesh with the program of the chosen noise type."""
+        frame.clear()
+        frame.draw_mesh(f"main_{frame.values['noise_type']}")
