@@ -110,3 +110,34 @@ def test_mesh_without_uvs_is_reported_and_still_rendered(tmp_path):
 def test_mappings_render(session, mapping):
     img = session.render_array("gloss", {"mapping": mapping}, size=(64, 64))
     assert img.std() > 5
+
+
+def test_look_maps_hold_up_at_1024_and_match_their_generator():
+    """scratches/splotches: large enough for 1024^2 output, antialiased (many grey levels, no
+    one-pixel hard steps), tileable, and exactly what assets/make_textures.py makes."""
+    import importlib.util
+
+    from PIL import Image
+    from shaderplay.textures import ASSETS_DIR
+
+    spec = importlib.util.spec_from_file_location("make_textures", ASSETS_DIR / "make_textures.py")
+    gen = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(gen)
+    made = gen.maps()
+    for name, least in (("scratches", 2048), ("splotches", 1024)):
+        a = np.asarray(Image.open(ASSETS_DIR / f"textures/gloss/{name}.png"))
+        assert a.shape == (least, least), (name, a.shape)
+        assert np.array_equal(a, (np.clip(made[name], 0, 1) * 255 + 0.5).astype(np.uint8))
+        assert len(np.unique(a)) > 40, f"{name}: too few grey levels to be antialiased"
+        f = a.astype(float) / 255
+        inner = np.abs(np.diff(f, axis=1)).mean()
+        seam = np.abs(f[:, 0] - f[:, -1]).mean()
+        assert seam < 3 * inner + 1e-3, f"{name} does not tile"
+        # antialiased: along edges (a neighbour differs by > 0.2) many pixels are partly
+        # covered, between the levels either side (a hard-edged map has none there)
+        step = np.zeros_like(f, dtype=bool)
+        step[:, :-1] |= np.abs(np.diff(f, axis=1)) > 0.2
+        step[:, 1:] |= np.abs(np.diff(f, axis=1)) > 0.2
+        lo, hi = np.percentile(f, 0.5), np.percentile(f, 99.5)
+        between = step & (f > lo + 0.05) & (f < hi - 0.05)
+        assert step.any() and between.sum() > 0.3 * step.sum(), (name, between.sum(), step.sum())
