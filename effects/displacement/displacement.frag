@@ -94,9 +94,12 @@ void main() {
     mat3 J = mat3(g_e1 + c0.z * H * g_dn1, g_e2 + c0.z * H * g_dn2, H * n_base);
     int steps = clamp(u_steps, 1, MAX_STEPS);
     int used = 0;
+    mat3 J_inv = mat3(1.0);
+    vec3 wall = vec3(0.0);     // prism-space gradient of the wall the ray entered under the surface
     if (H > 0.0) {
+        J_inv = inverse(J);
         vec3 d = normalize(prism_position(c0) - u_eye_obj);
-        vec3 dc = inverse(J) * d;
+        vec3 dc = J_inv * d;
         bool through_bottom;
         float s_exit = exit_distance(c0, dc, through_bottom);
         // the step count spans the height range (relief mapping): a prism the ray crosses
@@ -104,8 +107,19 @@ void main() {
         int n = clamp(int(ceil(s_exit * abs(dc.z) * float(steps))), 1, steps);
         float ds = s_exit / float(n);
         float below = -1.0, above = 0.0;
-        if (c0.z <= height_at(c0.xy)) {
+        float h0 = height_at(c0.xy);
+        if (c0.z <= h0) {
             below = 0.0;                   // entered under the surface: through a wall
+            // (or the bottom): the solid's side is what shows, lit with that face's normal
+            // (an entry through the top at h = 1 is the surface itself: its gradient normal)
+            float g[5] = float[5](c0.x, c0.y, 1.0 - c0.x - c0.y, c0.z, 1.0 - c0.z);
+            vec3 grad[5] = vec3[5](vec3(1, 0, 0), vec3(0, 1, 0), vec3(-1, -1, 0), vec3(0, 0, 1),
+                                   vec3(0.0));
+            int k = 0;
+            for (int j = 1; j < 5; ++j) if (g[j] < g[k]) k = j;
+            // (just under the surface the wall meets the neighbour's top at the same depth:
+            // keep the surface normal there, or the shared edges would show as lines)
+            if (c0.z < h0 - 0.02) wall = grad[k];
         } else {
             for (int i = 1; i <= MAX_STEPS; ++i) {
                 if (i > n) break;
@@ -145,6 +159,7 @@ void main() {
     vec3 t2 = g_e2 - dot(g_e2, nb) * nb + H * h2 * nb;
     vec3 n_obj = normalize(cross(t1, t2));
     if (dot(n_obj, nb) < 0.0) n_obj = -n_obj;   // triangles wound against their normals
+    if (wall != vec3(0.0)) n_obj = -normalize(transpose(J_inv) * wall);   // outward
     vec3 n = normalize(u_normal_matrix * n_obj);
     vec3 world = (u_model * vec4(q, 1.0)).xyz;
 
@@ -163,7 +178,7 @@ void main() {
     float lit = 1.0;
 #if SELF_SHADOW
     // march from the hit towards the light until the ray is above the prism's top
-    vec3 dl = inverse(J) * normalize(u_light_dir_obj);
+    vec3 dl = J_inv * normalize(u_light_dir_obj);
     if (H > 0.0 && dl.z > 0.0) {
         vec3 ch = vec3(c.xy, h);
         float len = (1.0 - h) / dl.z;
