@@ -38,29 +38,6 @@ class Job:
     key: str = ""
 
 
-def parse_shard(text: str | None) -> tuple[int, int] | None:
-    """``--shard I/N`` (1 <= I <= N) as (I, N); None when not given."""
-    if text is None:
-        return None
-    try:
-        i, n = (int(x) for x in text.split("/"))
-    except ValueError:
-        raise UserError(f"--shard {text!r} is not I/N (for example 2/4: the second of four "
-                        "parts).") from None
-    if not 1 <= i <= n:
-        raise UserError(f"--shard {text!r}: I must be between 1 and N ({n}).")
-    return i, n
-
-
-def parse_jobs(n: int | None) -> int:
-    """``--jobs N`` (local processes), at least 1."""
-    if n is None:
-        return 1
-    if n < 1 or n > 256:
-        raise UserError(f"--jobs {n}: the number of processes must be between 1 and 256.")
-    return n
-
-
 def shard_range(total: int, shard: tuple[int, int] | None) -> range:
     """The indices of the I-th of N contiguous, disjoint parts of ``range(total)``."""
     if shard is None:

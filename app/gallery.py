@@ -151,16 +151,9 @@ def child_argv(args: Any) -> list[str]:
 
 def run_gallery(args: Any) -> int:
     """``shaderplay gallery``."""
-    from shaderplay.batch import (
-        Progress,
-        parse_jobs,
-        parse_shard,
-        run_jobs,
-        run_local_shards,
-        shard_range,
-    )
+    from shaderplay.batch import Progress, run_jobs, run_local_shards, shard_range
     from shaderplay.headless import Session, save_png
-    from shaderplay.options import parse_size
+    from shaderplay.options import parse_jobs, parse_shard, parse_size
     from shaderplay.registry import discover
 
     size = parse_size(args.size)

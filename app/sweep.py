@@ -318,15 +318,9 @@ def sheet_metadata(sp: SweepPlan, layout: Any) -> dict[str, str]:
 
 def run_sweep(args: Any) -> int:
     """``shaderplay sweep``."""
-    from shaderplay.batch import (
-        Progress,
-        parse_jobs,
-        parse_shard,
-        run_jobs,
-        run_local_shards,
-        shard_range,
-    )
+    from shaderplay.batch import Progress, run_jobs, run_local_shards, shard_range
     from shaderplay.headless import Session, save_png
+    from shaderplay.options import parse_jobs, parse_shard
     from shaderplay.registry import discover
 
     shard = parse_shard(args.shard)

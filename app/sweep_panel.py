@@ -291,7 +291,7 @@ class SweepPanel:
         two = len(g.axes) > 1
         swept = {a.param.id for a in g.axes}
         cam = st.scene.camera
-        caption = [f"effect {st.effect_name}", f"preset {st.preset or '(none)'}",
+        caption = [f"effect {st.effect_name}", f"preset {st.preset or '(defaults)'}",
                    f"mesh {st.mesh_name}", f"{self.thumb}x{self.thumb}",
                    f"time {self.render_time():g}",
                    f"camera {cam.yaw:g},{cam.pitch:g},{cam.distance:g}"]

@@ -15,9 +15,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 from PIL import Image
-from shaderplay.batch import Progress, parse_shard, shard_range
+from shaderplay.batch import Progress, shard_range
 from shaderplay.cli import main
 from shaderplay.errors import UserError
+from shaderplay.options import parse_shard
 from shaderplay.params import Schema
 from shaderplay.registry import discover
 from shaderplay.sweep import parse_axis, split_params
