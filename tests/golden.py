@@ -19,6 +19,11 @@ GOLDEN_SIZE = (256, 256)
 ATOL = 2
 MAX_BAD_FRACTION = 0.002
 RMS_LIMIT = 1.5
+#: a systematic shift: where more than SHIFT_MIN_FRACTION of a channel's pixels differ, their
+#: mean signed difference must stay within SHIFT_LIMIT levels. A one-level shift of the image
+#: (or of the object only) passes ATOL and RMS; rounding noise is as often +1 as -1.
+SHIFT_MIN_FRACTION = 0.02
+SHIFT_LIMIT = 0.5
 
 
 @dataclass
@@ -27,20 +32,31 @@ class Comparison:
     bad_fraction: float
     rms: float
     max_diff: int
+    mean_shift: float = 0.0
 
     def describe(self) -> str:
         return (f"{self.bad_fraction * 100:.3f}% of pixels differ by more than {ATOL}/255 "
                 f"(limit {MAX_BAD_FRACTION * 100:.2f}%), RMS {self.rms:.2f} (limit {RMS_LIMIT}), "
+                f"systematic shift {self.mean_shift:+.2f} levels (limit {SHIFT_LIMIT}), "
                 f"max difference {self.max_diff}")
 
 
 def compare(actual: np.ndarray, expected: np.ndarray) -> Comparison:
     if actual.shape != expected.shape:
         return Comparison(False, 1.0, float("inf"), 255)
-    d = np.abs(actual.astype(np.int16) - expected.astype(np.int16))
+    signed = actual.astype(np.int16) - expected.astype(np.int16)
+    d = np.abs(signed)
     bad = float((d.max(axis=2) > ATOL).mean())
     rms = float(np.sqrt((d.astype(np.float64) ** 2).mean()))
-    return Comparison(bad <= MAX_BAD_FRACTION and rms <= RMS_LIMIT, bad, rms, int(d.max()))
+    shift = 0.0
+    for c in range(signed.shape[-1]):
+        ch = signed[..., c]
+        differ = ch != 0
+        if differ.mean() > SHIFT_MIN_FRACTION:
+            bias = float(ch[differ].mean())
+            shift = bias if abs(bias) > abs(shift) else shift
+    ok = bad <= MAX_BAD_FRACTION and rms <= RMS_LIMIT and abs(shift) <= SHIFT_LIMIT
+    return Comparison(ok, bad, rms, int(d.max()), shift)
 
 
 def write_failure(name: str, actual: np.ndarray, expected: np.ndarray) -> Path:

@@ -198,6 +198,26 @@ def test_range_gpu(gpu: NoiseHarness, case) -> None:
     assert np.abs(got).max() > 0.3          # uses a good part of the range
 
 
+@pytest.mark.parametrize("dim", [2, 3, 4])
+def test_simplex_spans_exactly_minus_one_to_one(gpu: NoiseHarness, dim: int) -> None:
+    """The scale constant is what makes simplex noise span [-1, 1]: the maximum over many
+    points, then refined by hill-climbing around the best of them, lies within 2% below 1 and
+    never above (a scale constant off by 3% either way fails; "max > 0.3" let any through)."""
+    rng = np.random.default_rng(7 + dim)
+    p = rng.uniform(-40, 40, (30_000, dim)).astype(np.float32)
+    v = np.abs(gpu.eval("simplex", dim, p)[:, 0])
+    top = p[np.argsort(-v)[:64]].astype(np.float64)
+    best = np.sort(v)[-64:][::-1].astype(np.float64)
+    for step in (0.03, 0.01, 0.003):
+        for _ in range(5):
+            cand = top + rng.normal(0.0, step, top.shape)
+            cv = np.abs(gpu.eval("simplex", dim, cand.astype(np.float32))[:, 0])
+            up = cv > best
+            top[up], best[up] = cand[up], cv[up]
+    assert 0.98 < best.max() <= 1.0 + 1e-4, best.max()
+    assert v.max() <= 1.0 + 1e-4
+
+
 @pytest.mark.parametrize("case", CASES, ids=NOISE_IDS)
 def test_moments_reference(case) -> None:
     _, _, dim, _, ref = case

@@ -10,7 +10,6 @@ import math
 
 import numpy as np
 import pytest
-from PIL import Image
 from shaderplay import noise_ref as R
 from shaderplay.color import linear_to_srgb_np, srgb_to_linear_np
 from shaderplay.scene import Camera, Scene
@@ -200,14 +199,30 @@ NOISY = {"color_noise": 0.35, "brick_variation": 0.35, "dirt_density": 0.1,
          "edge_amplitude": 0.06}
 
 
-def test_noisy_brick_at_zero_equals_plain_brick(session):
-    plain = session.render_array("brick", {}, size=(128, 128))
-    zero = session.render_array("brick", {k: 0.0 for k in NOISY} | {"dirt_size": 0.5,
-                                "color_noise_frequency": 3.0, "edge_frequency": 20.0},
-                                size=(128, 128))
-    assert np.array_equal(plain, zero)
-    golden = np.asarray(Image.open(SCREENSHOTS / "brick" / "default.png").convert("RGB"))
-    assert np.array_equal(session.render_array("brick", {}, size=golden.shape[1::-1]), golden)
+def test_noisy_brick_at_zero_equals_plain_brick(session, monkeypatch):
+    """The noisy *program* with every noise step at 0 draws what the plain program draws.
+
+    Rendering with zero steps is not enough: the effect then picks the plain program itself, so
+    the comparison would hold trivially. Here render() is made to draw the noisy variant, and
+    it must match the plain one to within rounding (the two compile differently)."""
+    zero = {k: 0.0 for k in NOISY} | {"dirt_size": 0.5, "color_noise_frequency": 3.0,
+                                      "edge_frequency": 20.0}
+    plain = session.render_array("brick", zero, size=(128, 128), linear=True)
+    cls = type(session.runtime("brick").effect)
+    drawn = []
+
+    def noisy_render(self, frame):
+        frame.clear()
+        frame.draw_mesh("noisy")
+        drawn.append("noisy")
+
+    monkeypatch.setattr(cls, "render", noisy_render)
+    forced = session.render_array("brick", zero, size=(128, 128), linear=True)
+    assert drawn == ["noisy"]
+    assert np.abs(forced - plain).max() < 2e-3
+    monkeypatch.undo()
+    noisy = session.render_array("brick", NOISY, size=(128, 128), linear=True)
+    assert np.abs(noisy - plain).max() > 0.1  # and the noisy program is not plain at all
 
 
 @pytest.mark.parametrize("pid", sorted(NOISY))
