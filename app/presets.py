@@ -13,6 +13,7 @@ of the same name shadows the built-in one.
 from __future__ import annotations
 
 import json
+import logging
 import os
 import re
 import tempfile
@@ -24,6 +25,7 @@ from shaderplay.errors import ParamError, PresetError
 from shaderplay.params import Schema
 
 SCHEMA_VERSION = 1
+log = logging.getLogger("shaderplay")
 _NAME_RE = re.compile(r"^[A-Za-z0-9][A-Za-z0-9 _.-]{0,63}$")
 
 
@@ -40,10 +42,27 @@ def list_presets(effect: str, folder: Path) -> dict[str, Path]:
     """Preset name -> file, built-ins first, user presets shadowing them."""
     out: dict[str, Path] = {}
     for d in (builtin_preset_dir(folder), user_preset_dir(effect)):
-        if d.is_dir():
-            for p in sorted(d.glob("*.json")):
-                out[p.stem] = p
+        try:
+            found = sorted(d.glob("*.json")) if d.is_dir() else []
+        except OSError:
+            continue
+        for p in found:
+            if not _usable_name(p.stem) or not p.is_file():
+                # a name that is not UTF-8 (imgui cannot show it), a symlink loop, a dangling
+                # link, a folder: not a preset anyone can load
+                log.warning("ignoring %r in %s: not a readable preset file with a UTF-8 name",
+                            p.name, d)
+                continue
+            out[p.stem] = p
     return out
+
+
+def _usable_name(name: str) -> bool:
+    try:
+        name.encode("utf-8")
+    except UnicodeEncodeError:  # undecodable bytes of the file name (surrogate escapes)
+        return False
+    return True
 
 
 def find_preset(effect: str, folder: Path, name: str) -> Path:
@@ -243,7 +262,7 @@ def is_user_preset(effect: str, path: Path) -> bool:
     """True if ``path`` lives in the user's preset folder of ``effect`` (editable)."""
     try:
         return Path(path).resolve().parent == user_preset_dir(effect).resolve()
-    except OSError:
+    except (OSError, RuntimeError):  # a symlink loop (RuntimeError before Python 3.13)
         return False
 
 

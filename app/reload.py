@@ -543,7 +543,11 @@ class LiveEffect:
         files.append(self.effect_py)
         presets = self.folder / "presets"
         if presets.is_dir():
-            files.extend(sorted(p.resolve() for p in presets.glob("*.json")))
+            for p in sorted(presets.glob("*.json")):
+                try:
+                    files.append(p.resolve())
+                except (OSError, RuntimeError):  # a symlink loop among the presets
+                    continue
         self._texture_files = {}
         from shaderplay.textures import resolve_texture
         for p in self.runtime.schema:

@@ -57,3 +57,33 @@ def test_golden_comparison_tolerates_rounding_noise():
     rng = np.random.default_rng(3)
     noise = rng.choice([-1, 0, 0, 1], size=g.shape)  # half the pixels off by one, either way
     assert compare(np.clip(g.astype(int) + noise, 0, 255).astype(np.uint8), g).ok
+
+
+# --- presets that claim creases draw them ------------------------------------------------------
+def _builtin_presets_with(key: str):
+    import json
+
+    from shaderplay.registry import BUILTIN_DIR
+
+    for f in sorted(BUILTIN_DIR.glob("*/presets/*.json")):
+        values = json.loads(f.read_text()).get("values", {})
+        if values.get(key):
+            yield f.parent.parent.name, f.stem, values
+
+
+CREASE_PRESETS = list(_builtin_presets_with("creases"))
+
+
+def test_there_is_a_crease_preset():
+    assert CREASE_PRESETS
+
+
+@pytest.mark.parametrize("effect,preset,values", CREASE_PRESETS,
+                         ids=[f"{e}/{p}" for e, p, _ in CREASE_PRESETS])
+def test_a_preset_with_creases_on_shows_creases_in_its_golden_scene(session, effect, preset,
+                                                                    values):
+    """Its golden (default mesh and camera) must differ from the same preset without creases
+    (the torus's facets meet at 7.5 degrees at most: a 20-degree preset drew none)."""
+    on = session.render_array(effect, values, size=(128, 128)).astype(int)
+    off = session.render_array(effect, {**values, "creases": False}, size=(128, 128)).astype(int)
+    assert (np.abs(on - off).max(axis=2) > 16).mean() > 0.01

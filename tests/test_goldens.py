@@ -119,6 +119,64 @@ SWEEP = [(name, p.id, v) for name in sorted(EFFECTS) for p in EFFECTS[name].para
          for v in sweep_values(p)]
 
 
+#: (effect, parameter) -> why its sweep values may draw the default image (effect's default
+#: mesh, camera, time 0, 64x64), and which values; every other value that is not the default
+#: must change the image. Measured on llvmpipe 2026-12-15 (issue 14); a parameter that should
+#: change the default scene and stops doing so fails, a new parameter must earn its entry.
+_OFF = "acts only when a feature that is off by default is on"
+_ANIM = "animation only: the sweep renders at time 0"
+_HIDDEN = "colour of lines that the default scene does not draw"
+SAME_AS_DEFAULT: dict[tuple[str, str], tuple[str, tuple]] = {
+    ("ao-bake", "layers"): ("more peeling layers than the default mesh has depth", (6,)),
+    ("ao-bake", "bias"): ("the bias range's top end, no visible change at 64x64", (8.0,)),
+    ("ao-bake", "reference_rays"): ("the CPU reference is only shown in its own view", (16, 4096)),
+    ("ao-bake", "base_effect"): ("the default view shows AO alone", ("gloss", "marble", "wood")),
+    ("brick", "color_noise_frequency"): (_OFF + " (colour noise 0)", (0.1, 60.0)),
+    ("brick", "dirt_size"): (_OFF + " (dirt density 0)", (0.005, 0.6)),
+    ("brick", "edge_frequency"): (_OFF + " (edge amplitude 0)", (0.1, 40.0)),
+    ("displacement", "noise_octaves"): ("not visible at 64x64 in the default scene", (1, 8)),
+    ("displacement", "steps"): ("the default already converges", (64,)),
+    ("displacement", "refine"): ("the default already converges", (16,)),
+    ("displacement", "line_color"): (_HIDDEN, ((0.0, 0.0, 0.0), (1.0, 1.0, 1.0))),
+    ("fur", "wind_frequency"): (_ANIM, (0.0, 3.0)),
+    ("gloss", "mapping"): ("'auto' is 'uv' on a mesh with UVs (the sphere)", ("uv",)),
+    ("hedgehog", "length_unit"): ("equal to the default unit on the default mesh",
+                                  ("mesh_fraction",)),
+    ("hedgehog", "vertex_color"): (_HIDDEN, ((0.0, 0.0, 0.0), (1.0, 1.0, 1.0))),
+    ("hedgehog", "face_color"): (_HIDDEN, ((0.0, 0.0, 0.0), (1.0, 1.0, 1.0))),
+    ("hedgehog", "surface"): ("flat and the default shading agree on the default mesh",
+                              ("flat",)),
+    ("hedgehog", "toon_bands"): (_OFF + " (toon surface)", (1, 8)),
+    ("noise", "persistence"): (_OFF + " (fBm display)", (0.0, 1.0)),
+    ("noise", "lacunarity"): (_OFF + " (fBm display)", (1.0, 4.0)),
+    ("noise", "solo_octave"): (_OFF + " (octave view)", (10,)),
+    ("noise", "show_octaves"): (_OFF + " (octave graph)", (True,)),
+    ("noise", "line_width"): (_OFF + " (octave graph)", (0.5, 8.0)),
+    ("noise", "speed"): (_ANIM, (0.0, 2.0)),
+    ("shrink", "animate"): (_ANIM, (True,)),
+    ("shrink", "min_shrink"): (_ANIM, (0.0, 1.0)),
+    ("shrink", "speed"): (_ANIM, (0.0, 3.0)),
+    ("shrink", "smooth"): ("no visible change at 64x64 on the default mesh", (True,)),
+    ("silhouette", "toon_bands"): (_OFF + " (toon base shading)", (1, 8)),
+    ("silhouette", "depth_offset"): ("no visible change at 64x64 on the default mesh",
+                                     (0.0, 0.05)),
+    ("silhouette", "creases"): ("the default mesh is smooth: no edge is a crease", (True,)),
+    ("silhouette", "crease_angle"): (_OFF + " (creases)", (0.0, 180.0)),
+    ("silhouette", "crease_color"): (_HIDDEN, ((0.0, 0.0, 0.0), (1.0, 1.0, 1.0))),
+    ("silhouette", "boundaries"): ("the default mesh is closed: no boundary edges", (False,)),
+    ("silhouette", "boundary_color"): (_HIDDEN, ((0.0, 0.0, 0.0), (1.0, 1.0, 1.0))),
+    ("ssao", "orientation"): ("the reference ('truth') view only", ("normal",)),
+    ("ssao", "shape"): ("the reference ('truth') view only", ("sphere",)),
+    ("ssao", "coverage"): ("the reference ('truth') view only", ("spherical-cap",)),
+    ("ssao", "disk_radius_mode"): ("the reference ('truth') view only", ("fixed",)),
+    ("ssao", "disk_radius"): ("the reference ('truth') view only", (0.0, 2.0)),
+    ("ssao", "truth_rays"): ("the reference ('truth') view only", (16, 4096)),
+    ("ssao", "truth_scale"): ("the reference ('truth') view only", (0.05, 1.0)),
+    ("warped-noise", "speed"): (_ANIM, (0.0, 1.0)),
+}
+_DEFAULT_RENDERS: dict[str, np.ndarray] = {}
+
+
 @pytest.mark.parametrize("name,pid,value", SWEEP,
                          ids=[f"{n}.{pid}={v}" for n, pid, v in SWEEP])
 def test_parameter_extremes_render_sane_images(session, name, pid, value):
@@ -126,3 +184,12 @@ def test_parameter_extremes_render_sane_images(session, name, pid, value):
     img = session.render_array(name, {pid: value}, size=(64, 64))
     problems = sanity_problems(img, linear)
     assert not problems, f"{name} with {pid}={value}: " + "; ".join(problems)
+    param = EFFECTS[name].params[[p.id for p in EFFECTS[name].params].index(pid)]
+    if value == param.default or value in SAME_AS_DEFAULT.get((name, pid), ("", ()))[1]:
+        return
+    if name not in _DEFAULT_RENDERS:
+        _DEFAULT_RENDERS[name] = session.render_array(name, {}, size=(64, 64)).astype(np.int16)
+    changed = float((np.abs(img.astype(np.int16) - _DEFAULT_RENDERS[name]).max(axis=2) > 2).mean())
+    assert changed >= 0.002, (f"{name} with {pid}={value} draws the default image "
+                              f"({changed:.2%} of pixels changed): the parameter does nothing "
+                              "here (or say why in SAME_AS_DEFAULT)")

@@ -9,6 +9,7 @@ Widgets are found through the item rectangles the panels record, keyed by parame
 from __future__ import annotations
 
 import json
+import math
 import subprocess
 import sys
 from pathlib import Path
@@ -74,7 +75,13 @@ def ctrl_click(app: ShaderplayApp, x: float, y: float) -> None:
 def type_into(app: ShaderplayApp, pid: str, text: str, at: float = 0.5) -> None:
     """Ctrl+click the widget of ``pid`` (at a fraction of its width), select all, type, Enter."""
     keys = app.gui.events.keys
-    x1, y1, x2, y2 = app.panels.rects[pid]
+    for _ in range(40):  # scroll the panel until the slider is inside the window
+        x1, y1, x2, y2 = app.panels.rects[pid]
+        if 40 < y1 and y2 < app.wnd.size[1] - 40:
+            break
+        app.on_mouse_position_event(x1 + 3, min(max(y1, 100), app.wnd.size[1] - 100), 0, 0)
+        app.on_mouse_scroll_event(0, -1 if y2 >= app.wnd.size[1] - 40 else 1)
+        frames(app)
     ctrl_click(app, x1 + (x2 - x1) * at, (y1 + y2) / 2)
     assert app.gui.io.want_text_input, f"Ctrl+click on {pid} did not open text entry"
     app.on_key_event(keys.LEFT_CTRL, keys.ACTION_PRESS, mods())
@@ -122,6 +129,78 @@ def test_drag_on_slider_changes_parameter_and_pixels(fresh):
     # the drag started on a widget: the camera must not have moved
     default = app.live.effect.default_camera
     assert (app.state.scene.camera.yaw, app.state.scene.camera.pitch) == default[:2]
+
+
+@pytest.mark.parametrize("frac", [0.25, 0.5, 0.75])
+def test_log_slider_maps_position_logarithmically(fresh, frac):
+    """Pressing a log slider at a fraction of its width gives lo * (hi/lo)^fraction (a linear
+    mapping there gives lo + (hi - lo) * fraction: 10x off at the middle of [0.1, 40])."""
+    app = fresh
+    p = app.state.schema["edge_frequency"]
+    assert p.log
+    lo, hi = p.soft_min if p.soft_min is not None else p.min, p.soft_max
+    app.panels.force_open = True  # the Noise section
+    try:
+        frames(app, 2)
+        _drag_slider_to(app, "edge_frequency", frac)
+    finally:
+        app.panels.force_open = None
+    got = app.state.values["edge_frequency"]
+    t = math.log(got / lo) / math.log(hi / lo)  # the position the value sits at, log-mapped
+    assert t == pytest.approx(frac, abs=0.06), (got, t)
+
+
+def _drag_slider_to(app, pid: str, frac: float) -> None:
+    for _ in range(40):  # scroll the panel until the slider is inside the window
+        x1, y1, x2, y2 = app.panels.rects[pid]
+        if 40 < y1 and y2 < app.wnd.size[1] - 40:
+            break
+        app.on_mouse_position_event(x1 + 3, min(max(y1, 100), app.wnd.size[1] - 100), 0, 0)
+        app.on_mouse_scroll_event(0, -1 if y2 >= app.wnd.size[1] - 40 else 1)
+        frames(app)
+    cy = (y1 + y2) / 2
+    left = app.wnd.mouse.left
+    # imgui's grab: the value's position runs over the width less the grab's size
+    x = x1 + (x2 - x1) * frac
+    app.on_mouse_position_event(x1 + 3, cy, 0, 0)
+    frames(app)
+    app.on_mouse_press_event(x1 + 3, cy, left)
+    frames(app)
+    for i in range(1, 5):
+        app.on_mouse_drag_event(x1 + 3 + (x - x1 - 3) * i / 4, cy, 0, 0)
+        frames(app)
+    app.on_mouse_release_event(x, cy, left)
+    frames(app, 2)
+
+
+def test_symlink_loops_and_non_utf8_names_among_user_presets(fresh):
+    """They crashed the first frame (a loop) and imgui (an undecodable name): now they are left
+    out of the preset list, every other preset stays, and frames keep coming."""
+    import os
+
+    d = user_preset_dir("brick")
+    d.mkdir(parents=True, exist_ok=True)
+    made = [d / "loop-a.json", d / "loop-b.json", d / "dangling.json"]
+    os.symlink(d / "loop-b.json", made[0])
+    os.symlink(d / "loop-a.json", made[1])
+    os.symlink(d / "gone.json", made[2])
+    raw = os.path.join(os.fsencode(d), b"caf\xe9-\xff.json")
+    with open(raw, "w") as f:
+        f.write('{"effect": "brick", "schema": 1, "values": {}}')
+    good = d / "fine.json"
+    good.write_text('{"effect": "brick", "schema": 1, "values": {"specular": 0.9}}')
+    try:
+        fresh.state._presets_cache = None
+        names = [p.name for p in fresh.state.presets()]
+        assert "fine" in names and not {"loop-a", "loop-b", "dangling"} & set(names)
+        assert all(n.encode("utf-8") for n in names)
+        frames(fresh, 3)  # the preset combo draws every listed name
+        assert fresh.state.load_preset("fine") and fresh.state.values["specular"] == 0.9
+    finally:
+        for p in [*made, good]:
+            p.unlink()
+        os.unlink(raw)
+        fresh.state._presets_cache = None
 
 
 def test_ctrl_click_and_typing_sets_exact_value(fresh):
