@@ -181,7 +181,7 @@ def cmd_render(args) -> int:
     out = output_path(args.out or default_out, effect)
     session = Session(reg)
     rt = session.runtime(effect)
-    mesh = mesh or rt.effect.default_mesh
+    mesh = session.mesh_for(rt.effect, mesh)
     scene = scene or Scene(camera=Camera.of(rt.effect, session.mesh(mesh)))
     img = session.render_image(RenderRequest(effect, values, mesh, scene, size, time_s, msaa))
     meta = render_metadata(effect, args.preset if source is None else source.get("preset"),

@@ -119,6 +119,9 @@ class Effect:
     needs_adjacency: ClassVar[bool] = False
     #: the mesh and camera shown when the effect is opened without --mesh/--camera
     default_mesh: ClassVar[str] = "sphere"
+    #: False for an effect that never draws the scene's mesh (a 2D plot): --mesh is ignored,
+    #: with one message, and the default camera is not backed off for a mesh
+    draws_mesh: ClassVar[bool] = True
     #: orbit camera (yaw, pitch, distance) used when none is given (--camera, the GUI's reset)
     default_camera: ClassVar[tuple[float, float, float]] = (30.0, 20.0, 3.2)
     #: the effect changes with time (fur, animated noise): the window keeps redrawing

@@ -811,6 +811,8 @@ class Panels:
         st, h = self.host.state, self.host
         if not self._section("Mesh"):
             return
+        if not getattr(h.live.effect, "draws_mesh", True):
+            imgui.text_disabled("this effect draws no mesh")
         names = h.mesh_names()
         imgui.set_next_item_width(-_FLT_MIN_WIDTH)
         shown = st.mesh_name if st.mesh_name in names else Path(st.mesh_name).name

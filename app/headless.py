@@ -75,6 +75,7 @@ class Session:
         self.runtimes: dict[str, Any] = {}
         self.meshes: dict[str, Any] = {}
         self._dests: dict[tuple[int, int], Any] = {}  # 8-bit sRGB framebuffers by size
+        self._ignored_meshes: set[tuple[str, str]] = set()  # said once: "draws no mesh"
 
     def runtime(self, name: str) -> Any:
         """The effect's GL runtime, built on first use; compile errors raise."""
@@ -104,6 +105,18 @@ class Session:
             self.runtimes[name] = rt
         return self.runtimes[name]
 
+    def mesh_for(self, effect: Any, mesh: str | None) -> str:
+        """The mesh an effect renders with: ``mesh``, or its default; an effect that draws no
+        mesh ignores ``mesh`` (saying so once per effect and mesh)."""
+        if mesh and mesh != effect.default_mesh and not getattr(effect, "draws_mesh", True):
+            if (effect.name, mesh) not in self._ignored_meshes:
+                self._ignored_meshes.add((effect.name, mesh))
+                import logging
+                logging.getLogger("shaderplay").warning(
+                    "effect '%s' draws no mesh: --mesh %s is ignored.", effect.name, mesh)
+            return effect.default_mesh
+        return mesh or effect.default_mesh
+
     def mesh(self, name: str) -> Any:
         from shaderplay.meshes import get_mesh
 
@@ -132,7 +145,7 @@ class Session:
         rt = self.runtime(effect)
         vals = rt.schema.defaults()
         vals.update(values or {})
-        m = self.mesh(mesh or rt.effect.default_mesh)
+        m = self.mesh(self.mesh_for(rt.effect, mesh))
         _check_uvs(rt, m)
         dest = self._dest(size)
         from shaderplay.scene import Camera

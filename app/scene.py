@@ -79,7 +79,7 @@ class Camera:
         would not fit in view from there (a loaded model's corners reach past radius 1)."""
         yaw, pitch, dist = getattr(effect, "default_camera", (30.0, 20.0, 3.2))
         cam = cls(yaw=yaw, pitch=pitch, distance=dist)
-        if mesh is not None:
+        if mesh is not None and getattr(effect, "draws_mesh", True):
             cam.distance = max(dist, cam.fit_distance(mesh.positions))
         return cam
 

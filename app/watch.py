@@ -51,6 +51,10 @@ def run_watch(args: Any) -> int:
         preset_path = preset_path.resolve()
         live.extra_files.append(preset_path)
         live.watcher.set_paths(live.watch_files())
+    if args.mesh and not live.effect.draws_mesh:
+        _say(f"warning: effect '{args.effect}' draws no mesh: --mesh {args.mesh} is ignored.",
+             err=True)
+        args.mesh = None
     mesh = get_mesh(args.mesh or live.effect.default_mesh)
     scene = Scene(camera=Camera.parse(args.camera) if args.camera else Camera.of(live.effect, mesh))
     writer = _Writer(live, mesh, scene, size, args, out)

@@ -252,7 +252,11 @@ class ShaderplayApp(mglw.WindowConfig):
         self.viewport_px = (0, 0, 1, 1)
         self.last_frame_pixels: np.ndarray | None = None
         self.open_effect(self.opts.effect, self.opts.values, self.opts.preset, initial=True)
-        self.state.set_mesh(self.opts.mesh or self.live.effect.default_mesh)
+        mesh = self.opts.mesh
+        if mesh and not self.live.effect.draws_mesh:
+            self.state.info(f"effect '{self.live.name}' draws no mesh: --mesh {mesh} is ignored.")
+            mesh = None
+        self.state.set_mesh(mesh or self.live.effect.default_mesh)
         _join_gui_preload()
         from shaderplay.gui import Panels, setup_style
         from shaderplay.imgui_backend import ImguiLayer

@@ -362,3 +362,29 @@ def test_two_renders_byte_identical(session, name):
     a = session.render_array(name, {}, size=(64, 64), time=1.5)
     b = session.render_array(name, {}, size=(64, 64), time=1.5)
     assert np.array_equal(a, b)
+
+
+def test_rng_spectral_ignores_mesh_and_fills_the_frame(tmp_path):
+    """An effect that draws no mesh says so once for --mesh and renders exactly as without it;
+    the cube's corners fill the frame (within the 2D square's 92% margin)."""
+    import subprocess
+    import sys
+
+    from PIL import Image
+
+    root = ROOT
+    outs = []
+    for extra in ([], ["--mesh", "spot"]):
+        out = tmp_path / f"r{len(outs)}.png"
+        r = subprocess.run([sys.executable, "-m", "shaderplay.cli", "render", "rng-spectral",
+                            "--size", "200x160", "--out", str(out), *extra], cwd=root,
+                           capture_output=True, text=True, timeout=120)
+        assert r.returncode == 0, r.stderr
+        outs.append((np.asarray(Image.open(out).convert("RGB")), r.stderr))
+    (plain, quiet), (meshed, said) = outs
+    assert np.array_equal(plain, meshed)
+    assert quiet.strip() == ""
+    assert said.count("draws no mesh") == 1 and "--mesh spot is ignored" in said
+    fg = np.abs(plain.astype(int) - plain[0, 0]).sum(2) > 30
+    rows = np.flatnonzero(fg.any(1))
+    assert rows[-1] - rows[0] > 0.85 * 160 and rows[0] >= 0.03 * 160

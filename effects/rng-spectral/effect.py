@@ -42,6 +42,7 @@ class RngSpectral(Effect):
     title = "RNG spectral test"
     description = "Scatter plots of successive random numbers: RANDU's 15 planes, LCG, hash, PCG."
     default_mesh = "sphere"
+    draws_mesh = False  # a scatter plot: --mesh is ignored (and said so once)
     params = [
         Enum("generator", "randu", GENERATORS, group="Generator",
              help="randu: IBM's 65539 x mod 2^31; lcg: rand()'s 1103515245 x + 12345 mod 2^31; "
@@ -70,12 +71,20 @@ class RngSpectral(Effect):
     }
 
     def cloud_mvp(self, frame: Frame) -> np.ndarray:
-        """Cube [-1,1]^3 (half-size 0.55) through alignment, the camera view and orthographic."""
+        """Cube [-1,1]^3 through the alignment, the camera's view and an orthographic projection
+        that fits the cube's corners into 92% of the narrower side (the 2D square's margin) in
+        the current view; the camera's distance zooms relative to the default one."""
         aspect = frame.size[0] / frame.size[1]
-        model = np.diag([0.55, 0.55, 0.55, 1.0])
-        if frame.values["align_planes"]:
-            model = plane_alignment() @ model
-        return orthographic(frame.scene.camera, aspect) @ frame.view @ model
+        model = plane_alignment() if frame.values["align_planes"] else np.eye(4)
+        mv = frame.view @ model
+        corners = np.array([[x, y, z, 1.0] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)])
+        p = (mv @ corners.T).T[:, :2] - (mv @ np.array([0.0, 0.0, 0.0, 1.0]))[:2]
+        # NDC |x| = px / (h aspect), |y| = py / h must stay within the 2D view's 0.92 fit
+        fit = float(np.abs(p).max()) / (0.92 * min(aspect, 1.0))
+        zoom = frame.scene.camera.distance / self.default_camera[2]
+        cam = Camera(distance=fit * zoom / math.tan(math.radians(frame.scene.camera.fov) / 2),
+                     fov=frame.scene.camera.fov)
+        return orthographic(cam, aspect) @ mv
 
     def render(self, frame: Frame) -> None:
         """The frame outline, then the points, blended."""
