@@ -202,7 +202,7 @@ class EffectRuntime:
         self.errors: dict[str, ShaderError] = {}
         self.warnings: list[str] = []
         self._logged: set[str] = set()
-        self._sources: dict[str, tuple[Any, list[Path]]] = {}
+        self._sources: dict[str, list[Path]] = {}  # files of programs not built yet
         self.textures: dict[str, Any] = {}
         self.targets: dict[str, RenderTarget] = {}
         from shaderplay.bake import Bakes
@@ -249,8 +249,10 @@ class EffectRuntime:
                 continue
             marked.append(pname)
         self._pending.update(marked)
-        for pname in marked:
-            self._sources.pop(pname, None)
+        for pname in marked:  # a changed file may change what an unbuilt program includes
+            hit = self._sources.get(pname)
+            if only is None or hit is None or set(hit) & only:
+                self._sources.pop(pname, None)
         if eager is None:
             if self._drawn or self._drawn_last:
                 eager = self.drawn
@@ -263,10 +265,9 @@ class EffectRuntime:
         return BuildResult(not errors, errors, self.warnings)
 
     def _source_files(self, pname: str) -> list[Path]:
-        key = (pname, self.build_count, len(self.errors))
         hit = self._sources.get(pname)
-        if hit is not None and hit[0] == key:
-            return hit[1]
+        if hit is not None:
+            return hit
         spec = self.effect.programs[pname]
         files: list[Path] = []
         for stage in spec.stages().values():
@@ -275,7 +276,7 @@ class EffectRuntime:
             except (ShaderError, ValueError):
                 continue
             files.extend(f for f in pre.files if f not in files)
-        self._sources[pname] = (key, files)
+        self._sources[pname] = files
         return files
 
     def build_pending(self, limit: int | None = None) -> int:

@@ -13,13 +13,16 @@ each effect is not counted (one-time costs). Per edit:
   LiveEffect driven by a 60 Hz frame loop (update + render + glFinish per frame), as the window
   does; **longest frame** is the longest update+render+finish in that time (the freeze a user
   sees while the reload compiles on the GL thread).
+* **frame**: a frame without a reload (update + render + finish), for scale: ours includes one.
 * **floor**: the same preprocessed sources (again with a constant not compiled before), bare
   moderngl on the same context: ``ctx.program`` + one draw of the mesh (or the full-screen
-  triangle) into a half-float target + glFinish. The driver's own cost; ours minus floor is
+  triangle) into a half-float target like the renderer's output (multisampled as it is) +
+  glFinish. The driver's own cost; ours minus floor is
   what the host adds (median of the per-edit differences, measured back to back).
 * **watch**: ``shaderplay watch`` in a subprocess, file replaced -> PNG replaced.
 
-Wall clock; on a busy machine compare within a row (the floor is measured beside each edit).
+Wall clock, and the same spans in process CPU time (stable on a busy machine: the wall-clock
+columns then mostly measure waiting for a core).
 """
 
 from __future__ import annotations
@@ -102,19 +105,25 @@ def pick_file(runtime, folder: Path) -> tuple[str, Path]:
 class Floor:
     """Bare moderngl: compile the given sources, draw once, finish (same context, own objects)."""
 
-    def __init__(self, ctx, gpu_mesh, size: tuple[int, int]) -> None:
+    def __init__(self, ctx, gpu_mesh, size: tuple[int, int], samples: int = 1) -> None:
         self.ctx, self.gm, self.size = ctx, gpu_mesh, size
-        self.tex = ctx.texture(size, 4, dtype="f2")
-        self.depth = ctx.depth_texture(size)
+        # the same kind of target the effect draws into (the renderer's output: MSAA or not)
+        if samples > 1:
+            self.tex = ctx.renderbuffer(size, 4, samples=samples, dtype="f2")
+            self.depth = ctx.depth_renderbuffer(size, samples=samples)
+        else:
+            self.tex = ctx.texture(size, 4, dtype="f2")
+            self.depth = ctx.depth_texture(size)
         self.fbo = ctx.framebuffer([self.tex], self.depth)
         mesh = gpu_mesh.mesh
         self.adj = ctx.buffer(mesh.adjacency().astype("u4").tobytes())
 
-    def run(self, sources: dict[str, str]) -> float:
+    def run(self, sources: dict[str, str]) -> tuple[float, float]:
+        """(wall ms, process CPU ms) of compile + first draw + finish."""
         import moderngl
 
         ctx = self.ctx
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         prog = ctx.program(**{f"{s}_shader": t for s, t in sources.items()})
         gs = sources.get("geometry", "")
         fmt = {"in_position": "3f", "in_normal": "3f", "in_uv": "2f"}
@@ -139,10 +148,10 @@ class Floor:
         ctx.enable_only(moderngl.DEPTH_TEST | moderngl.PROGRAM_POINT_SIZE)
         vao.render(mode, vertices=count)
         ctx.finish()
-        ms = (time.perf_counter() - t0) * 1e3
+        ms, cpu = (time.perf_counter() - t0) * 1e3, (time.process_time() - c0) * 1e3
         vao.release()
         prog.release()
-        return ms
+        return ms, cpu
 
     def release(self) -> None:
         for o in (self.fbo, self.tex, self.depth, self.adj):
@@ -171,12 +180,20 @@ def in_process(name: str, src_folder: Path, base: Path, edits: int, size: tuple[
         live.update()
     ctx.finish()
     pname, path = pick_file(live.runtime, d)
-    floor = Floor(ctx, renderer.gpu_mesh(mesh), size)
+    floor = Floor(ctx, renderer.gpu_mesh(mesh), size, renderer.samples())
     good = path.read_text()
     period = 1.0 / fps
-    lat, longest, floors, builds = [], [], [], []
+    lat, longest, floors, builds, steady, cpu, floor_cpu = [], [], [], [], [], [], []
     for i in range(edits + 1):
+        for _ in range(3):  # a frame without a reload, for scale
+            t_f = time.perf_counter()
+            live.update()
+            live.render(fbo, mesh, scene, size)
+            ctx.finish()
+            steady.append((time.perf_counter() - t_f) * 1e3)
+            time.sleep(period)
         k = next(_K)
+        c_replace = time.process_time()
         t_replace = save_atomic(path, edited(good, path.suffix, k))
         next_frame, worst = time.perf_counter(), 0.0
         while True:
@@ -184,7 +201,7 @@ def in_process(name: str, src_folder: Path, base: Path, edits: int, size: tuple[
             ev = live.update()
             live.render(fbo, mesh, scene, size)
             ctx.finish()
-            t_done = time.perf_counter()
+            t_done, c_done = time.perf_counter(), time.process_time()
             worst = max(worst, t_done - t_f)
             if ev is not None:
                 if not ev.ok:
@@ -203,9 +220,11 @@ def in_process(name: str, src_folder: Path, base: Path, edits: int, size: tuple[
         k2 = next(_K)
         old = f"{1.0 - k * 1e-6:.7f}"
         sources = {s: t.replace(old, f"{1.0 - k2 * 1e-6:.7f}") for s, t in sources.items()}
-        f_ms = floor.run(sources)
+        f_ms, f_cpu = floor.run(sources)
         if i == 0:
             continue
+        cpu.append((c_done - c_replace) * 1e3)
+        floor_cpu.append(f_cpu)
         lat.append((t_done - t_replace) * 1e3)
         longest.append(worst * 1e3)
         floors.append(f_ms)
@@ -215,7 +234,7 @@ def in_process(name: str, src_folder: Path, base: Path, edits: int, size: tuple[
     fbo.release()
     rb.release()
     return {"file": f"{path.parent.name}/{path.name}", "program": pname, "lat": lat,
-            "floor": floors, "longest": longest, "build": builds}
+            "floor": floors, "longest": longest, "build": builds, "steady": steady[3:], "cpu": cpu, "floor_cpu": floor_cpu}
 
 
 # --- shaderplay watch ------------------------------------------------------------------------
@@ -290,8 +309,9 @@ def main() -> int:
     print(f"renderer: {get_context().info['GL_RENDERER']}; {os.cpu_count()} CPUs; load "
           f"{os.getloadavg()[0]:.1f}; {a.edits} edits per effect at {size[0]}x{size[1]}, "
           "every compile cold; medians in ms\n")
-    head = (f"{'effect':<13} {'file edited':<26} {'ours':>7} {'floor':>7} {'host+':>6} "
-            f"{'longest':>8} {'watch':>7} {'w p95':>7}")
+    head = (f"{'effect':<13} {'file edited':<30} {'ours':>6} {'floor':>6} {'o-f':>5} "
+            f"{'frame':>6} {'longest':>8} {'watch':>6} {'w p95':>6}   {'CPU: ours':>9} "
+            f"{'floor':>6} {'o-f':>5}")
     print(head)
     print("-" * len(head))
     rows = []
@@ -304,10 +324,13 @@ def main() -> int:
             continue
         w = [] if a.no_watch else external(name, folder, base, r["file"], a.edits, size)
         host = statistics.median(x - f for x, f in zip(r["lat"], r["floor"], strict=True))
-        wm = f"{statistics.median(w):7.0f} {pct(w, 0.95):7.0f}" if w else f"{'-':>7} {'-':>7}"
-        print(f"{name:<13} {r['file']:<26} {statistics.median(r['lat']):7.0f} "
-              f"{statistics.median(r['floor']):7.0f} {host:6.0f} "
-              f"{statistics.median(r['longest']):8.0f} {wm}", flush=True)
+        cpu_host = statistics.median(x - f for x, f in zip(r["cpu"], r["floor_cpu"], strict=True))
+        wm = f"{statistics.median(w):6.0f} {pct(w, 0.95):6.0f}" if w else f"{'-':>6} {'-':>6}"
+        print(f"{name:<13} {r['file']:<30} {statistics.median(r['lat']):6.0f} "
+              f"{statistics.median(r['floor']):6.0f} {host:5.0f} "
+              f"{statistics.median(r['steady']):6.0f} {statistics.median(r['longest']):8.0f} "
+              f"{wm}   {statistics.median(r['cpu']):9.0f} {statistics.median(r['floor_cpu']):6.0f} "
+              f"{cpu_host:5.0f}", flush=True)
         rows.append((name, r, w))
     if rows:
         allw = [statistics.median(w) for _, _, w in rows if w]
@@ -315,8 +338,11 @@ def main() -> int:
               f"floor {statistics.median(statistics.median(r['floor']) for _, r, _ in rows):.0f}"
               + (f", watch {statistics.median(allw):.0f}; slowest watch {max(allw):.0f}" if allw else ""))
     print("ours: file replaced -> first new frame finished (60 Hz loop); floor: bare compile + "
-          "first draw of the same sources; host+: median of ours - floor per edit; longest: "
-          "the longest frame meanwhile; watch: file replaced -> PNG replaced")
+          "first draw of the same sources; o-f: median of ours - floor per edit (what the host "
+          "adds, the rest of the frame included); frame: a frame without a reload; longest: "
+          "the longest frame while reloading; watch: file replaced -> PNG replaced; CPU: the same "
+          "spans in process CPU time (llvmpipe's threads included), which a busy machine does not "
+          "inflate")
     shutil.rmtree(base, ignore_errors=True)
     return 0
 
