@@ -361,3 +361,26 @@ def test_geometry_shaders_fit_the_guaranteed_output_limits() -> None:
         if maxv * comps > MAX_TOTAL or comps > MAX_PER_VERTEX or maxv > MAX_VERTICES:
             over.append(f"{label}: max_vertices {maxv} x {comps} components = {maxv * comps}")
     assert not over, "geometry shaders beyond the GL minimum limits: " + "; ".join(over)
+
+
+def test_hedgehog_every_auto_keeps_dense_meshes_readable(session) -> None:
+    """every = 0 (the default) draws about AUTO_LINES lines of each kind: every line on the
+    built-ins, every n-th on a dense mesh (the same pixels as choosing that n by hand)."""
+    import importlib.util
+
+    from shaderplay.meshes import sphere
+
+    spec = importlib.util.spec_from_file_location("hedgehog_fx",
+                                                  ROOT / "effects" / "hedgehog" / "effect.py")
+    fx = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(fx)
+    assert fx.auto_every(0, 4753) == 2 and fx.auto_every(0, 1200) == 1
+    assert fx.auto_every(0, 34834) == 12 and fx.auto_every(5, 34834) == 5
+    dense = sphere(160, 320)
+    session.meshes["dense-sphere"] = dense
+    n = fx.auto_every(0, dense.vertex_count)
+    assert n > 10
+    auto = session.render_array("hedgehog", {}, mesh="dense-sphere", size=(128, 128))
+    manual = session.render_array("hedgehog", {"every": n}, mesh="dense-sphere", size=(128, 128))
+    every1 = session.render_array("hedgehog", {"every": 1}, mesh="dense-sphere", size=(128, 128))
+    assert np.array_equal(auto, manual) and not np.array_equal(auto, every1)

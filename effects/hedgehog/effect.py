@@ -6,6 +6,14 @@ from __future__ import annotations
 from shaderplay import Bool, Color, Effect, Enum, Float, Int, Program
 
 SURFACES = ("phong", "toon", "flat", "normals", "fill")
+#: every = 0 (auto) draws about this many lines of each kind: readable on any mesh density
+AUTO_LINES = 3000
+
+
+def auto_every(every: int, count: int) -> int:
+    """The n of 'every n-th' for ``count`` vertices or faces: ``every``, or for 0 about
+    AUTO_LINES lines."""
+    return int(every) if every > 0 else max(1, round(count / AUTO_LINES))
 
 
 def _programs() -> dict[str, Program]:
@@ -36,8 +44,10 @@ class Hedgehog(Effect):
                   "radius (u_mesh_radius)."),
         Float("thickness", 1.25, min=0.0, max=16.0, soft_max=6.0, step=0.25, group="Lines",
               help="Line width in pixels."),
-        Int("every", 1, min=1, max=1000, soft_max=64, log=True, group="Lines",
-            help="Draw every n-th vertex / face only (dense meshes)."),
+        Int("every", 0, min=0, max=1000, soft_max=64, group="Lines",
+            help="Draw every n-th vertex / face only; 0: auto, about "
+                 f"{AUTO_LINES:,} lines of each kind whatever the mesh's density (1 on the "
+                 "built-ins, ~12 on a 35k-vertex scan such as the bunny)."),
         Enum("color_mode", "direction", ("direction", "fixed", "agreement"), group="Colour",
              help="direction: the normal as RGB; fixed: the colours below; agreement: face "
                   "lines red where the vertex normals point against the winding (orange: more "
@@ -62,7 +72,10 @@ class Hedgehog(Effect):
         frame.clear()
         if v["show_surface"]:
             frame.draw_mesh("surface", uniforms={"u_surface_mode": SURFACES.index(v["surface"])})
+        m = frame.mesh.mesh
         if v["normals"] in ("vertex", "both"):
-            frame.draw_mesh("vertex_lines", mode="points", blend=True)
+            frame.draw_mesh("vertex_lines", mode="points", blend=True,
+                            uniforms={"u_every": auto_every(v["every"], m.vertex_count)})
         if v["normals"] in ("face", "both"):
-            frame.draw_mesh("face_lines", mode="triangles", blend=True)
+            frame.draw_mesh("face_lines", mode="triangles", blend=True,
+                            uniforms={"u_every": auto_every(v["every"], m.face_count)})
