@@ -597,8 +597,8 @@ class Panels:
         n_lines = sum(3 + (1 if e.traceback else 0) for e in errors)
         height = min(300.0, imgui.get_text_line_height_with_spacing() * (n_lines + 1) + 14)
         imgui.begin_child("##errors", imgui.ImVec2(0, height), int(imgui.ChildFlags_.borders))
-        imgui.text_colored(ERROR, f"{icon('warn', '!')}  {len(errors)} error(s) - the last "
-                                  "good version keeps running")
+        imgui.text_colored(ERROR, f"{icon('warn', '!')}  {len(errors)} error(s) - "
+                                  + self._keeps_running())
         for i, e in enumerate(errors):
             imgui.push_id(i)
             imgui.push_text_wrap_pos(0.0)
@@ -1049,6 +1049,13 @@ class Panels:
                 imgui.pop_text_wrap_pos()
             imgui.end()
 
+    def _keeps_running(self) -> str:
+        """What the viewport shows while there are errors."""
+        live = getattr(self.host, "live", None)
+        if live is not None and not getattr(live, "ever_rendered", True):
+            return "no good version of this effect exists yet: fix it and save"
+        return "the last good version keeps running"
+
     def _error_strip(self, x: float, y: float, w: float) -> float:
         """A red strip across the top of the viewport naming the first error; returns its height."""
         errors = self.host.effect_errors()
@@ -1060,10 +1067,11 @@ class Panels:
         if e.source_line:
             lines.append(f"{e.line:>5} | {e.source_line.strip()}")
         more = len(errors) - 1
-        tail = "the last good version keeps running"
+        tail = self._keeps_running()
         if more:
             tail = f"(+{more} more)  " + tail
         self.overlay_lines = lines
+        self.overlay_tail = tail
         imgui.set_next_window_pos(imgui.ImVec2(x, y))
         imgui.set_next_window_size(imgui.ImVec2(w, 0))
         imgui.push_style_color(imgui.Col_.window_bg, imgui.ImVec4(0.55, 0.07, 0.07, 0.88))

@@ -466,6 +466,8 @@ class LiveEffect:
         #: id(compile error) -> (error, located ReloadError), see errors
         self._located: dict[int, tuple[Any, ReloadError]] = {}
         self._render_error: ReloadError | None = None
+        #: a frame of this effect has rendered: a good version exists to keep running
+        self.ever_rendered = False
         self._fallback: tuple[Any, dict[str, Any]] | None = None
         self._texture_files: dict[Path, list[str]] = {}
         #: more files to watch (``watch --preset`` adds the preset it reads)
@@ -733,6 +735,7 @@ class LiveEffect:
         if self._fallback is not None:
             self._release_fallback()
         self._render_error = None
+        self.ever_rendered = True
         self._track_files()
         return True
 

@@ -87,7 +87,9 @@ def run_watch(args: Any) -> int:
                 if args.max_reloads and reloads >= args.max_reloads:
                     break
                 continue
-            ok = not ev.errors and writer.write()
+            # live.errors after the write: a new effect.py whose render() raises was swapped
+            # back out (the old one drew the image), which is an error, not a reload
+            ok = not ev.errors and writer.write() and not live.errors
             if ok:
                 started = ev.detected_at or writer.t_start
                 ms = (time.perf_counter() - started) * 1e3

@@ -1,0 +1,1 @@
+"""The rim-light plugin package (shaderplay loads ./effect.py from this folder)."""
