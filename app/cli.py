@@ -104,6 +104,22 @@ def _add_sweep_parsers(sub) -> None:
     add_gallery_arguments(p)
 
 
+def _declarations(cls) -> dict:
+    """What ``list --json`` reports of an effect besides its parameters: the programs' stages,
+    the render targets (cube maps, layers, formats) and the cached bakes."""
+    return {
+        "programs": {n: p.stages() for n, p in cls.programs.items()},
+        "targets": [{"name": t.name, "components": t.components, "dtype": t.dtype,
+                     "count": t.count, "depth": t.depth, "layers": t.layers,
+                     "cube": getattr(t, "cube", False),
+                     "size": list(t.size) if t.size else None, "scale": t.scale}
+                    for t in cls.targets],
+        "bakes": [{"name": b.name, "params": list(b.params), "attribute": b.attribute,
+                   "version": b.version} for b in getattr(cls, "bakes", [])],
+        "animated": bool(cls.animated), "default_mesh": cls.default_mesh,
+    }
+
+
 def cmd_list(args) -> int:
     from shaderplay.params import Schema
     from shaderplay.registry import discover
@@ -120,7 +136,7 @@ def cmd_list(args) -> int:
                 continue
             out.append({"name": name, "title": cls.title, "description": cls.description,
                         "folder": str(e.folder), "origin": e.origin,
-                        "params": Schema(cls.params).to_json()})
+                        "params": Schema(cls.params).to_json(), **_declarations(cls)})
         print(json.dumps({"effects": out, "problems": reg.problems}, indent=2))
         return 0
     width = max((len(n) for n in loaded), default=10)

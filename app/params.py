@@ -286,6 +286,8 @@ class Param:
         }
         if self.choices:
             d["choices"] = list(self.choices)
+        if self.extra.get("host_only"):
+            d["host_only"] = True   # read by the effect's Python (or a bake), not a uniform
         return d
 
 

@@ -12,10 +12,10 @@
 from __future__ import annotations
 
 import logging
-from collections.abc import Callable, Hashable, Mapping
+from collections.abc import Callable, Hashable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any, Union
 
 import numpy as np
 from shaderplay import drawstate
@@ -27,6 +27,13 @@ from shaderplay.params import Schema
 from shaderplay.resources import ResourceCache, Sampler
 from shaderplay.scene import Scene, gl_bytes
 from shaderplay.shaders import GLSL_DIR, ProgramBuild, ShaderError, build_program, preprocess
+
+if TYPE_CHECKING:  # pragma: no cover
+    import moderngl
+
+#: anything a sampler can be bound to: textures from files/arrays, targets' attachments, cubes
+TextureLike = Union["moderngl.Texture", "moderngl.TextureArray", "moderngl.Texture3D",
+                    "moderngl.TextureCube"]
 
 log = logging.getLogger("shaderplay")
 
@@ -481,8 +488,9 @@ class Frame:
 
     # --- resources -----------------------------------------------------------------------
     def program(self, name: str, uniforms: Mapping[str, Any] | None = None,
-                textures: Mapping[str, Any] | None = None,
-                buffers: Mapping[str, Any] | None = None) -> Any:
+                textures: Mapping[str, TextureLike] | None = None,
+                buffers: Mapping[str, moderngl.Buffer] | None = None
+                ) -> moderngl.Program | moderngl.ComputeShader:
         """The effect's program ``name`` with standard, parameter and given uniforms set, the
         parameter textures and ``textures`` bound to units, ``buffers`` bound to their blocks."""
         try:
@@ -521,24 +529,24 @@ class Frame:
         """One of the effect's declared :class:`Target` s, sized for this frame."""
         return self.runtime.target(name, self.size)
 
-    def texture(self, name: str) -> Any:
+    def texture(self, name: str) -> moderngl.Texture:
         """A texture file of the effect's folder or ``assets/`` (8-bit, 16-bit or float,
         loaded at its full precision as linear data, upright), loaded once."""
         return self.runtime.texture(name)
 
-    def bake(self, name: str) -> Any:
+    def bake(self, name: str) -> np.ndarray | dict[str, np.ndarray] | None:
         """The result of the effect's :class:`~shaderplay.effect.Bake` ``name`` for this mesh
         and the bake's listed values (see :mod:`shaderplay.bake`): headless it is computed (or
         loaded from the cache) before this returns; in the window it is None until done."""
         return self.runtime.bakes.get(self, name)
 
-    def cubemap(self, source: Any, size: int = 256) -> Any:
+    def cubemap(self, source: str | Sequence[str], size: int = 256) -> moderngl.TextureCube:
         """An environment cube map: "sky" | "studio" | "checker" | an equirectangular image |
         six face images (+X -X +Y -Y +Z -Z); cached, released with the effect (app/cubemaps.py)."""
         from shaderplay.cubemaps import environment
         return environment(self.runtime, source, size)
 
-    def cube_views(self, center: Any = (0.0, 0.0, 0.0), near: float = 0.05,
+    def cube_views(self, center: Sequence[float] = (0.0, 0.0, 0.0), near: float = 0.05,
                    far: float = 50.0) -> tuple[list[np.ndarray], np.ndarray]:
         """Six view matrices out of ``center`` (+X -X +Y -Y +Z -Z) and their 90° projection."""
         from shaderplay.cubemaps import cube_views
@@ -546,7 +554,7 @@ class Frame:
 
     def texture_from_array(self, key: str, data: np.ndarray | Callable[[], np.ndarray], *,
                            kind: str = "2d", sampler: Sampler | None = None,
-                           version: Hashable = None, per_mesh: bool = False) -> Any:
+                           version: Hashable = None, per_mesh: bool = False) -> TextureLike:
         """A host-owned texture made from ``data`` (an array, or a callable returning one, called
         only when the texture is (re)built). ``kind``: ``2d`` (H, W[, C]), ``2d_array`` and ``3d``
         (L, H, W[, C]), ``cube`` (6, S, S[, C], faces +X -X +Y -Y +Z -Z). uint8 and uint16 are
@@ -556,13 +564,13 @@ class Frame:
         return self.runtime.resources.texture(key, data, kind, sampler or Sampler(), version, mk)
 
     def buffer(self, key: str, data: np.ndarray | Callable[[], np.ndarray], *,
-               version: Hashable = None, per_mesh: bool = False) -> Any:
+               version: Hashable = None, per_mesh: bool = False) -> moderngl.Buffer:
         """A host-owned GPU buffer with ``data``'s bytes (uniform or storage block contents;
         the std140/std430 layout is the caller's), bound by block name with ``buffers=``."""
         mk = self.mesh_data.key if per_mesh else None
         return self.runtime.resources.buffer(key, data, version, mk)
 
-    def set_attribute(self, name: str, array: Any, per: str = "vertex") -> None:
+    def set_attribute(self, name: str, array: np.ndarray, per: str = "vertex") -> None:
         """Attach a per-vertex (or per-face) array to the current mesh as input ``name``."""
         self.mesh_data.set_attribute(name, array, per)
 
@@ -612,8 +620,8 @@ class Frame:
 
     def draw_mesh(self, program: str, target: RenderTarget | None = None, mode: str = "triangles",
                   uniforms: Mapping[str, Any] | None = None,
-                  textures: Mapping[str, Any] | None = None,
-                  buffers: Mapping[str, Any] | None = None, instances: int = 1,
+                  textures: Mapping[str, TextureLike] | None = None,
+                  buffers: Mapping[str, moderngl.Buffer] | None = None, instances: int = 1,
                   stride: int = 1, **state: Any) -> None:
         """Draw the scene's mesh with one of the effect's programs.
 
@@ -691,8 +699,8 @@ class Frame:
 
     def draw_fullscreen(self, program: str, target: RenderTarget | None = None,
                         uniforms: Mapping[str, Any] | None = None,
-                        textures: Mapping[str, Any] | None = None,
-                        buffers: Mapping[str, Any] | None = None, **state: Any) -> None:
+                        textures: Mapping[str, TextureLike] | None = None,
+                        buffers: Mapping[str, moderngl.Buffer] | None = None, **state: Any) -> None:
         """One full-screen triangle (the vertex shader makes it from gl_VertexID); no depth
         test unless ``depth_test=True``."""
         prog = self.program(program, uniforms, textures, buffers)
@@ -704,8 +712,8 @@ class Frame:
 
     def draw_points(self, program: str, count: int, target: RenderTarget | None = None,
                     uniforms: Mapping[str, Any] | None = None,
-                    textures: Mapping[str, Any] | None = None,
-                    buffers: Mapping[str, Any] | None = None, **state: Any) -> None:
+                    textures: Mapping[str, TextureLike] | None = None,
+                    buffers: Mapping[str, moderngl.Buffer] | None = None, **state: Any) -> None:
         """``count`` attribute-less points (positions computed from gl_VertexID)."""
         import moderngl
 
@@ -719,8 +727,8 @@ class Frame:
     def draw_vertices(self, program: str, count: int, mode: str = "triangles",
                       target: RenderTarget | None = None,
                       uniforms: Mapping[str, Any] | None = None,
-                      textures: Mapping[str, Any] | None = None,
-                      buffers: Mapping[str, Any] | None = None, instances: int = 1,
+                      textures: Mapping[str, TextureLike] | None = None,
+                      buffers: Mapping[str, moderngl.Buffer] | None = None, instances: int = 1,
                       **state: Any) -> None:
         """``count`` attribute-less vertices as ``mode`` primitives (``triangles``, ``lines``,
         ``points``): the vertex shader makes them from gl_VertexID (and gl_InstanceID)."""
@@ -739,8 +747,8 @@ class Frame:
 
     def dispatch(self, program: str, groups: tuple[int, int, int] | int,
                  uniforms: Mapping[str, Any] | None = None,
-                 textures: Mapping[str, Any] | None = None,
-                 buffers: Mapping[str, Any] | None = None) -> None:
+                 textures: Mapping[str, TextureLike] | None = None,
+                 buffers: Mapping[str, moderngl.Buffer] | None = None) -> None:
         """Run a compute program (``Program(compute=...)``) over ``groups`` work groups, then
         make its writes visible to everything after it (a full memory barrier)."""
         prog = self.program(program, uniforms, textures, buffers)
