@@ -266,13 +266,15 @@ class Bakes:
 
     def _job_frame(self, frame: Any) -> Any:
         from shaderplay.effect import Target
-        from shaderplay.renderer import Frame, make_target
+        from shaderplay.targets import make_target
 
         if self._scratch is None:
             self._scratch = make_target(frame.ctx, Target("__bake__", components=4, dtype="f4"),
                                         self.SCRATCH_SIZE)
-        return Frame(frame.renderer, self.runtime, dict(frame.values), frame.mesh, frame.scene,
-                     self.SCRATCH_SIZE, 0.0, self._scratch)
+        # a Frame like the one drawing, onto the scratch output (type(frame): no import of the
+        # renderer, which sits above this module)
+        return type(frame)(frame.renderer, self.runtime, dict(frame.values), frame.mesh,
+                           frame.scene, self.SCRATCH_SIZE, 0.0, self._scratch)
 
     def _step(self, st: BakeState) -> None:
         """One chunk of a running bake."""

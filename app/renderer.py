@@ -27,6 +27,7 @@ from shaderplay.params import Schema
 from shaderplay.resources import ResourceCache, Sampler
 from shaderplay.scene import Scene, gl_bytes
 from shaderplay.shaders import GLSL_DIR, ProgramBuild, ShaderError, build_program, preprocess
+from shaderplay.targets import RenderTarget, make_target  # noqa: F401  (part of this API)
 
 if TYPE_CHECKING:  # pragma: no cover
     import moderngl
@@ -104,53 +105,6 @@ class GpuMesh:
         for b in [*self.vbos.values(), self.ibo, self.ibo_adj]:
             if b is not None:
                 b.release()
-
-
-@dataclass
-class RenderTarget:
-    """GL objects of one :class:`Target` at one size."""
-
-    spec: Target
-    size: tuple[int, int]
-    colors: list[Any]
-    depth: Any
-    fbo: Any
-
-    @property
-    def color(self) -> Any:
-        return self.colors[0] if self.colors else None
-
-    def release(self) -> None:
-        self.fbo.release()
-        for t in [*self.colors, self.depth]:
-            if t is not None:
-                t.release()
-
-
-def make_target(ctx: Any, spec: Target, size: tuple[int, int]) -> RenderTarget:
-    """Allocate a target's textures and framebuffer."""
-    if spec.cube or (spec.layers and spec.depth):  # raw-GL framebuffers (app/cubemaps.py)
-        from shaderplay.cubemaps import make_layered_target
-        return make_layered_target(ctx, spec, size)
-    w, h = size
-    colors = []
-    for _ in range(spec.count):
-        if spec.layers:
-            tex = ctx.texture_array((w, h, spec.layers), spec.components, dtype=spec.dtype)
-        else:
-            tex = ctx.texture((w, h), spec.components, dtype=spec.dtype)
-        if spec.filter == "nearest":
-            import moderngl
-            tex.filter = (moderngl.NEAREST, moderngl.NEAREST)
-        tex.repeat_x = tex.repeat_y = False
-        colors.append(tex)
-    depth = None
-    if spec.depth:
-        depth = ctx.depth_texture((w, h))
-        depth.compare_func = ""  # sample raw depth, not a comparison
-        depth.repeat_x = depth.repeat_y = False
-    fbo = ctx.framebuffer(color_attachments=colors, depth_attachment=depth)
-    return RenderTarget(spec, (w, h), colors, depth, fbo)
 
 
 @dataclass

@@ -108,7 +108,7 @@ def test_compute_program_writes_a_buffer(fx):
 # --- per-draw state ---------------------------------------------------------------------------
 def state_image(fx, state):
     img = fx.render_array("apiprobe", {"case": "state", "state": state}, size=(30, 10),
-                          linear=True)
+                          linear=True, msaa=0)
     # three columns: A only (left third), A and B (middle), B only (right third)
     return [tuple(np.round(img[5, x], 2)) for x in (3, 15, 26)]
 
@@ -174,7 +174,7 @@ def test_bad_state_is_a_located_error(fx, tmp_path):
 # --- extra vertex data -------------------------------------------------------------------
 def test_per_vertex_and_per_face_attributes(fx):
     img = fx.render_array("apiprobe", {"case": "attrs"}, mesh="plane", size=(64, 64),
-                          linear=True)
+                          linear=True, msaa=0)   # single-sample: no edge blends of face ids
     mesh = fx.mesh("plane")
     inside = img[..., 2] > 0.5
     seed, face = img[..., 0][inside], img[..., 1][inside]
@@ -213,7 +213,8 @@ def test_wrong_attribute_shape_is_a_clear_error(fx):
 # --- screen-space uniforms ------------------------------------------------------------------
 def test_depth_reconstruction_matches_the_true_view_position(fx):
     cam = Scene(camera=Camera(yaw=20, pitch=35, distance=3))
-    fx.render_array("apiprobe", {"case": "screen"}, mesh="sphere", scene=cam, size=(64, 64))
+    fx.render_array("apiprobe", {"case": "screen"}, mesh="sphere", scene=cam, size=(64, 64),
+                    msaa=0)
     raw = fx.renderer.output_target((64, 64)).color.read()
     out = np.frombuffer(raw, np.float16).reshape(64, 64, 4).astype(np.float32)
     rt = fx.runtime("apiprobe")
