@@ -3,6 +3,7 @@
     python benchmarks/bench_ao.py bake [--meshes spot stanford-bunny fandisk] [--directions 128]
     python benchmarks/bench_ao.py ssao [--size 1280x720] [--frames 5]
     python benchmarks/bench_ao.py window [--mesh stanford-bunny]
+    python benchmarks/bench_ao.py analytic
 
 ``bake``: per mesh, the 1,024-ray Embree reference (cached under $XDG_CACHE_HOME/shaderplay/
 ao-ref), the GPU bake (``ao-bake``, depth peeling) with its MAE/bias against it, Embree at
@@ -188,6 +189,41 @@ def bench_window(args) -> None:
     wnd.destroy()
 
 
+def bench_analytic(args) -> None:
+    """A at the analytic scenes' probes: exact, Embree (4,096 rays), GPU bake, SSAO 1 and 2."""
+    from shaderplay.ao_ref import ambient_occlusion
+    from shaderplay.headless import Session
+    from shaderplay.meshes import ao_probe
+    from shaderplay.scene import Camera, Scene
+
+    s = Session()
+    print(f"{'scene':13} {'exact':>6} {'embree':>7} {'GPU bake':>9} {'SSAO 1':>7} {'SSAO 2':>7}")
+    for name in ("plane", "sphere-floor", "wall-foot", "box-corner"):
+        m, i, exact, feeler = ao_probe(name)
+        s.meshes[name] = m
+        ref = ambient_occlusion(m.positions[i:i + 1], m.normals[i:i + 1], m.positions, m.faces,
+                                rays=4096, feeler=feeler)[0]
+        s.render_array("ao-bake", {"view": "ao", "feeler": feeler, "directions": 512},
+                       mesh=name, size=(32, 32))
+        gpu = s.runtime("ao-bake").bakes.states["ao"].result[i]
+        p = m.positions[i].astype(np.float64)
+        cam = Camera(yaw=60.0, pitch=40.0, distance=2.0, target=tuple(p))
+        out = []
+        for method in ("1", "2"):
+            size = (128, 128)
+            s.render_array("ssao", {"view": "ao", "method": method, "radius": min(feeler, 0.5),
+                                    "samples": 32}, mesh=name, scene=Scene(camera=cam),
+                           size=size)
+            tgt = s.runtime("ssao").targets["ao"]
+            a = np.frombuffer(tgt.color.read(), np.float32).reshape(size[1], size[0])
+            q = cam.projection(1.0) @ cam.view() @ np.append(p + [0.01, 0.0, 0.01], 1.0)
+            x = int((q[0] / q[3] * 0.5 + 0.5) * size[0])
+            y = int((q[1] / q[3] * 0.5 + 0.5) * size[1])
+            out.append(float(a[y, x]))
+        print(f"{name:13} {exact:6.3f} {ref:7.3f} {gpu:9.3f} {out[0]:7.3f} {out[1]:7.3f}")
+    print("(SSAO with R = min(feeler, 0.5): it sees only what the camera sees within R)")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     sub = ap.add_subparsers(dest="cmd", required=True)
@@ -202,8 +238,10 @@ def main() -> None:
     w = sub.add_parser("window")
     w.add_argument("--mesh", default="stanford-bunny")
     w.add_argument("--directions", type=int, default=128)
+    sub.add_parser("analytic")
     args = ap.parse_args()
-    {"bake": bench_bake, "ssao": bench_ssao, "window": bench_window}[args.cmd](args)
+    {"bake": bench_bake, "ssao": bench_ssao, "window": bench_window,
+     "analytic": bench_analytic}[args.cmd](args)
 
 
 if __name__ == "__main__":

@@ -42,7 +42,7 @@ def test_gpu_bake_matches_the_analytic_answer(session, name):
 
 def test_gpu_bake_matches_1024_embree_rays_on_spot(session):
     path = str(shared_model("spot.obj"))
-    st = bake(session, path, feeler=0.5)
+    st = bake(session, path, feeler=0.5, directions=128)
     ref = mesh_ao(session.mesh(path), rays=1024, feeler=0.5, seed=3)
     mae = float(np.abs(st.result - ref).mean())
     assert mae <= 0.03, mae

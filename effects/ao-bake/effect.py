@@ -103,7 +103,7 @@ class AoBake(Effect):
 
     # --- the GPU bake ----------------------------------------------------------------------
     def bake_ao(self, job):
-        """Depth peeling from ``directions`` directions; yields after each direction."""
+        """Depth peeling from ``directions`` directions; yields after every mesh draw."""
         f, mesh, v = job.frame, job.mesh, job.values
         if mesh.vertex_count > ACC_W * ACC_W:
             raise ValueError(f"ao-bake handles up to {ACC_W * ACC_W} vertices, the mesh has "
@@ -131,6 +131,8 @@ class AoBake(Effect):
                 f.clear(pt, color=(1, 1, 1, 1))
                 f.draw_mesh("peel", target=pt, uniforms={"u_dir_mvp": m, "u_first": int(k == 0)},
                             textures={"t_prev": peels[k - 1].color if k else pt.color})
+                # one mesh draw a chunk: the window gets a frame in between
+                yield (i + (k + 1) / (len(peels) + 1)) / len(dirs)
             f.draw_mesh("gather", target=acc[1 - src], mode="points", depth_test=False,
                         uniforms={**common, "u_dir_mvp": m, "u_dir": tuple(map(float, d))},
                         textures={**layer_tex, "t_acc": acc[src].color})
