@@ -539,10 +539,18 @@ class LiveEffect:
     def enabled(self, value: bool) -> None:
         self._enabled = bool(value)
 
+    def _python_files(self) -> list[Path]:
+        """effect.py and the plugin's other modules beside it (a plugin folder is a package)."""
+        try:
+            extra = sorted(p for p in self.folder.glob("*.py") if p.name != "effect.py")
+        except OSError:
+            extra = []
+        return [self.effect_py, *extra]
+
     def watch_files(self) -> list[Path]:
         """Every file the effect depends on: shaders + includes, effect.py, presets, textures."""
         files = [Path(p).resolve() for p in self.runtime.files]
-        files.append(self.effect_py)
+        files.extend(self._python_files())
         presets = self.folder / "presets"
         if presets.is_dir():
             for p in sorted(presets.glob("*.json")):
@@ -616,7 +624,8 @@ class LiveEffect:
         # whatever made the last render raise (a corrupt texture, say) may be fixed now: the
         # next render says (a stale render error would block that render forever)
         self._render_error = None
-        plugin = changed is None or self.effect_py in changed
+        # effect.py or one of the helper modules it imports from its folder (`from .x import`)
+        plugin = changed is None or any(p in changed for p in self._python_files())
         programs: list[str] = []
         if plugin:
             programs = self._reload_plugin(notes)

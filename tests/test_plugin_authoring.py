@@ -204,3 +204,42 @@ def test_an_installed_wheel_claims_no_generic_top_level_names(tmp_path):
     assert "shaderplay/glsl/depth.glsl" in names
     assert any(n.startswith("shaderplay/_assets/") for n in names)
     assert not any("__pycache__" in n for n in names)
+
+
+def test_editing_a_helper_module_reloads_the_plugin(tmp_path, session):
+    """A plugin's own helper module (imported with `from .tint import TINT`) is watched like
+    effect.py: saving it re-imports the plugin and the next frame shows the change."""
+    from shaderplay.registry import discover
+    from shaderplay.reload import LiveEffect, Snapshot
+
+    d = tmp_path / "fx" / "tinted"
+    d.mkdir(parents=True)
+    (d / "tint.py").write_text("TINT = (1.0, 0.0, 0.0)\n")
+    (d / "effect.py").write_text(
+        "from shaderplay import Effect, Program\n\nfrom .tint import TINT\n\n\n"
+        "class Tinted(Effect):\n"
+        "    programs = {'main': Program('fullscreen.vert', 'tint.frag')}\n\n"
+        "    def render(self, frame):\n"
+        "        frame.draw_fullscreen('main', uniforms={'u_tint': TINT})\n")
+    (d / "tint.frag").write_text("#version 410 core\nuniform vec3 u_tint;\nout vec4 f;\n"
+                                 "void main() { f = vec4(u_tint, 1.0); }\n")
+    reg = discover([d.parent], entry_points=False)
+    live = LiveEffect(session.renderer, "tinted", reg.entry("tinted").folder, {}, poll=True,
+                      cls=reg.load("tinted"))
+    snap = Snapshot(live, session.mesh("sphere"), size=(8, 8))
+    try:
+        assert tuple(snap.render()[4, 4]) == (255, 0, 0)
+        assert (d / "tint.py").resolve() in [p.resolve() for p in live.watcher.paths]
+        time.sleep(0.05)
+        tmp = d / ".tint.py.tmp"
+        tmp.write_text("TINT = (0.0, 0.0, 1.0)\n")
+        os.replace(tmp, d / "tint.py")
+        deadline = time.perf_counter() + 10
+        ev = None
+        while ev is None and time.perf_counter() < deadline:
+            ev = live.wait(timeout=0.2)
+        assert ev is not None and not ev.errors
+        assert tuple(snap.render()[4, 4]) == (0, 0, 255)
+    finally:
+        snap.release()
+        live.close()
