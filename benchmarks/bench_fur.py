@@ -63,19 +63,23 @@ def main() -> None:
     print(header)
     print("-" * len(header))
 
-    def row(label: str, fn: Callable[[], None]) -> float:
+    def row(label: str, fn: Callable[[], None]) -> tuple[float, float]:
         ms, ref, ratio = interleaved(fn, phong, args.frames)
         print(f"{label:<28} {ms:9.2f} {ref:9.2f} {ratio:8.2f}")
-        return ms
+        return ms, ratio
 
-    costs = [row(f"shells {n:>2} (no fins)", effect("fur", shells=n, fins=False))
-             for n in SHELLS]
+    costs = np.array([row(f"shells {n:>2} (no fins)", effect("fur", shells=n, fins=False))
+                      for n in SHELLS])
     row("shells 16 + fins", effect("fur", shells=16))
     fins = row("fins alone (show=fins)", effect("fur", show="fins"))
     sil = row("silhouette alone", effect("silhouette"))
-    slope, intercept, r2 = fit_line(np.array(SHELLS, float), np.array(costs))
+    n = np.array(SHELLS, float)
+    slope, intercept, r2 = fit_line(n, costs[:, 0])
     print(f"\ncost vs shells: {slope:.3f} ms per shell + {intercept:.2f} ms, R^2 = {r2:.4f}")
-    print(f"fins alone / silhouette alone = {fins / sil:.2f}")
+    slope, intercept, r2 = fit_line(n, costs[:, 1])
+    print(f"in Phong frames: {slope:.3f} per shell + {intercept:.2f}, R^2 = {r2:.4f}")
+    print(f"fins alone / silhouette alone = {fins[0] / sil[0]:.2f} (ms), "
+          f"{fins[1] / sil[1]:.2f} (x phong)")
 
 
 if __name__ == "__main__":
