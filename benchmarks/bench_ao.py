@@ -63,7 +63,7 @@ def bench_bake(args) -> None:
 
     s = Session()
     print(f"feeler {args.feeler} (mesh units), GPU: {args.directions} directions, "
-          f"{args.layers} layers; reference: Embree 1024 rays/vertex")
+          f"{args.layers} layers, {args.gpu_method}; reference: Embree 1024 rays/vertex")
     print(f"{'mesh':16} {'verts':>6} | {'ref s':>6} | {'GPU s':>6} {'MAE':>6} {'bias':>7} "
           f"{'Mray/s':>7} | embree rays: MAE (s) ... | {'eq rays':>7} {'eq s':>6} "
           f"{'GPU/emb':>7}")
@@ -71,7 +71,7 @@ def bench_bake(args) -> None:
         m = s.mesh(mesh_path(name))
         ref, ref_s = reference(m, name, args.feeler)
         vals = {"feeler": args.feeler, "directions": args.directions, "layers": args.layers,
-                "view": "ao"}
+                "view": "ao", "gpu_method": args.gpu_method}
         rt = s.runtime("ao-bake")
         rt.bakes.states.pop("ao", None)
         os.environ["XDG_CACHE_HOME"] = tempfile.mkdtemp(prefix="bench-ao-cache-")  # no hits
@@ -232,6 +232,7 @@ def main() -> None:
     b.add_argument("--feeler", type=float, default=0.5)
     b.add_argument("--directions", type=int, default=256)
     b.add_argument("--layers", type=int, default=4)
+    b.add_argument("--gpu-method", default="kbuffer", choices=("kbuffer", "peel"))
     q = sub.add_parser("ssao")
     q.add_argument("--size", default="1280x720")
     q.add_argument("--frames", type=int, default=5)

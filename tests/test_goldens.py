@@ -130,6 +130,8 @@ SAME_AS_DEFAULT: dict[tuple[str, str], tuple[str, tuple]] = {
     ("ao-bake", "layers"): ("more peeling layers than the default mesh has depth", (6,)),
     ("ao-bake", "bias"): ("the bias range's top end, no visible change at 64x64", (8.0,)),
     ("ao-bake", "reference_rays"): ("the CPU reference is only shown in its own view", (16, 4096)),
+    ("ao-bake", "gpu_method"): ("the same K nearest layers by another route: identical A",
+                                ("peel",)),
     ("ao-bake", "base_effect"): ("the default view shows AO alone", ("gloss", "marble", "wood")),
     ("brick", "color_noise_frequency"): (_OFF + " (colour noise 0)", (0.1, 60.0)),
     ("brick", "dirt_size"): (_OFF + " (dirt density 0)", (0.005, 0.6)),

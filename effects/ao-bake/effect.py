@@ -64,6 +64,9 @@ class AoBake(Effect):
         Int("layers", 4, min=1, max=MAX_LAYERS, group="Bake",
             help="Depth layers peeled per direction; a vertex behind more surfaces than this "
                  "counts as occluded."),
+        Enum("gpu_method", "kbuffer", ("kbuffer", "peel"), group="Bake",
+             help="peel: one mesh pass per layer (depth peeling); kbuffer: all layers in one "
+                  "pass (image atomics keep each pixel's K nearest depths)."),
         Float("bias", 0.5, min=0.0, max=8.0, group="Bake",
               help="Depth bias in peel texels against self-occlusion "
                    "(beyond the tangent plane)."),
@@ -82,6 +85,8 @@ class AoBake(Effect):
     programs = {
         "peel": Program("peel.vert", "peel.frag"),
         "gather": Program("gather.vert", "gather.frag"),
+        "kbuf": Program("peel.vert", "kbuf.frag"),
+        "gather_kb": Program("gather.vert", "gather.frag", defines={"SP_KBUFFER": 1}),
         "shade": Program("ao.vert", "ao.frag"),
     }
     targets = [Target(f"peel{k}", components=1, dtype="f4", size=(PEEL_SIZE, PEEL_SIZE),
@@ -93,7 +98,8 @@ class AoBake(Effect):
         Target("base", components=4, dtype="f2", filter="nearest"),
     ]
     bakes = [
-        Bake("ao", method="bake_ao", params=("feeler", "directions", "layers", "bias"),
+        Bake("ao", method="bake_ao",
+             params=("feeler", "directions", "layers", "bias", "gpu_method"),
              attribute="in_ao", version=4, label="ambient occlusion"),
         Bake("reference", method="bake_reference", params=("feeler", "reference_rays"),
              version=1, label="reference rays"),
@@ -103,7 +109,8 @@ class AoBake(Effect):
 
     # --- the GPU bake ----------------------------------------------------------------------
     def bake_ao(self, job):
-        """Depth peeling from ``directions`` directions; yields after every mesh draw."""
+        """Depth layers (peeled, or a K-buffer) from ``directions`` directions; yields after
+        every mesh draw."""
         f, mesh, v = job.frame, job.mesh, job.values
         if mesh.vertex_count > ACC_W * ACC_W:
             raise ValueError(f"ao-bake handles up to {ACC_W * ACC_W} vertices, the mesh has "
@@ -112,32 +119,56 @@ class AoBake(Effect):
         acc = [f.target("acc_a"), f.target("acc_b")]
         for t in acc:
             f.clear(t, color=(0, 0, 0, 0))
-        peels = [f.target(f"peel{k}") for k in range(v["layers"])]
+        nl = v["layers"]
+        peels = [f.target(f"peel{k}") for k in range(nl if v["gpu_method"] == "peel" else 1)]
         centre = (mesh.positions.max(0) + mesh.positions.min(0)).astype(np.float64) / 2
         r = float(np.linalg.norm(mesh.positions - centre, axis=1).max()) * 1.01 + 1e-3
         dirs = fibonacci_directions(max(1, v["directions"] // 2))  # each serves d and -d
         proj = ortho(r, 0.0, 2 * r + 0.02)
         common = {"u_range": 2 * r + 0.02, "u_texel": 2 * r / PEEL_SIZE,
                   "u_feeler": float(v["feeler"]), "u_bias": float(v["bias"]),
-                  "u_layers": len(peels), "u_acc_size": (ACC_W, ACC_W)}
+                  "u_layers": nl, "u_acc_size": (ACC_W, ACC_W)}
         layer_tex = {f"t_peel{k}": peels[min(k, len(peels) - 1)].color for k in range(MAX_LAYERS)}
+        kb = None
+        if v["gpu_method"] == "kbuffer":
+            import moderngl
+
+            kb = f.ctx.texture_array((PEEL_SIZE, PEEL_SIZE, nl), 1, dtype="u4")
+            kb.filter = (moderngl.NEAREST, moderngl.NEAREST)
+            empty = np.full(PEEL_SIZE * PEEL_SIZE * nl, 0xFFFFFFFF, np.uint32).tobytes()
         src = 0
-        for i, d in enumerate(dirs):
-            eye = centre + d * (r + 0.01)
-            up = (0.0, 1.0, 0.0) if abs(d[1]) < 0.9 else (1.0, 0.0, 0.0)
-            mvp = (proj @ look_at(eye, centre, up)).astype(np.float32)
-            m = np.ascontiguousarray(mvp.T).tobytes()
-            for k, pt in enumerate(peels):
-                f.clear(pt, color=(1, 1, 1, 1))
-                f.draw_mesh("peel", target=pt, uniforms={"u_dir_mvp": m, "u_first": int(k == 0)},
-                            textures={"t_prev": peels[k - 1].color if k else pt.color})
-                # one mesh draw a chunk: the window gets a frame in between
-                yield (i + (k + 1) / (len(peels) + 1)) / len(dirs)
-            f.draw_mesh("gather", target=acc[1 - src], mode="points", depth_test=False,
-                        uniforms={**common, "u_dir_mvp": m, "u_dir": tuple(map(float, d))},
-                        textures={**layer_tex, "t_acc": acc[src].color})
-            src = 1 - src
-            yield (i + 1) / len(dirs)
+        try:
+            for i, d in enumerate(dirs):
+                eye = centre + d * (r + 0.01)
+                up = (0.0, 1.0, 0.0) if abs(d[1]) < 0.9 else (1.0, 0.0, 0.0)
+                mvp = (proj @ look_at(eye, centre, up)).astype(np.float32)
+                m = np.ascontiguousarray(mvp.T).tobytes()
+                if kb is not None:
+                    kb.write(empty)
+                    kb.bind_to_image(0, read=True, write=True)
+                    f.draw_mesh("kbuf", target=peels[0], depth_test=False, depth_write=False,
+                                color_mask=(False, False, False, False),
+                                uniforms={"u_dir_mvp": m, "u_layers": nl})
+                    f.ctx.memory_barrier()
+                    yield (i + 0.5) / len(dirs)
+                    gather, tex = "gather_kb", {"t_kbuf": kb}
+                else:
+                    for k, pt in enumerate(peels):
+                        f.clear(pt, color=(1, 1, 1, 1))
+                        f.draw_mesh("peel", target=pt,
+                                    uniforms={"u_dir_mvp": m, "u_first": int(k == 0)},
+                                    textures={"t_prev": peels[k - 1].color if k else pt.color})
+                        # one mesh draw a chunk: the window gets a frame in between
+                        yield (i + (k + 1) / (len(peels) + 1)) / len(dirs)
+                    gather, tex = "gather", layer_tex
+                f.draw_mesh(gather, target=acc[1 - src], mode="points", depth_test=False,
+                            uniforms={**common, "u_dir_mvp": m, "u_dir": tuple(map(float, d))},
+                            textures={**tex, "t_acc": acc[src].color})
+                src = 1 - src
+                yield (i + 1) / len(dirs)
+        finally:
+            if kb is not None:
+                kb.release()
         sums = f.read(acc[src]).reshape(-1, 2)[: mesh.vertex_count]
         del rows
         return np.where(sums[:, 1] > 0, sums[:, 0] / np.maximum(sums[:, 1], 1e-12),

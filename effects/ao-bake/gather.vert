@@ -12,14 +12,23 @@ uniform float u_feeler;      // occlusion feeler length (mesh units)
 uniform float u_bias;        // constant depth bias in texels
 uniform int u_layers;        // layers peeled (1..6)
 uniform ivec2 u_acc_size;
+#ifdef SP_KBUFFER
+// all layers from one pass: a K-buffer of depth bits (0xffffffff: empty)
+uniform usampler2DArray t_kbuf;
+
+float layer(int k, ivec2 t) {
+    uint v = texelFetch(t_kbuf, ivec3(t, k), 0).r;
+    return v == 0xffffffffu ? 1.0 : uintBitsToFloat(v);
+}
+
+ivec2 layer_size() { return textureSize(t_kbuf, 0).xy; }
+#else
 uniform sampler2D t_peel0;
 uniform sampler2D t_peel1;
 uniform sampler2D t_peel2;
 uniform sampler2D t_peel3;
 uniform sampler2D t_peel4;
 uniform sampler2D t_peel5;
-
-flat out vec2 v_add;        // (weight * visible, weight)
 
 float layer(int k, ivec2 t) {
     if (k == 0) return texelFetch(t_peel0, t, 0).r;
@@ -29,6 +38,11 @@ float layer(int k, ivec2 t) {
     if (k == 4) return texelFetch(t_peel4, t, 0).r;
     return texelFetch(t_peel5, t, 0).r;
 }
+
+ivec2 layer_size() { return textureSize(t_peel0, 0); }
+#endif
+
+flat out vec2 v_add;        // (weight * visible, weight)
 
 void main() {
     ivec2 cell = ivec2(gl_VertexID % u_acc_size.x, gl_VertexID / u_acc_size.x);
@@ -44,7 +58,7 @@ void main() {
     if (w <= 0.0) return;
     vec4 c = u_dir_mvp * vec4(in_position, 1.0);
     vec3 ndc = c.xyz / c.w;
-    vec2 size = vec2(textureSize(t_peel0, 0));
+    vec2 size = vec2(layer_size());
     ivec2 t = ivec2(floor((ndc.xy * 0.5 + 0.5) * size));
     float dp = ndc.z * 0.5 + 0.5;
     // The vertex's own surface at the texel's centre (not at the vertex): the depth of its
