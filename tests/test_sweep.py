@@ -19,7 +19,7 @@ from shaderplay.batch import Progress, shard_range
 from shaderplay.cli import main
 from shaderplay.errors import UserError
 from shaderplay.options import parse_shard
-from shaderplay.params import Schema
+from shaderplay.params import Int, Schema
 from shaderplay.registry import discover
 from shaderplay.sweep import parse_axis, split_params
 
@@ -131,8 +131,9 @@ def test_log_parameter_is_spaced_logarithmically(brick_schema):
 
 
 def test_log_int_parameter_and_soft_range_defaults():
-    schema = Schema(discover().load("hedgehog").params)
-    assert parse_axis(schema["every"], "1:64:7").values == (1, 2, 4, 8, 16, 32, 64)
+    every = Int("every", 1, min=1, max=1000, log=True)
+    assert parse_axis(every, "1:64:7").values == (1, 2, 4, 8, 16, 32, 64)
+    assert parse_axis(every, "1:3:5").values == (1, 2, 3)  # each integer once
     brick = Schema(discover().load("brick").params)
     ax = parse_axis(brick["edge_frequency"], "::3")  # the soft range 0.1 .. 40
     assert ax.values[0] == 0.1 and ax.values[-1] == 40.0
