@@ -90,3 +90,21 @@ def test_unknown_effect_is_one_line_error(tmp_path, capsys):
     assert main(["gallery", "--out", str(tmp_path / "g"), "--effect", "nope"]) == 2
     err = capsys.readouterr().err
     assert "nope" in err and len(err.strip().splitlines()) == 1
+
+
+def test_jobs_gives_the_same_gallery(tmp_path):
+    import os
+    import subprocess
+    import sys
+
+    a, b = tmp_path / "a", tmp_path / "b"
+    argv = ["gallery", "--size", "16x16", "--effect", "brick", "--effect", "wood"]
+    r = subprocess.run([sys.executable, "-m", "shaderplay.cli", *argv, "--out", str(a),
+                        "--jobs", "2"], capture_output=True, text=True, timeout=300,
+                       env={**os.environ, "PYTHONPATH": str(ROOT)})
+    assert r.returncode == 0, r.stderr
+    assert main([*argv, "--out", str(b)]) == 0
+    assert (a / "index.html").read_text() == (b / "index.html").read_text()
+    for p in sorted(b.rglob("*.png")):
+        q = a / p.relative_to(b)
+        assert np.array_equal(np.asarray(Image.open(q)), np.asarray(Image.open(p))), p
