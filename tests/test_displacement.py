@@ -289,3 +289,42 @@ def test_spot_silhouette_grows(session) -> None:
     _, grown = render(session, {"height_field": "shell", "height_scale": 0.05}, spot, cam)
     assert (grown < 1).sum() > 1.1 * (flat < 1).sum()
     assert ((flat < 1) & ~(grown < 1)).sum() <= 2
+
+
+def test_self_shadow_matches_a_cpu_shadow_march(session) -> None:
+    """Self-shadowing on the sine plane under a low light: the pixels the shader darkens are
+    those whose hit point a CPU march towards the light finds under the height field."""
+    from shaderplay.scene import Light
+
+    big_h, k = 0.2, (3.0, 3.0)
+    light = np.array([1.0, 0.3, 0.45])
+    light /= np.linalg.norm(light)
+    cam = Camera(*PLANE_CAM)
+    vals = {**SINE, "height_scale": big_h, "tiling": k, "steps": 64, "specular": 0.0}
+    scene = Scene(camera=cam, light=Light(direction=tuple(light)))
+    lin = {}
+    for shadow in (False, True):
+        lin[shadow] = session.render_array("displacement", {**vals, "self_shadow": shadow},
+                                           mesh="plane", scene=scene, size=SIZE, msaa=0,
+                                           linear=True)[::-1]
+    eye, d = pixel_rays(cam, SIZE)
+    exact, _, hit = march_plane(eye, d, big_h, k)
+    p = eye + np.nan_to_num(exact)[..., None] * d
+    # the CPU's normal of the height field, to keep to pixels the light clearly reaches
+    u, v = (p[..., 0] + 1) / 2, (p[..., 1] + 1) / 2
+    w = 2 * np.pi * np.asarray(k)
+    dhx = 0.5 * big_h * w[0] * np.cos(w[0] * u) * np.sin(w[1] * v) / 2
+    dhy = 0.5 * big_h * w[1] * np.sin(w[0] * u) * np.cos(w[1] * v) / 2
+    n = np.stack([-dhx, -dhy, np.ones_like(dhx)], -1)
+    n /= np.linalg.norm(n, axis=-1, keepdims=True)
+    lit_side = hit & (n @ light > 0.3) & (p[..., 2] < big_h * 0.98)
+    # march from each hit towards the light until above the slab (bias as the shader's 1%)
+    s_max = (big_h - p[..., 2]) / light[2]
+    s = np.linspace(0, 1, 401)[1:] * s_max[..., None]
+    q = p[..., None, :] + s[..., None] * light
+    blocked = (q[..., 2] < big_h * (sine_height(q[..., 0], q[..., 1], k) - 0.01)).any(-1)
+    gpu_dark = lin[True].mean(-1) < lin[False].mean(-1) - 0.02
+    both = lit_side
+    assert blocked[both].mean() > 0.1, "the light should cast shadows here"
+    agree = (blocked == gpu_dark)[both].mean()
+    assert agree > 0.97, f"shadowed/lit agree on {agree:.1%} of the lit-side pixels"
