@@ -81,6 +81,7 @@ class Refraction(Effect):
         "back": Program("refract.vert", "back.frag"),
         "refract": Program("refract.vert", "refract.frag"),
         "refract_dispersion": Program("refract.vert", "refract.frag", defines={"DISPERSION": 1}),
+        "refract_views": Program("refract.vert", "refract.frag", defines={"VIEWS": 1}),
         "backdrop": Program("fullscreen.vert", "backdrop.frag"),
         "backdrop_cube": Program("fullscreen.vert", "backdrop.frag", geometry="cube_layers.geom",
                                  defines={"CUBE_LAYERED": 1}),
@@ -128,8 +129,9 @@ class Refraction(Effect):
         textures = {"t_back": back.color, "t_env": looked_up}
         if v["view"] == "error":
             textures["t_reference"] = self.exact_exits(frame)
-        frame.draw_mesh("refract_dispersion" if v["dispersion"] else "refract", cull="back",
-                        textures=textures)
+        program = "refract_views" if v["view"] != "final" else \
+            "refract_dispersion" if v["dispersion"] else "refract"
+        frame.draw_mesh(program, cull="back", textures=textures)
 
     def dynamic_cube(self, frame, sky, scene_uniforms):
         """The scene around the object's centre in a cube map: one layered pass or six."""

@@ -2,6 +2,7 @@
 // Pass 2: front faces. Entry refraction, exit point by search, exit refraction, environment
 // lookups mixed with Schlick's Fresnel, Beer-Lambert absorption; debug views (u_show).
 #include "refract.glsl"
+layout(early_fragment_tests) in;
 
 centroid in vec3 v_world;
 centroid in vec3 v_normal;
@@ -15,9 +16,11 @@ uniform float u_dispersion_spread;
 uniform bool u_fresnel;
 uniform vec3 u_absorb_color;
 uniform float u_density;
+#ifdef VIEWS
 uniform int u_show;            // final, exit points, exit normals, path length, error, exit dir.
-uniform float u_error_scale;   // degrees shown as full red in the error view
+uniform float u_error_scale;   // degrees shown as full heat in the error view
 uniform sampler2D t_reference; // error view: exact exit directions (xyz), a = 1 where valid
+#endif
 
 out vec4 f_color;
 
@@ -57,6 +60,8 @@ void main() {
 #endif
     vec3 c = mix(refr, texture(t_env, r1).rgb, f);
 
+#ifdef VIEWS
+    // the debug views: a compile-time variant (llvmpipe would run this for every final pixel)
     if (u_show == 1) c = e.p2 / (2.0 * u_mesh_radius) + 0.5;
     else if (u_show == 2) c = e.n2 * 0.5 + 0.5;
     else if (u_show == 3) c = heat(e.len / (2.0 * u_mesh_radius));
@@ -67,5 +72,6 @@ void main() {
         else c = heat(degrees(acos(clamp(dot(normalize(ref.xyz), e.dir), -1.0, 1.0)))
                       / u_error_scale);
     } else if (u_show == 5) c = e.dir;  // raw, for the tests (linear output holds negatives)
+#endif
     f_color = vec4(c, 1.0);
 }

@@ -12,10 +12,10 @@ uniform int u_tir;             // 0 reflect inside, 1 fall back to the reflectio
 
 const int MAX_ITERATIONS = 16;
 
-// > 0 while p lies in front of the back faces seen through its pixel (inside the object),
-// < 0 behind them or off the object (no back face there: depth 0)
-float inside(vec3 p) {
-    vec4 c = u_view_proj * vec4(p, 1.0);
+// > 0 while the point with clip coordinates c lies in front of the back faces seen through its
+// pixel (inside the object), < 0 behind them or off the object (no back face there: depth 0).
+// Clip coordinates are linear along a ray: c(t) = c1 + t * ct, one multiply-add a step.
+float inside_clip(vec4 c) {
     vec2 uv = c.xy / c.w * 0.5 + 0.5;
     if (c.w <= 0.0 || any(lessThan(uv, vec2(0.0))) || any(greaterThan(uv, vec2(1.0))))
         return -1.0;
@@ -40,16 +40,17 @@ float wyman_distance(vec3 v, vec3 n1, vec3 t1, float d_v, float d_n) {
 // alone (mode 2); the last bracket is closed with one secant step
 float exit_distance(vec3 p1, vec3 t1, float approx) {
     if (u_exit_search == 2) return approx;
+    vec4 c1 = u_view_proj * vec4(p1, 1.0), ct = u_view_proj * vec4(t1, 0.0);
     float ta = 0.0, tb = 2.0 * u_mesh_radius;
-    float fa = max(inside(p1), 0.0), fb = inside(p1 + t1 * tb);
+    float fa = max(inside_clip(c1), 0.0), fb = inside_clip(c1 + ct * tb);
     if (u_exit_search == 0 && approx > 0.0 && approx < tb) {
-        float fm = inside(p1 + t1 * approx);
+        float fm = inside_clip(c1 + ct * approx);
         if (fm > 0.0) { ta = approx; fa = fm; } else { tb = approx; fb = fm; }
     }
     for (int i = 0; i < MAX_ITERATIONS; ++i) {
         if (i >= u_iterations) break;
         float tm = 0.5 * (ta + tb);
-        float fm = inside(p1 + t1 * tm);
+        float fm = inside_clip(c1 + ct * tm);
         if (fm > 0.0) { ta = tm; fa = fm; } else { tb = tm; fb = fm; }
     }
     float denom = fa - fb;
