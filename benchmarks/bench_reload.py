@@ -184,13 +184,15 @@ def in_process(name: str, src_folder: Path, base: Path, edits: int, size: tuple[
     good = path.read_text()
     period = 1.0 / fps
     lat, longest, floors, builds, steady, cpu, floor_cpu = [], [], [], [], [], [], []
+    steady_cpu: list[float] = []
     for i in range(edits + 1):
         for _ in range(3):  # a frame without a reload, for scale
-            t_f = time.perf_counter()
+            t_f, c_f = time.perf_counter(), time.process_time()
             live.update()
             live.render(fbo, mesh, scene, size)
             ctx.finish()
             steady.append((time.perf_counter() - t_f) * 1e3)
+            steady_cpu.append((time.process_time() - c_f) * 1e3)
             time.sleep(period)
         k = next(_K)
         c_replace = time.process_time()
@@ -234,7 +236,8 @@ def in_process(name: str, src_folder: Path, base: Path, edits: int, size: tuple[
     fbo.release()
     rb.release()
     return {"file": f"{path.parent.name}/{path.name}", "program": pname, "lat": lat,
-            "floor": floors, "longest": longest, "build": builds, "steady": steady[3:], "cpu": cpu, "floor_cpu": floor_cpu}
+            "floor": floors, "longest": longest, "build": builds, "steady": steady[3:], "cpu": cpu, "floor_cpu": floor_cpu,
+            "steady_cpu": steady_cpu[3:]}
 
 
 # --- shaderplay watch ------------------------------------------------------------------------
@@ -311,7 +314,7 @@ def main() -> int:
           "every compile cold; medians in ms\n")
     head = (f"{'effect':<13} {'file edited':<30} {'ours':>6} {'floor':>6} {'o-f':>5} "
             f"{'frame':>6} {'longest':>8} {'watch':>6} {'w p95':>6}   {'CPU: ours':>9} "
-            f"{'floor':>6} {'o-f':>5}")
+            f"{'floor':>6} {'o-f':>5} {'frame':>6}")
     print(head)
     print("-" * len(head))
     rows = []
@@ -330,7 +333,7 @@ def main() -> int:
               f"{statistics.median(r['floor']):6.0f} {host:5.0f} "
               f"{statistics.median(r['steady']):6.0f} {statistics.median(r['longest']):8.0f} "
               f"{wm}   {statistics.median(r['cpu']):9.0f} {statistics.median(r['floor_cpu']):6.0f} "
-              f"{cpu_host:5.0f}", flush=True)
+              f"{cpu_host:5.0f} {statistics.median(r['steady_cpu']):6.0f}", flush=True)
         rows.append((name, r, w))
     if rows:
         allw = [statistics.median(w) for _, _, w in rows if w]
