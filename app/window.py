@@ -466,6 +466,22 @@ class ShaderplayApp(mglw.WindowConfig):
                 for t in self.panels.editor.tabs if t.dirty]
         return out
 
+    def on_window_close_request(self) -> None:
+        """The window manager's close button: like Esc (asks when something is unsaved)."""
+        import glfw
+
+        glfw.set_window_should_close(self.wnd._window, False)
+        self.request_quit()
+
+    def ask_before_window_close(self) -> None:
+        """Route glfw's close button through :meth:`request_quit` (other backends close)."""
+        if self.opts.backend != "glfw" or not hasattr(self.wnd, "_window"):
+            return
+        import glfw
+
+        glfw.set_window_close_callback(self.wnd._window,
+                                       lambda _w: self.on_window_close_request())
+
     def request_quit(self) -> None:
         """Esc, Ctrl+Q, File > Quit: quit, or ask first when something is unsaved."""
         reasons = self.unsaved()
@@ -838,6 +854,7 @@ def run_app(args: Any) -> int:
     try:
         app = ShaderplayApp(ctx=wnd.ctx, wnd=wnd, options=opts)
         wnd.config = app
+        app.ask_before_window_close()
         wnd.swap_buffers()
         wnd.set_default_viewport()
         return run_loop(app, opts)

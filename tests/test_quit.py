@@ -107,3 +107,41 @@ def test_esc_asks_about_unsaved_editor_tabs_and_can_save_them(app, tmp_path):
     assert app.wnd.is_closing
     assert (tmp_path / "brickcopy" / "brick.frag").read_text() == tab.text()
     assert "//" in tab.text()
+
+
+CLOSE_SCRIPT = r"""
+import glfw
+from shaderplay.window import AppOptions, ShaderplayApp, create_window
+opts = AppOptions(effect="brick", backend="glfw", watch=False, fixed_dt=1 / 60)
+wnd = create_window(opts)
+app = ShaderplayApp(ctx=wnd.ctx, wnd=wnd, options=opts)
+wnd.config = app
+app.ask_before_window_close()
+def frame():
+    wnd.use(); wnd.render(0.0, 1 / 60); wnd.swap_buffers()
+frame()
+app.state.set_value("specular", 0.9)
+app.on_window_close_request()          # what glfw's close callback calls
+frame()
+print("asked", bool(app.panels.quit_prompt), "closing", bool(wnd.is_closing),
+      "should_close", bool(glfw.window_should_close(wnd._window)))
+app.panels.quit_prompt = []
+app.state.set_value("specular", app.state.schema["specular"].default)
+app.on_window_close_request()
+frame()
+print("closed", bool(wnd.is_closing))
+"""
+
+
+def test_window_close_button_asks_too(xvfb):
+    import os
+    import subprocess
+    import sys
+
+    env = {**os.environ, "DISPLAY": xvfb}
+    env.pop("WAYLAND_DISPLAY", None)
+    r = subprocess.run([sys.executable, "-c", CLOSE_SCRIPT], env=env, capture_output=True,
+                       text=True, timeout=120, cwd=Path(__file__).resolve().parents[1])
+    assert r.returncode == 0, r.stderr
+    assert "asked True closing False should_close False" in r.stdout, r.stdout + r.stderr
+    assert "closed True" in r.stdout, r.stdout + r.stderr
