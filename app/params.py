@@ -292,7 +292,10 @@ class Param:
 
 
 def _fmt(x: float) -> str:
-    return f"{x:.6g}"
+    """Six significant digits when they give ``x`` back, else the shortest exact text (format()
+    promises text that parses back to the value: PNG metadata and presets rely on it)."""
+    s = f"{x:.6g}"
+    return s if float(s) == x else repr(float(x))
 
 
 # --- constructors: the one-line declarations effects use -------------------------------------
