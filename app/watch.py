@@ -7,6 +7,8 @@ source line and Python tracebacks go to stderr. A failed reload keeps the last g
 
 from __future__ import annotations
 
+import json
+import os
 import signal
 import sys
 import time
@@ -14,6 +16,9 @@ from pathlib import Path
 from typing import Any
 
 from shaderplay.errors import UserError
+
+#: set (to anything) to get RSS and live GL object counts on stderr when watch ends
+STATS_ENV = "SHADERPLAY_WATCH_STATS"
 
 
 def _say(text: str, err: bool = False) -> None:
@@ -59,6 +64,7 @@ def run_watch(args: Any) -> int:
     scene = Scene(camera=Camera.parse(args.camera) if args.camera else Camera.of(live.effect, mesh))
     writer = _Writer(live, mesh, scene, size, args, out)
     stop = _install_sigterm()
+    reloads = 0
     try:
         if writer.write():
             _say(f"wrote {out} ({size[0]}x{size[1]}); watching {len(live.watcher.paths)} files "
@@ -67,7 +73,6 @@ def run_watch(args: Any) -> int:
             _report(args.effect, live.errors, prefix="error: ")
             _say(f"watching {len(live.watcher.paths)} files of {args.effect} "
                  f"({live.watcher.mode}); {out} is written once the effect builds")
-        reloads = 0
         while not stop:
             ev = live.wait(timeout=0.5)
             if ev is None:
@@ -103,6 +108,11 @@ def run_watch(args: Any) -> int:
     except KeyboardInterrupt:
         pass
     finally:
+        if os.environ.get(STATS_ENV):  # the soak test's end-of-run report (stderr)
+            from shaderplay.reload import live_gl_objects, rss_bytes
+
+            _say(f"stats: rss_mb={rss_bytes() / 2**20:.1f} reloads={reloads} "
+                 f"gl={json.dumps(live_gl_objects(), sort_keys=True)}", err=True)
         writer.release()
         live.close()
     return 0
