@@ -67,7 +67,11 @@ def split_lines(text: str) -> list[str]:
 
 def _blank(m: re.Match) -> str:
     tok = m.group(0)
-    return tok if tok[0] == '"' else _NOT_BREAK_RE.sub(" ", tok)
+    if tok[0] == '"':
+        return tok
+    if "\n" not in tok and "\r" not in tok:
+        return " " * len(tok)
+    return _NOT_BREAK_RE.sub(" ", tok)
 
 
 def strip_comments(text: str) -> str:
@@ -226,6 +230,9 @@ def preprocess(path: Path, defines: dict[str, Any] | None = None,
             continue
         ln, n = lines[i], i + 1
         frame[2] = i + 1
+        if "#" not in ln:  # most lines: no directive at all
+            out.append(ln)
+            continue
         if not _INCLUDE_START_RE.match(ln):
             if _VERSION_RE.match(ln):
                 raise ShaderError(f"{display_path(p)}:{n}: #version must be the first line of "

@@ -181,6 +181,7 @@ def fuzz_effect(effect_dir: Path, work: Path, edits: int, seed: int, restore_eve
                         w.quiet(0.25)
                 w.quiet(0.3)
                 assert png_bytes(out) == good, f"after edit {k}: restored files, other image"
+                last = good
             if k == 20:
                 rss20 = w.rss_mb()
         stats["rss_mb_after_20"] = rss20

@@ -64,7 +64,7 @@ def piece(draw, uid: list[int], includes: list[str]):
     if kind == "block1":
         return ["/* " + c + " */ " + g]
     if kind == "blockN":
-        return ["/* " + c, draw(COMMENT_TEXT).replace("*/", "*"), c + " */ " + g]
+        return ["/* " + c, draw(COMMENT_TEXT).replace("*/", "* /"), c + " */ " + g]
     if kind == "continued":  # the next line is still the comment
         return ["// " + c + " \\", "float not_code = ;"]
     name = includes.pop(0)
