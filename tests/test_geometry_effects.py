@@ -384,3 +384,32 @@ def test_hedgehog_every_auto_keeps_dense_meshes_readable(session) -> None:
     manual = session.render_array("hedgehog", {"every": n}, mesh="dense-sphere", size=(128, 128))
     every1 = session.render_array("hedgehog", {"every": 1}, mesh="dense-sphere", size=(128, 128))
     assert np.array_equal(auto, manual) and not np.array_equal(auto, every1)
+
+
+@pytest.mark.parametrize("mirror", [1.0, -1.0])  # mirrored: the other face owns the edge
+def test_silhouette_tie_rule_an_edge_on_face_is_neither_front_nor_back(session, mirror) -> None:
+    """The tie rule, pinned (issue 14: the other tests keep every face away from a tie): a face
+    seen exactly edge-on (e.n == 0 in float32 too: it lies in y = 0, the eye at pitch 0) is
+    neither front- nor back-facing, so its edges with a back- or front-facing neighbour are not
+    silhouettes -- on the GPU and in the CPU reference alike. Off the tie, they are."""
+    v = np.array([[0, 0, 0], [1, 0, 0], [0, 0, 1], [0.5, -1, 0.5], [0.5, 1, 0.5]], np.float64)
+    v[:, 0] *= mirror
+    faces = np.array([[0, 1, 2], [1, 0, 3], [2, 1, 4]])  # B (in y = 0), A below, C above
+    mesh = make_mesh("tie", v, faces)
+    for yaw in np.arange(0.0, 360.0, 15.0):
+        fr = frame_for(session, "silhouette", mesh, PLAIN, (yaw, 0.0, 3.0))
+        eye = eye_object(fr)
+        n = topo.face_normals(v, faces)
+        s = np.einsum("ij,ij->i", eye - v[faces[:, 0]], n)
+        if eye[1] == 0.0 and s[1] < -0.05 and abs(s[2]) > 0.05:
+            break
+    else:
+        pytest.fail("no camera with face B exactly edge-on and face A back-facing")
+    assert s[0] == 0.0  # B exactly on the tie
+    edges, _ = gpu_edges(fr)
+    assert edge_set(edges) == set() == topo.silhouette_edges(mesh.positions, mesh.faces, eye)
+    # a hair above the tie, B faces the eye or away from it: the same edges become silhouettes
+    off = frame_for(session, "silhouette", mesh, PLAIN, (yaw, -0.5 * mirror, 3.0))  # B: front
+    eye_off = eye_object(off)
+    cpu_off = topo.silhouette_edges(mesh.positions, mesh.faces, eye_off)
+    assert cpu_off and edge_set(gpu_edges(off)[0]) == cpu_off
