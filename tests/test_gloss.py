@@ -141,3 +141,18 @@ def test_look_maps_hold_up_at_1024_and_match_their_generator():
         lo, hi = np.percentile(f, 0.5), np.percentile(f, 99.5)
         between = step & (f > lo + 0.05) & (f < hi - 0.05)
         assert step.any() and between.sum() > 0.3 * step.sum(), (name, between.sum(), step.sum())
+
+
+@pytest.mark.parametrize("face,yaw,pitch", [("+z", 0.0, 0.0), ("+x", 90.0, 0.0),
+                                            ("-x", -90.0, 0.0), ("+y", 0.0, 89.9)])
+def test_triplanar_projects_each_face_along_its_own_axis(session, face, yaw, pitch):
+    """The stripes map varies along u only. Seen head-on, every cube face must show it as
+    projected along that face's axis (x: p.zy, y: p.xz, z: p.xy): stripes across the screen's
+    x, none along y. A wrong axis or weight turns them, or flattens them to one value."""
+    img = session.render_array("gloss", {"mapping": "triplanar", "show_map": True, "tiling": 1.0,
+                                         "gloss_map": "gloss/stripes.png"}, mesh="cube",
+                               scene=Scene(camera=Camera(yaw=yaw, pitch=pitch, distance=2.2,
+                                                         fov=40.0)),
+                               size=(96, 96), linear=True)[24:72, 24:72, 0]
+    across, along = img.std(axis=1).mean(), img.std(axis=0).mean()
+    assert across > 0.3 and along < 0.02, (face, across, along)
