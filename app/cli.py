@@ -41,8 +41,17 @@ def _add_render_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--out", "-o", type=Path, help="output PNG (default EFFECT.png)")
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse, except that help and usage that cannot be written are an error: argparse
+    itself swallows the OSError (``shaderplay --help > /dev/full`` exited 0 with nothing out)."""
+
+    def _print_message(self, message: str, file=None) -> None:
+        if message:
+            (file or sys.stderr).write(message)
+
+
 def build_parser() -> argparse.ArgumentParser:
-    ap = argparse.ArgumentParser(prog="shaderplay", description=(
+    ap = _Parser(prog="shaderplay", description=(
         "An interactive shader playground. With no command, opens the window on the default "
         "effect."))
     ap.add_argument("--verbose", "-v", action="store_true", help="log warnings and details")
@@ -242,7 +251,9 @@ def main(argv: list[str] | None = None) -> int:
     ``OSError`` (a name the OS refuses, a full disk, stdout closed or full) is named with its
     file. What is left buffered for stdout is flushed here, inside the guard, so a full or
     closed stdout is reported too instead of a traceback at interpreter exit."""
-    command = "run"
+    given = sys.argv[1:] if argv is None else list(argv)
+    words = [a for a in given if not a.startswith("-")]
+    command = words[0] if words and words[0] in _COMMANDS else "" if given else "run"
     if sys.stdout is None:  # started with stdout closed: printing would silently do nothing
         sys.stdout = _ClosedStdout()
     try:
@@ -270,6 +281,9 @@ def main(argv: list[str] | None = None) -> int:
         except OSError as e:
             return _fail(command, os_error_message(e))
         raise
+
+
+_COMMANDS = ("list", "render", "info", "run", "watch", "sweep", "gallery")
 
 
 def _dispatch(args) -> int:
@@ -316,7 +330,8 @@ def os_error_message(e: OSError) -> str:
 def _fail(command: str, message: str) -> int:
     """The message on stderr; stdout pointed at /dev/null so exit's flush cannot fail again."""
     try:
-        print(f"shaderplay {command}: error: {message}", file=sys.stderr, flush=True)
+        where = f"shaderplay {command}" if command else "shaderplay"
+        print(f"{where}: error: {message}", file=sys.stderr, flush=True)
     except (OSError, ValueError):
         pass
     _discard_stdout()

@@ -55,6 +55,17 @@ def test_stdout_full_after_the_image_is_written(tmp_path):
     assert out.is_file()
 
 
+@pytest.mark.parametrize("args,where", [(["--help"], "shaderplay"),
+                                        (["render", "--help"], "shaderplay render")])
+def test_help_into_a_full_stdout_is_an_error(args, where):
+    """argparse swallows the write error of its help text; ours reports it (exit 2)."""
+    with open("/dev/full", "w") as full:
+        r = sp(*args, stdout=full)
+    assert r.returncode == 2 and "Traceback" not in r.stderr, r.stderr
+    assert r.stderr.strip() == (f"{where}: error: cannot write to standard output: "
+                                "No space left on device."), r.stderr
+
+
 def test_stdout_closed():
     r = subprocess.run([sys.executable, "-c", "import os, sys; os.close(1); "
                         "from shaderplay.cli import main; sys.exit(main(['list']))"],
