@@ -88,21 +88,9 @@ class Session:
 
     def _build_runtime(self, name: str, runtime_cls: Any) -> Any:
         if name not in self.runtimes:
-            from shaderplay.registry import call_plugin
+            from shaderplay.renderer import load_runtime
 
-            cls = self.registry.load(name)
-            folder = self.registry.entry(name).folder
-            rt = runtime_cls(self.renderer, call_plugin(name, folder, "__init__", cls), folder)
-            result = rt.build()
-            if not result.ok:
-                rt.release()
-                raise next(iter(result.errors.values()))
-            try:
-                call_plugin(name, folder, "on_load", rt.effect.on_load)
-            except BaseException:
-                rt.release()
-                raise
-            self.runtimes[name] = rt
+            self.runtimes[name] = load_runtime(self.renderer, self.registry, name, runtime_cls)
         return self.runtimes[name]
 
     def mesh_for(self, effect: Any, mesh: str | None) -> str:

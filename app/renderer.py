@@ -722,6 +722,28 @@ def _set_uniform(member: Any, value: Any) -> None:
         member.value = value
 
 
+def load_runtime(renderer: Renderer, registry: Any, name: str,
+                 runtime_cls: type[EffectRuntime] | None = None) -> EffectRuntime:
+    """Effect ``name`` of ``registry`` instantiated and built (its ``__init__`` and ``on_load``
+    guarded as plugin code); a build error or a raising plugin releases it and raises."""
+    from shaderplay.registry import call_plugin
+
+    cls = registry.load(name)
+    folder = registry.entry(name).folder
+    rt = (runtime_cls or EffectRuntime)(renderer, call_plugin(name, folder, "__init__", cls),
+                                        folder)
+    result = rt.build()
+    if not result.ok:
+        rt.release()
+        raise next(iter(result.errors.values()))
+    try:
+        call_plugin(name, folder, "on_load", rt.effect.on_load)
+    except BaseException:
+        rt.release()
+        raise
+    return rt
+
+
 class Renderer:
     """Context-wide rendering: meshes on the GPU, the linear output target, the present pass."""
 
@@ -769,21 +791,7 @@ class Renderer:
             if self.registry is None:
                 raise EffectError(f"cannot compose effect {name!r}: this renderer was given no "
                                   "effect registry to load it from")
-            from shaderplay.registry import call_plugin
-
-            cls = self.registry.load(name)
-            folder = self.registry.entry(name).folder
-            rt = EffectRuntime(self, call_plugin(name, folder, "__init__", cls), folder)
-            result = rt.build()
-            if not result.ok:
-                rt.release()
-                raise next(iter(result.errors.values()))
-            try:
-                call_plugin(name, folder, "on_load", rt.effect.on_load)
-            except BaseException:
-                rt.release()
-                raise
-            self._composed[name] = rt
+            rt = self._composed[name] = load_runtime(self, self.registry, name)
         return rt
 
     def gpu_mesh(self, mesh: Mesh) -> GpuMesh:
