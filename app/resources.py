@@ -77,34 +77,13 @@ _GL_TARGETS = {"Texture": 0x0DE1, "TextureArray": 0x8C1A, "Texture3D": 0x806F,
 
 def _mirror(tex: Any, axes: list[bool]) -> None:
     """GL_MIRRORED_REPEAT on the chosen axes (moderngl only knows repeat and clamp)."""
-    import ctypes
+    from shaderplay import glraw
 
-    gl = _libgl()
     target = _GL_TARGETS[type(tex).__name__]
     tex.use(0)
     for pname, on in zip((0x2802, 0x2803, 0x8072), axes, strict=False):  # WRAP_S, _T, _R
         if on:
-            gl.glTexParameteri(ctypes.c_uint(target), ctypes.c_uint(pname), ctypes.c_int(0x8370))
-
-
-_GL: Any = None
-
-
-def _libgl() -> Any:
-    """The GL entry points of the current context (GLVND dispatches to EGL and GLX alike)."""
-    global _GL
-    if _GL is None:
-        import ctypes
-
-        for name in ("libOpenGL.so.0", "libGL.so.1"):
-            try:
-                _GL = ctypes.CDLL(name)
-                break
-            except OSError:
-                continue
-        else:  # pragma: no cover - every Mesa/NVIDIA install has one of them
-            raise EffectError("mirrored texture wrapping needs libOpenGL.so.0 or libGL.so.1")
-    return _GL
+            glraw.gl().glTexParameteri(target, pname, 0x8370)
 
 
 def _array(data: ArrayData, what: str) -> np.ndarray:
