@@ -69,18 +69,6 @@ def request_key(req: RenderRequest, schema: Any, source: str, camera: str = "") 
     return hashlib.sha1(blob.encode()).hexdigest()
 
 
-def render_metadata(effect: str, preset: str | None, mesh: str, time_s: float, schema: Any,
-                    values: dict[str, Any], size: tuple[int, int], camera: str = "") -> dict:
-    """The PNG text of a render: what ``shaderplay render`` writes, plus size and camera."""
-    meta = {"shaderplay:effect": effect, "shaderplay:preset": preset or "",
-            "shaderplay:mesh": mesh, "shaderplay:time": repr(time_s),
-            "shaderplay:params": json.dumps({p.id: p.format(values[p.id]) for p in schema}),
-            "shaderplay:size": f"{size[0]}x{size[1]}"}
-    if camera:
-        meta["shaderplay:camera"] = camera
-    return meta
-
-
 def kept_key(path: Path) -> str | None:
     """The request key a kept PNG was made from (None: no such file, or not ours)."""
     from PIL import Image

@@ -112,10 +112,11 @@ def render_command(e: EffectEntry, preset: str, mesh: str, size: tuple[int, int]
 def plan(args: Any, registry: Any, size: tuple[int, int]) -> tuple[list[EffectEntry],
                                                                    list[Item]]:
     """Every image of the gallery as a job, checked before any GL work."""
-    from shaderplay.batch import Job, render_metadata, request_key, source_hash
+    from shaderplay.batch import Job, request_key, source_hash
     from shaderplay.headless import RenderRequest
     from shaderplay.options import resolve_values
     from shaderplay.paths import GLSL_DIR
+    from shaderplay.pngmeta import render_metadata
 
     effects = collect(args, registry)
     items = []

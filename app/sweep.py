@@ -222,10 +222,11 @@ class SweepPlan:
 
 def plan(args: Any, registry: Any) -> SweepPlan:
     """Everything checked and decided before any GL work."""
-    from shaderplay.batch import Job, render_metadata, request_key, source_hash
+    from shaderplay.batch import Job, request_key, source_hash
     from shaderplay.headless import RenderRequest
     from shaderplay.options import output_path, parse_msaa, parse_size, resolve_values
     from shaderplay.paths import GLSL_DIR
+    from shaderplay.pngmeta import render_metadata
     from shaderplay.scene import Camera, Scene
 
     size = parse_size(args.size)
@@ -257,7 +258,7 @@ def plan(args: Any, registry: Any) -> SweepPlan:
         scene = Scene(camera=Camera.parse(camera)) if camera else None
         req = RenderRequest(args.effect, vals, args.mesh, scene, size, float(args.time), msaa)
         meta = render_metadata(args.effect, args.preset, mesh, float(args.time), schema, vals,
-                               size, camera)
+                               size, scene)
         meta["shaderplay:sweep-cell"] = f"row {r} col {c}"
         path = keep / f"{args.effect}-r{r:03d}-c{c:03d}.png" if keep else None
         jobs.append(Job(req, meta, path, request_key(req, schema, src, camera)))
@@ -305,10 +306,12 @@ def make_sheet(sp: SweepPlan, images: dict[int, np.ndarray]) -> tuple[Any, Any]:
 def sheet_metadata(sp: SweepPlan, layout: Any) -> dict[str, str]:
     import json
 
-    from shaderplay.batch import render_metadata
+    from shaderplay.pngmeta import render_metadata
+    from shaderplay.scene import Camera, Scene
 
+    scene = Scene(camera=Camera.parse(sp.camera)) if sp.camera else None
     meta = render_metadata(sp.effect, sp.preset, sp.mesh, sp.time, sp.schema, sp.grid.base,
-                           sp.size, sp.camera)
+                           sp.size, scene)
     meta["shaderplay:sweep"] = json.dumps({
         "axes": [{"param": a.param.id, "spacing": a.spacing, "values": a.labels}
                  for a in sp.grid.axes],
