@@ -21,13 +21,16 @@ _BUILTIN = ("in_position", "in_normal", "in_uv")
 
 
 def mesh_key(mesh: Mesh) -> str:
-    """A content hash of the mesh's positions and faces (stable across runs: bake cache keys)."""
+    """A content hash of the mesh's positions, normals and faces, cached on the mesh: the same
+    mesh gives the same key every run (per-mesh resources, bake cache keys)."""
     k = mesh._cache.get("key")
     if k is None:
-        h = hashlib.sha1()
-        h.update(np.ascontiguousarray(mesh.positions, dtype=np.float32).tobytes())
-        h.update(np.ascontiguousarray(mesh.faces, dtype=np.uint32).tobytes())
-        k = mesh._cache["key"] = h.hexdigest()[:16]
+        h = hashlib.sha256()
+        for a in (mesh.positions, mesh.normals, mesh.faces):
+            a = np.ascontiguousarray(a)
+            h.update(str((a.dtype.str, a.shape)).encode())
+            h.update(a.tobytes())
+        k = mesh._cache["key"] = h.hexdigest()[:32]
     return k
 
 
@@ -148,7 +151,8 @@ class MeshData:
 
     @property
     def key(self) -> str:
-        """A content hash of positions and faces (the same mesh gives the same key every run)."""
+        """A content hash of positions, normals and faces (the same mesh gives the same key
+        every run)."""
         return mesh_key(self._mesh)
 
     def adjacency(self) -> np.ndarray:

@@ -46,19 +46,10 @@ def cache_dir() -> Path:
 
 
 def mesh_hash(mesh: Any) -> str:
-    """A hash of a mesh's positions, normals and faces (cached on the mesh)."""
-    cache = getattr(mesh, "_cache", None)
-    if cache is not None and "bake_hash" in cache:
-        return cache["bake_hash"]
-    h = hashlib.sha256()
-    for a in (mesh.positions, mesh.normals, mesh.faces):
-        a = np.ascontiguousarray(a)
-        h.update(str((a.dtype.str, a.shape)).encode())
-        h.update(a.tobytes())
-    out = h.hexdigest()[:32]
-    if cache is not None:
-        cache["bake_hash"] = out
-    return out
+    """A hash of a mesh's positions, normals and faces (the mesh's own key, cached on it)."""
+    from shaderplay.attributes import mesh_key
+
+    return mesh_key(mesh)
 
 
 def bake_key(effect: str, spec: Bake, mesh: Any, values: dict[str, Any]) -> str:
