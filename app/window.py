@@ -468,19 +468,35 @@ class ShaderplayApp(mglw.WindowConfig):
 
     def on_window_close_request(self) -> None:
         """The window manager's close button: like Esc (asks when something is unsaved)."""
-        import glfw
+        if self.opts.backend == "glfw" and hasattr(self.wnd, "_window"):
+            import glfw
 
-        glfw.set_window_should_close(self.wnd._window, False)
+            glfw.set_window_should_close(self.wnd._window, False)
         self.request_quit()
 
     def ask_before_window_close(self) -> None:
-        """Route glfw's close button through :meth:`request_quit` (other backends close)."""
-        if self.opts.backend != "glfw" or not hasattr(self.wnd, "_window"):
-            return
-        import glfw
+        """Route the window manager's close button through :meth:`request_quit`.
 
-        glfw.set_window_close_callback(self.wnd._window,
-                                       lambda _w: self.on_window_close_request())
+        glfw: its close callback, with the window's should-close flag cleared again.
+        pyglet: an ``on_close`` handler pushed on top of the window's stack that returns
+        EVENT_HANDLED, so neither moderngl-window's handler (which would tear the app down) nor
+        pyglet's default (which sets ``has_exit`` and closes) runs; quitting then goes through
+        :meth:`quit` like Esc. The headless window has no close button."""
+        native = getattr(self.wnd, "_window", None)
+        if native is None:
+            return
+        if self.opts.backend == "glfw":
+            import glfw
+
+            glfw.set_window_close_callback(native, lambda _w: self.on_window_close_request())
+        elif self.opts.backend == "pyglet":
+            import pyglet
+
+            def on_close():
+                self.on_window_close_request()
+                return pyglet.event.EVENT_HANDLED
+
+            native.push_handlers(on_close=on_close)
 
     def request_quit(self) -> None:
         """Esc, Ctrl+Q, File > Quit: quit, or ask first when something is unsaved."""

@@ -145,3 +145,63 @@ def test_window_close_button_asks_too(xvfb):
     assert r.returncode == 0, r.stderr
     assert "asked True closing False should_close False" in r.stdout, r.stdout + r.stderr
     assert "closed True" in r.stdout, r.stdout + r.stderr
+
+
+PYGLET_CLOSE_SCRIPT = r"""
+import ctypes
+from pyglet.libs.x11 import xlib
+from shaderplay.window import AppOptions, ShaderplayApp, create_window
+opts = AppOptions(effect="brick", backend="pyglet", watch=False, fixed_dt=1 / 60)
+wnd = create_window(opts)
+app = ShaderplayApp(ctx=wnd.ctx, wnd=wnd, options=opts)
+wnd.config = app
+app.ask_before_window_close()
+native = wnd._window
+
+def close_button():
+    # What a window manager sends for the title bar's close button: WM_PROTOCOLS/WM_DELETE_WINDOW.
+    d = native._x_display
+    ev = xlib.XEvent()
+    ev.xclient.type = xlib.ClientMessage
+    ev.xclient.window = native._window
+    ev.xclient.message_type = xlib.XInternAtom(d, b"WM_PROTOCOLS", 0)
+    ev.xclient.format = 32
+    ev.xclient.data.l[0] = xlib.XInternAtom(d, b"WM_DELETE_WINDOW", 0)
+    ev.xclient.data.l[1] = xlib.CurrentTime
+    xlib.XSendEvent(d, native._window, 0, xlib.NoEventMask, ctypes.byref(ev))
+    xlib.XSync(d, 0)
+    native.dispatch_events()
+
+def frame():  # as run_loop: no swap once the frame closed the window
+    wnd.use(); wnd.render(0.0, 1 / 60)
+    if not wnd.is_closing:
+        wnd.swap_buffers()
+
+frame()
+app.state.set_value("specular", 0.9)
+close_button()
+frame()
+print("asked", bool(app.panels.quit_prompt), "closing", bool(wnd.is_closing),
+      "has_exit", bool(native.has_exit))
+app.panels.quit_prompt = []
+app.state.set_value("specular", app.state.schema["specular"].default)
+close_button()
+frame()
+print("closed", bool(wnd.is_closing))
+"""
+
+
+def test_pyglet_close_button_asks_too(xvfb):
+    """The same with the pyglet backend, through a real WM_DELETE_WINDOW client message: the
+    window stays open and asks while a value is unsaved, and closes once nothing is."""
+    import os
+    import subprocess
+    import sys
+
+    env = {**os.environ, "DISPLAY": xvfb}
+    env.pop("WAYLAND_DISPLAY", None)
+    r = subprocess.run([sys.executable, "-c", PYGLET_CLOSE_SCRIPT], env=env, capture_output=True,
+                       text=True, timeout=120, cwd=Path(__file__).resolve().parents[1])
+    assert r.returncode == 0, r.stderr
+    assert "asked True closing False has_exit False" in r.stdout, r.stdout + r.stderr
+    assert "closed True" in r.stdout, r.stdout + r.stderr
