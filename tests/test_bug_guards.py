@@ -80,10 +80,14 @@ def test_there_is_a_crease_preset():
 
 @pytest.mark.parametrize("effect,preset,values", CREASE_PRESETS,
                          ids=[f"{e}/{p}" for e, p, _ in CREASE_PRESETS])
-def test_a_preset_with_creases_on_shows_creases_in_its_golden_scene(session, effect, preset,
-                                                                    values):
-    """Its golden (default mesh and camera) must differ from the same preset without creases
-    (the torus's facets meet at 7.5 degrees at most: a 20-degree preset drew none)."""
-    on = session.render_array(effect, values, size=(128, 128)).astype(int)
-    off = session.render_array(effect, {**values, "creases": False}, size=(128, 128)).astype(int)
+def test_a_preset_with_creases_on_shows_creases_on_a_creased_mesh(session, effect, preset,
+                                                                  values):
+    """On a mesh with real creases (the built-in cube's 90-degree edges) it must differ from the
+    same preset without creases. (It once checked the golden scene, whose torus facets meet at
+    7.5 degrees: a 20-degree preset drew none, so hidden-line went to 6 degrees; the silhouette
+    effect now ignores bends at the level of the mesh's own median, tessellation or scan noise,
+    so the torus shows none at any preset angle.)"""
+    on = session.render_array(effect, values, mesh="cube", size=(128, 128)).astype(int)
+    off = session.render_array(effect, {**values, "creases": False}, mesh="cube",
+                               size=(128, 128)).astype(int)
     assert (np.abs(on - off).max(axis=2) > 16).mean() > 0.01

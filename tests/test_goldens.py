@@ -174,6 +174,7 @@ SAME_AS_DEFAULT: dict[tuple[str, str], tuple[str, tuple]] = {
                                      (0.0, 0.05)),
     ("silhouette", "creases"): ("the default mesh is smooth: no edge is a crease", (True,)),
     ("silhouette", "crease_angle"): (_OFF + " (creases)", (0.0, 180.0)),
+    ("silhouette", "crease_noise"): (_OFF + " (creases)", (0.0, 40.0)),
     ("silhouette", "crease_color"): (_HIDDEN, ((0.0, 0.0, 0.0), (1.0, 1.0, 1.0))),
     ("silhouette", "boundaries"): ("the default mesh is closed: no boundary edges", (False,)),
     ("silhouette", "boundary_color"): (_HIDDEN, ((0.0, 0.0, 0.0), (1.0, 1.0, 1.0))),

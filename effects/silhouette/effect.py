@@ -3,12 +3,48 @@ GL_TRIANGLES_ADJACENCY that draws the edges between front- and back-facing trian
 
 from __future__ import annotations
 
+import numpy as np
 from shaderplay import Bool, Color, Effect, Enum, Float, Int, Program, Target
+from shaderplay import topology as topo
+from shaderplay.attributes import mesh_key
 
 #: base passes drawn by this effect's own surface shader (index = u_surface_mode)
 SURFACES = ("phong", "toon", "flat", "normals", "fill")
 #: base passes that compose another effect's look (Frame.draw_effect)
 COMPOSED = ("brick", "gloss")
+#: contour: "faces" = the lecture's mesh edges between a front- and a back-facing face;
+#: "smooth" = the zero set of the interpolated vertex-normal facing (silhouette.geom)
+CONTOURS = ("faces", "smooth")
+
+_FLOORS: dict[str, float] = {}
+
+
+def median_dihedral(positions: np.ndarray, faces: np.ndarray) -> float:
+    """Median angle in degrees between the normals of the two faces on each interior edge: the
+    mesh's typical bend from one face to the next (scan noise on a dense scan, tessellation on a
+    smooth surface, ~0 on a CAD mesh's flat and gently curved patches)."""
+    _, ef = topo.edge_list(faces, positions)
+    ef = ef[ef[:, 1] >= 0]
+    if len(ef) == 0:
+        return 0.0
+    n = topo.face_normals(np.asarray(positions, np.float64), faces)
+    ok = (np.linalg.norm(n[ef[:, 0]], axis=1) > 0) & (np.linalg.norm(n[ef[:, 1]], axis=1) > 0)
+    if not ok.any():
+        return 0.0
+    c = np.einsum("ij,ij->i", n[ef[ok, 0]], n[ef[ok, 1]])
+    return float(np.degrees(np.arccos(np.clip(np.median(c), -1.0, 1.0))))
+
+
+def crease_floor(mesh, factor: float) -> float:
+    """The lowest crease angle (degrees) that is not the mesh's own noise: ``factor`` times its
+    median dihedral angle (cached per mesh content). Bunny (70k-face scan): median 4.1, so 62
+    degrees at the default 15; fandisk (CAD): median 0.01, its creases (40-90) all stay."""
+    if factor <= 0:
+        return 0.0
+    key = mesh_key(mesh)
+    if key not in _FLOORS:
+        _FLOORS[key] = median_dihedral(mesh.positions, mesh.faces)
+    return factor * _FLOORS[key]
 
 
 class Silhouette(Effect):
@@ -32,6 +68,12 @@ class Silhouette(Effect):
         Float("tolerance", 0.0, min=0.0, max=1.0, soft_max=0.3, step=0.005, group="Lines",
               help="Thickens the silhouette: an edge counts when one face is within this "
                    "distance (object units) of facing the eye and the other of facing away."),
+        Enum("contour", "faces", CONTOURS, group="Lines",
+             help="faces: the mesh edges between a front- and a back-facing face (the "
+                  "lecture's test; exact, but on a noisy scan it zigzags and breaks into bits); "
+                  "smooth: the curve where the interpolated vertex normals turn away from the "
+                  "eye, one segment per face, joined across edges (continuous on dense scans). "
+                  "Sharp edges keep their mesh-edge silhouettes in both."),
         Float("depth_offset", 0.01, min=0.0, max=0.2, soft_max=0.05, step=0.001, group="Lines",
               help="Moves lines this far towards the eye (object units) so the surface does "
                    "not bury them; the screen position is unchanged."),
@@ -39,6 +81,12 @@ class Silhouette(Effect):
              help="Also draw edges whose faces meet at more than the crease angle."),
         Float("crease_angle", 40.0, min=0.0, max=180.0, step=1.0, group="Creases and boundaries",
               help="Dihedral threshold in degrees: the angle between the two face normals."),
+        Float("crease_noise", 15.0, min=0.0, max=40.0, step=0.5, group="Creases and boundaries",
+              extra={"host_only": True},
+              help="Ignore the mesh's own noise: an edge is a crease only when it is also sharper "
+                   "than this many times the mesh's median dihedral angle (a dense scan's faces "
+                   "all bend a little: bunny ~62 degrees at 15; a CAD mesh's flat faces do not: "
+                   "fandisk keeps the crease angle). 0: the crease angle alone."),
         Color("crease_color", (0.05, 0.12, 0.35), label="Crease colour",
               group="Creases and boundaries", help="Colour of crease edges (sRGB)."),
         Bool("boundaries", True, group="Creases and boundaries",
@@ -68,5 +116,8 @@ class Silhouette(Effect):
             frame.draw_mesh("base", uniforms={"u_surface_mode": SURFACES.index(base)})
         base_copy = frame.target("base")
         frame.copy(base_copy)
+        v = frame.values
+        floor = crease_floor(frame.mesh.mesh, v["crease_noise"])
         frame.draw_mesh("lines", mode="adjacency", blend=True, depth_test=False,
-                        textures={"t_depth": base_copy.depth})
+                        textures={"t_depth": base_copy.depth},
+                        uniforms={"u_crease_floor": floor})

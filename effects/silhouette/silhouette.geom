@@ -2,8 +2,15 @@
 // Pass 2 of the silhouette effect: per face (with adjacency), emit the edges where a front- and
 // a back-facing triangle meet (plus creases and open boundaries on request) as screen-space
 // quads. Each edge is emitted by exactly one of its two faces (adjacency.glsl).
+// u_contour = 1 (smooth): instead of those mesh edges, the zero set of the vertex-normal facing
+// g = n_v.(eye - p_v), interpolated along the face's edges (Hertzmann & Zorin 2000): one segment
+// per face whose corners disagree, from one crossing point to the other. A crossing is computed
+// from its edge's two ends in position order, so the two faces on an edge get the same point
+// and the segments join into unbroken curves; on a noisy scan these do not zigzag from face to
+// face like the mesh edges do. Mesh-edge silhouettes remain on sharp edges (dihedral above the
+// crease threshold), where vertex normals say nothing about the faces.
 // SP_CAPTURE: instead of quads, one point per emitted edge with its vertex ids and kind, for
-// transform feedback in the tests; the detection code is the same.
+// transform feedback in the tests; the detection code is the same (mesh edges only).
 #include "adjacency.glsl"
 
 layout(triangles_adjacency) in;
@@ -11,12 +18,13 @@ layout(triangles_adjacency) in;
 layout(points, max_vertices = 3) out;
 flat out ivec4 cap_edge;  // start id, end id, kind, primitive id
 #else
-layout(triangle_strip, max_vertices = 12) out;
+layout(triangle_strip, max_vertices = 16) out;
 #include "gs_lines.glsl"
 out vec3 g_color;
 #endif
 
 in vec3 v_object[];
+in vec3 v_object_normal[];
 flat in int v_id[];
 
 uniform mat4 u_mvp;
@@ -25,7 +33,9 @@ uniform vec2 u_resolution;
 uniform float u_tolerance;
 uniform int u_creases;
 uniform float u_crease_angle;  // degrees
+uniform float u_crease_floor;  // degrees: the mesh's noise floor (effect.py), 0 when not set
 uniform int u_boundaries;
+uniform int u_contour;         // 0: mesh edges, 1: smooth (interpolated vertex normals)
 #ifndef SP_CAPTURE
 uniform vec3 u_line_color;
 uniform vec3 u_crease_color;
@@ -35,6 +45,19 @@ uniform float u_depth_offset;  // object units towards the eye
 
 vec3 s_color;
 void sp_line_outputs() { g_color = s_color; }
+
+void emit_segment(vec3 a, vec3 b) {
+    a = sp_toward_eye(a, u_eye_obj, u_depth_offset);
+    b = sp_toward_eye(b, u_eye_obj, u_depth_offset);
+    sp_emit_line(u_mvp * vec4(a, 1.0), u_mvp * vec4(b, 1.0), u_thickness, u_resolution);
+}
+
+// g at a corner: the eye's signed distance from the vertex's tangent plane (> 0 facing it).
+float smooth_facing(int i) {
+    vec3 n = v_object_normal[i];
+    float len = length(n);
+    return len > 0.0 ? dot(u_eye_obj - v_object[i], n / len) : 0.0;
+}
 #endif
 
 void main() {
@@ -45,7 +68,12 @@ void main() {
         id[i] = v_id[i];
     }
     vec3 n = sp_face_normal(p);
-    float crease_cos = u_creases != 0 ? cos(radians(u_crease_angle)) : -2.0;
+    float threshold = max(u_crease_angle, u_crease_floor);
+    float crease_cos = u_creases != 0 ? cos(radians(threshold)) : -2.0;
+    bool smooth_contour = u_contour == 1;
+#ifndef SP_CAPTURE
+    float sharp_cos = cos(radians(threshold));
+#endif
     for (int k = 0; k < 3; ++k) {
         int kind = sp_classify_edge(p, id, k, n, u_eye_obj, u_tolerance, crease_cos,
                                     u_boundaries != 0);
@@ -56,11 +84,33 @@ void main() {
         EmitVertex();
         EndPrimitive();
 #else
+        // smooth contours replace the mesh-edge silhouettes, except on sharp edges
+        if (smooth_contour && kind == SP_EDGE_SILHOUETTE
+            && dot(n, sp_neighbour_normal(p, k)) >= sharp_cos) continue;
         s_color = kind == SP_EDGE_SILHOUETTE ? u_line_color
                 : kind == SP_EDGE_CREASE ? u_crease_color : u_boundary_color;
-        vec3 a = sp_toward_eye(p[i0], u_eye_obj, u_depth_offset);
-        vec3 b = sp_toward_eye(p[i1], u_eye_obj, u_depth_offset);
-        sp_emit_line(u_mvp * vec4(a, 1.0), u_mvp * vec4(b, 1.0), u_thickness, u_resolution);
+        emit_segment(p[i0], p[i1]);
 #endif
     }
+#ifndef SP_CAPTURE
+    if (!smooth_contour) return;
+    // the zero crossings of g on the face's edges (0 or 2 of them: g > 0 against g <= 0)
+    float g[3] = float[3](smooth_facing(0), smooth_facing(2), smooth_facing(4));
+    vec3 c[3] = vec3[3](p[0], p[2], p[4]);
+    vec3 x[2];
+    int found = 0;
+    for (int k = 0; k < 3; ++k) {
+        int j = (k + 1) % 3;
+        if ((g[k] > 0.0) == (g[j] > 0.0)) continue;
+        // the same arithmetic on both faces of the edge: ends in position order
+        bool fwd = sp_pos_less(c[k], c[j]);
+        vec3 a = fwd ? c[k] : c[j], b = fwd ? c[j] : c[k];
+        float ga = fwd ? g[k] : g[j], gb = fwd ? g[j] : g[k];
+        if (found < 2) x[found] = mix(a, b, ga / (ga - gb));
+        ++found;
+    }
+    if (found != 2) return;
+    s_color = u_line_color;
+    emit_segment(x[0], x[1]);
+#endif
 }
