@@ -80,6 +80,38 @@ def create_context():
     return ctx
 
 
+def eval_points(ctx, prog, data: np.ndarray, dtype: str = "f4",
+                uniforms: dict | None = None) -> np.ndarray:
+    """(N, 4) results of ``prog`` (a points-texture evaluation shader: u_points at unit 0, one
+    fragment per point) at the rows of ``data`` (N, <= 4); float32 for "f4", uint32 for "u4"."""
+    import moderngl
+
+    n = data.shape[0]
+    h = max(1, -(-n // WIDTH))
+    buf = np.zeros((h * WIDTH, 4), data.dtype)
+    buf[:n, : data.shape[1]] = data
+    src = ctx.texture((WIDTH, h), 4, buf.tobytes(), dtype=dtype)
+    src.filter = (moderngl.NEAREST, moderngl.NEAREST)
+    dst = ctx.texture((WIDTH, h), 4, dtype=dtype)
+    fbo = ctx.framebuffer([dst])
+    vao = ctx.vertex_array(prog, [])
+    try:
+        for name, value in (uniforms or {}).items():
+            if name in prog:
+                prog[name].value = value
+        src.use(0)
+        fbo.use()
+        fbo.viewport = (0, 0, WIDTH, h)
+        fbo.clear()
+        vao.render(moderngl.TRIANGLES, vertices=3)
+        raw = fbo.read(components=4, dtype=dtype)
+    finally:
+        for obj in (vao, fbo, dst, src):
+            obj.release()
+    out_dtype = np.float32 if dtype == "f4" else np.uint32
+    return np.frombuffer(raw, out_dtype).reshape(-1, 4)[:n].copy()
+
+
 class NoiseHarness:
     """Compiles the two evaluation shaders once and evaluates library functions at points."""
 
@@ -92,33 +124,7 @@ class NoiseHarness:
                                      fragment_shader=preprocess(TEST_GLSL / "eval_hash.frag"))
 
     def _run(self, prog, data: np.ndarray, dtype: str, uniforms: dict) -> np.ndarray:
-        import moderngl
-
-        n = data.shape[0]
-        h = max(1, -(-n // WIDTH))
-        buf = np.zeros((h * WIDTH, 4), data.dtype)
-        buf[:n, : data.shape[1]] = data
-        ctx = self.ctx
-        src = ctx.texture((WIDTH, h), 4, buf.tobytes(), dtype=dtype)
-        src.filter = (moderngl.NEAREST, moderngl.NEAREST)
-        dst = ctx.texture((WIDTH, h), 4, dtype=dtype)
-        fbo = ctx.framebuffer([dst])
-        vao = ctx.vertex_array(prog, [])
-        try:
-            for name, value in uniforms.items():
-                if name in prog:
-                    prog[name].value = value
-            src.use(0)
-            fbo.use()
-            fbo.viewport = (0, 0, WIDTH, h)
-            fbo.clear()
-            vao.render(moderngl.TRIANGLES, vertices=3)
-            raw = fbo.read(components=4, dtype=dtype)
-        finally:
-            for obj in (vao, fbo, dst, src):
-                obj.release()
-        out_dtype = np.float32 if dtype == "f4" else np.uint32
-        return np.frombuffer(raw, out_dtype).reshape(-1, 4)[:n].copy()
+        return eval_points(self.ctx, prog, data, dtype, uniforms)
 
     def eval(self, family: str, dim: int, points: np.ndarray, *, type_: int = 0,
              octaves: int = 6, gain: float = 0.5, lacunarity: float = 2.0) -> np.ndarray:

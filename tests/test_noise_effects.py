@@ -272,8 +272,8 @@ def test_polyline_raises_the_frequency_near_it(session):
         xy = slice_points(w, h)[:-1, :-1].astype(float)
         pts = [np.array(p) for p in ((-0.9, -0.6), (-0.3, 0.5), (0.35, -0.4), (0.9, 0.6))]
         d = np.min([_segment_distance(xy, pts[i], pts[i + 1]) for i in range(3)], axis=0)
-        return float(grad[d < 0.05].mean()), float(grad[d > 1.2].mean() if (d > 1.2).any()
-                                                   else grad[d > 0.8].mean())
+        # "far": d > 0.5, 4575 pixels (d > 0.8 had 54, under one noise cell: a sample of one)
+        return float(grad[d < 0.05].mean()), float(grad[d > 0.5].mean())
 
     near0, far0 = roughness(0.0)
     near, far = roughness(5.0)
