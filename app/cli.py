@@ -83,6 +83,9 @@ def build_parser() -> argparse.ArgumentParser:
                    help="window size WxH (default: as the window was left, else 1280x800)")
     p.add_argument("--frames", type=int, default=0, help="render N frames, then exit")
     p.add_argument("--screenshot", type=Path, help="with --frames: save the window to this PNG")
+    p.add_argument("--sync-reload", action="store_true",
+                   help="compile a saved shader on the window's thread (it freezes meanwhile) "
+                        "instead of in a helper process first")
 
     p = sub.add_parser("watch", help="re-render a PNG every time the effect's files change")
     p.add_argument("effect")

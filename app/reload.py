@@ -472,6 +472,14 @@ class LiveEffect:
         self._texture_files: dict[Path, list[str]] = {}
         #: more files to watch (``watch --preset`` adds the preset it reads)
         self.extra_files: list[Path] = []
+        #: the window sets these: a :class:`shaderplay.prewarm.Prewarmer` compiles changed
+        #: shaders in a helper process first, so the GL thread's build is a cache hit, and
+        #: ``warm_context()`` gives the mesh, MSAA and time the window draws with
+        self.prewarm: Any = None
+        self.warm_context: Callable[[], dict[str, Any]] | None = None
+        #: (files changed, first detection, the helper's job) while the helper compiles
+        self._warming: tuple[set[Path], float | None, Any] | None = None
+        self.last_warm: tuple[str, float] | None = None  # (outcome, ms) of the last helper
 
         cls = cls or load_effect_class(name, self.folder, class_name)  # EffectError: no effect
         # the plugin's __init__/on_load raising anything is an EffectError (located)
@@ -579,8 +587,12 @@ class LiveEffect:
         if self.watcher is None:
             return None
         changed = self.watcher.poll()
-        ev = self._apply(changed, self.watcher.batch_started if changed else None)
-        if ev is None and self.runtime.pending:
+        detected = self.watcher.batch_started if changed else None
+        if self.prewarm is not None:
+            ev = self._warm_then_apply(changed, detected)
+        else:
+            ev = self._apply(changed, detected)
+        if ev is None and self.runtime.pending and self._warming is None:
             # the new frame is on screen: one stale variant a frame (lazily built otherwise)
             self.runtime.build_pending(limit=1)
         self._track_files()
@@ -613,14 +625,87 @@ class LiveEffect:
             return None
         return self.reload(changed, detected)
 
+    @property
+    def warming(self) -> bool:
+        """A helper process is compiling the changed files; the last good version still draws."""
+        return self._warming is not None
+
+    @property
+    def warming_files(self) -> set[Path]:
+        """The changed files the helper is compiling (empty when none)."""
+        return set(self._warming[0]) if self._warming is not None else set()
+
+    def _needs_compile(self, changed: set[Path]) -> bool:
+        return (any(p in changed for p in self._python_files())
+                or bool(changed & set(self.runtime.files)))
+
+    def _warm_then_apply(self, changed: set[Path], detected: float | None
+                         ) -> ReloadEvent | None:
+        """Like :meth:`_apply`, but a change that compiles goes to the helper first."""
+        if not self._enabled:
+            self._deferred |= changed
+            return None
+        if self._warming is not None:
+            files, first, job = self._warming
+            if changed:  # newer files: the helper's version is stale, start again
+                job.cancel()
+                self._warming = None
+                return self._start_warm(files | changed, first, detected)
+            if not job.done():
+                return None
+            self._warming = None
+            self.last_warm = (job.outcome, job.elapsed_ms)
+            # the next save's helper starts while the user types
+            self.prewarm.ensure_spare(self._warm_context_only())
+            return self.reload(files, first)
+        changed = changed | self._deferred
+        self._deferred = set()
+        if not changed:
+            return None
+        return self._start_warm(changed, detected, detected)
+
+    def _start_warm(self, changed: set[Path], first: float | None,
+                    detected: float | None) -> ReloadEvent | None:
+        if not self._needs_compile(changed) or not self.ever_rendered:
+            return self.reload(changed, first if first is not None else detected)
+        job = self.prewarm.submit(self._warm_job())
+        if job is None:  # no helper here: build on this thread as before
+            return self.reload(changed, first if first is not None else detected)
+        self._warming = (set(changed), first if first is not None else detected, job)
+        return None
+
+    def _warm_context_only(self) -> dict[str, Any]:
+        try:
+            return dict(self.warm_context()) if self.warm_context is not None else {}
+        except Exception:
+            log.exception("reload helper context failed")
+            return {}
+
+    def _warm_job(self) -> dict[str, Any]:
+        job: dict[str, Any] = {"name": self.name, "folder": str(self.folder),
+                               "class_name": self.class_name,
+                               "values": json_values(self.values)}
+        if self.warm_context is not None:
+            try:
+                job.update(self.warm_context())
+            except Exception:  # the helper is an optimisation: never break a reload for it
+                log.exception("reload helper context failed")
+        return job
+
     def reload_now(self) -> ReloadEvent:
         """Reload everything now (F5): re-import effect.py and rebuild every program."""
+        if self._warming is not None:  # F5 wins over a helper still compiling
+            self._warming[2].cancel()
+            self._warming = None
         return self.reload(None)
 
     def reload(self, changed: set[Path] | None, detected: float | None = None) -> ReloadEvent:
         """Rebuild the programs using ``changed`` files (all, and effect.py, for None)."""
         t0 = time.perf_counter()
         notes: list[str] = []
+        from shaderplay.shaders import forget_paths
+
+        forget_paths()  # a changed symlink or a new include file: resolve paths afresh
         # whatever made the last render raise (a corrupt texture, say) may be fixed now: the
         # next render says (a stale render error would block that render forever)
         self._render_error = None
@@ -750,11 +835,25 @@ class LiveEffect:
 
     def close(self) -> None:
         """Stop watching and release every GL object this effect holds."""
+        if self._warming is not None:
+            self._warming[2].cancel()
+            self._warming = None
         if self.watcher is not None:
             self.watcher.close()
             self.watcher = None
         self._release_fallback()
         self.runtime.release()
+
+
+def json_values(values: dict[str, Any]) -> dict[str, Any]:
+    """Parameter values as JSON (tuples become lists; anything else unknown is left out)."""
+    out = {}
+    for k, v in values.items():
+        if isinstance(v, (bool, int, float, str)):
+            out[k] = v
+        elif isinstance(v, (tuple, list)) and all(isinstance(x, (int, float)) for x in v):
+            out[k] = list(v)
+    return out
 
 
 def carry_values(old_schema: Any, new_schema: Any, values: dict[str, Any],

@@ -185,12 +185,52 @@ def format_defines(defines: dict[str, Any] | None) -> list[str]:
     return lines
 
 
+#: (path, mtime_ns, size, inode) -> a file's comment-blanked lines; every use stats the file,
+#: so an edit is always seen (an effect's variants include the same noise library 14 times)
+_LINES_CACHE: dict[Path, tuple[tuple[int, int, int], list[str]]] = {}
+#: realpath results, cleared by :func:`forget_paths` on every reload (a symlink edited)
+_REAL_CACHE: dict[str, Path] = {}
+
+
+def forget_paths() -> None:
+    """Drop the cached path resolutions (call when files changed: reloads do)."""
+    _REAL_CACHE.clear()
+
+
+def _real(p: Path | str) -> Path:
+    key = str(p)
+    hit = _REAL_CACHE.get(key)
+    if hit is None:
+        hit = _REAL_CACHE[key] = Path(key).resolve()
+        if len(_REAL_CACHE) > 4096:
+            _REAL_CACHE.clear()
+    return hit
+
+
+def _blanked_lines(p: Path) -> list[str]:
+    """``split_lines(strip_comments(read_source(p)))``, cached while the file is unchanged."""
+    try:
+        st = p.stat()
+        sig = (st.st_mtime_ns, st.st_size, st.st_ino)
+    except OSError:
+        sig = None
+    hit = _LINES_CACHE.get(p)
+    if sig is not None and hit is not None and hit[0] == sig:
+        return hit[1]
+    lines = split_lines(strip_comments(read_source(p)))
+    if sig is not None:
+        if len(_LINES_CACHE) > 512:
+            _LINES_CACHE.clear()
+        _LINES_CACHE[p] = (sig, lines)
+    return lines
+
+
 def preprocess(path: Path, defines: dict[str, Any] | None = None,
                include_dirs: list[Path] | None = None) -> Preprocessed:
     """Resolve includes and defines of one stage's main file."""
     try:
-        path = Path(path).resolve()
-        dirs = [Path(d).resolve() for d in (include_dirs or [])] + [GLSL_DIR]
+        path = _real(path)
+        dirs = [_real(d) for d in (include_dirs or [])] + [GLSL_DIR]
     except (OSError, RuntimeError, ValueError) as e:
         raise ShaderError(f"shader file {path} cannot be read: {_os_reason(e)}.") from None
     files: list[Path] = []
@@ -203,7 +243,7 @@ def preprocess(path: Path, defines: dict[str, Any] | None = None,
     def open_file(p: Path, chain: list[Path], first: bool) -> None:
         index[p] = len(files)
         files.append(p)
-        lines = split_lines(strip_comments(read_source(p)))
+        lines = _blanked_lines(p)
         start = 0
         if first:
             version = DEFAULT_VERSION
@@ -267,7 +307,7 @@ def _resolve_include(name: str, including: Path, line: int, dirs: list[Path],
     where = f"{display_path(including)}:{line}"
     for base in bases:
         try:
-            cand = (base / name).resolve()
+            cand = _real(base / name)
             if cand.is_file():
                 return cand
         except (OSError, RuntimeError, ValueError) as e:  # name too long, symlink loop, NUL

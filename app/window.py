@@ -55,6 +55,9 @@ class AppOptions:
     msaa: int = 4
     backend: str = "glfw"
     watch: bool = True
+    #: compile a changed effect in a helper process first, so the window never freezes on a
+    #: reload (see shaderplay.prewarm); ``shaderplay run`` turns it on unless --sync-reload
+    reload_helper: bool = False
     #: fixed time step (seconds) instead of the real frame time (scripted runs, tests)
     fixed_dt: float | None = None
     #: keep the layout (window size/position, panels, imgui.ini) in the XDG config folder
@@ -291,6 +294,8 @@ class ShaderplayApp(mglw.WindowConfig):
             entry = self.registry.entry(name)
             live = LiveEffect(self.renderer, name, entry.folder, values=values,
                               class_name=entry.class_name, watch=self.watching)
+            live.prewarm = self.prewarmer
+            live.warm_context = self._warm_context
         except (EffectError, UserError) as e:
             if initial:
                 raise
@@ -304,6 +309,24 @@ class ShaderplayApp(mglw.WindowConfig):
         if old is not None:
             self.state.info(f"opened effect '{name}'")
         return True
+
+    @property
+    def prewarmer(self) -> Any:
+        """The reload helper (shaderplay.prewarm), or None: reloads build on this thread."""
+        if not getattr(self, "_prewarm_checked", False):
+            self._prewarm_checked = True
+            self._prewarmer = None
+            if self.opts.reload_helper:
+                from shaderplay.prewarm import Prewarmer
+
+                if Prewarmer.available():
+                    self._prewarmer = Prewarmer()
+        return self._prewarmer
+
+    def _warm_context(self) -> dict[str, Any]:
+        """What the reload helper renders with: this window's mesh, MSAA and time."""
+        st = self.state
+        return {"mesh": st.mesh_name, "msaa": st.msaa, "time": st.clock.time}
 
     def reload_now(self) -> None:
         """F5: rebuild every program and re-import effect.py."""
@@ -538,13 +561,20 @@ class ShaderplayApp(mglw.WindowConfig):
         if self.frame_index > 0 and self.effect_animated():  # time stands still otherwise
             st.clock.advance(dt)
         if self.watching:
+            was_warming = self.live.warming
             ev = self.live.update()
+            if self.live.warming and not was_warming:
+                names = ", ".join(sorted(p.name for p in self.live.warming_files))
+                st.info(f"compiling {names} in the background (the last good version draws)")
             if ev is not None:
                 self._forget_thumbnails()
                 if ev.ok:
                     notes = "; ".join(self.live.notes)
+                    warm = self.live.last_warm if was_warming else None
+                    bg = (f" (compiled in the background in {warm[1]:.0f} ms)"
+                          if warm and warm[0] == "warmed" else "")
                     st.info(f"reloaded {', '.join(sorted(p.name for p in ev.changed))} "
-                            f"in {ev.build_ms:.0f} ms" + (f" - {notes}" if notes else ""))
+                            f"in {ev.build_ms:.0f} ms{bg}" + (f" - {notes}" if notes else ""))
         if self.sequence is not None:
             self.sequence.step(self.capturer, st, self.live)
             if self.sequence.finished:
@@ -721,6 +751,8 @@ class ShaderplayApp(mglw.WindowConfig):
         self._forget_thumbnails()
         if self.live is not None:
             self.live.close()
+        if getattr(self, "_prewarmer", None) is not None:
+            self._prewarmer.close()
         self.capturer.release()
         if self._wire is not None:
             self._wire.release()
@@ -786,6 +818,7 @@ def resolve_options(args: Any) -> AppOptions:
                       size=size, persist=persist, position=layout.saved_position(saved),
                       msaa=parse_msaa(getattr(args, "msaa", 4)),
                       backend=backend, watch=frames == 0,
+                      reload_helper=not getattr(args, "sync_reload", False),
                       fixed_dt=1 / 60 if frames else None, registry=reg)
 
 

@@ -1,0 +1,164 @@
+"""The window's reload helper (shaderplay.prewarm): a saved shader compiles in a helper process
+first while the last good version keeps drawing; then the window swaps the new program in.
+
+Driven through the real app on the headless window backend, with real file saves and the real
+helper process; what is asserted is what the user sees: the viewport's pixels before, during and
+after, and the status messages. (How long frames take is a benchmark's business:
+``python benchmarks/bench_reload.py`` prints the longest frame with and without the helper.)
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+from shaderplay.window import AppOptions, ShaderplayApp
+
+from tests.gui_input import frames
+
+FIXTURE = Path(__file__).resolve().parent / "reload_fixture" / "brickcopy"
+SIZE = (640, 480)
+MAGENTA = np.array([255, 0, 255])
+
+
+def _make_app(tmp_path, helper=True):
+    from moderngl_window.context.headless import Window
+
+    shutil.copytree(FIXTURE, tmp_path / "brickcopy")
+    try:
+        wnd = Window(size=SIZE, backend="egl", gl_version=(4, 1))
+    except Exception as exc:  # pragma: no cover - no EGL at all
+        pytest.skip(f"no headless EGL context: {exc}")
+    a = ShaderplayApp(ctx=wnd.ctx, wnd=wnd, options=AppOptions(
+        effect="brickcopy", effects_dirs=[tmp_path], watch=True, fixed_dt=1 / 60,
+        backend="headless", reload_helper=helper, msaa=0))
+    a.t = 0.0
+    frames(a, 2)
+    return a, wnd
+
+
+@pytest.fixture
+def app(tmp_path):
+    a, wnd = _make_app(tmp_path)
+    yield a
+    a.shutdown()
+    wnd.destroy()
+
+
+def frag(tmp_path) -> Path:
+    return tmp_path / "brickcopy" / "brick.frag"
+
+
+def save(path: Path, text: str) -> None:
+    tmp = path.with_name(f".{path.name}.tmp")
+    tmp.write_text(text)
+    os.replace(tmp, path)
+
+
+def with_colour(text: str, rgb: str) -> str:
+    """The fixture's fragment shader, ending in one flat colour."""
+    end = text.rindex("}")
+    return text[:end] + f"    f_color = vec4({rgb}, 1.0);\n" + text[end:]
+
+
+def centre(app) -> np.ndarray:
+    x, y, w, h = app.viewport_px
+    px = app.wnd.fbo.read(viewport=(x + w // 2, y + h // 2, 1, 1), components=3)
+    return np.frombuffer(px, dtype=np.uint8)[:3].astype(int)
+
+
+def run_until(app, cond, timeout=60.0, what="") -> int:
+    deadline, n = time.monotonic() + timeout, 0
+    while not cond():
+        if time.monotonic() > deadline:
+            raise AssertionError(f"timed out waiting for {what}")
+        frames(app)
+        n += 1
+        time.sleep(0.005)
+    return n
+
+
+def test_old_version_draws_while_the_helper_compiles_then_the_new_one(app, tmp_path):
+    before = centre(app)
+    assert not np.array_equal(before, MAGENTA)
+    save(frag(tmp_path), with_colour(frag(tmp_path).read_text(), "1.0, 0.0, 1.0"))
+    run_until(app, lambda: app.live.warming, what="the helper to start")
+    frames(app)
+    assert np.array_equal(centre(app), before), "while compiling, the last good version draws"
+    assert "compiling brick.frag in the background" in app.state.messages[-1].text
+    run_until(app, lambda: not app.live.warming, what="the helper to finish")
+    frames(app)
+    assert np.array_equal(centre(app), MAGENTA)
+    assert app.live.last_warm[0] == "warmed", app.live.last_warm
+    assert app.prewarmer.jobs_started == 1
+    assert any(m.text.startswith("reloaded brick.frag") for m in app.state.messages)
+
+
+def rendered(app, tmp_path, name) -> np.ndarray:
+    """The effect's frame without the GUI (F12), as the user would save it."""
+    from PIL import Image
+
+    path = app.capture_render(tmp_path / f"{name}.png", size=(96, 96))
+    return np.asarray(Image.open(path).convert("RGB")).astype(int)
+
+
+def test_a_compile_error_is_reported_and_the_old_version_keeps_drawing(app, tmp_path):
+    before = rendered(app, tmp_path, "before")
+    good = frag(tmp_path).read_text()
+    save(frag(tmp_path), good.replace("f_color", "f_colour", 1))  # an undeclared name
+    run_until(app, lambda: app.live.warming, what="the helper to start")
+    run_until(app, lambda: not app.live.warming, what="the helper to finish")
+    frames(app)
+    assert app.live.last_warm[0] == "failed"
+    errs = app.live.errors
+    assert errs and errs[0].file is not None and Path(errs[0].file).name == "brick.frag"
+    assert np.array_equal(rendered(app, tmp_path, "during"), before)  # the error is an overlay
+    # fixed again: the next save goes through the helper and shows
+    save(frag(tmp_path), with_colour(good, "1.0, 0.0, 1.0"))
+    run_until(app, lambda: not app.live.errors and np.array_equal(centre(app), MAGENTA),
+              what="the fixed shader to show")
+
+
+def test_a_newer_save_while_compiling_replaces_the_stale_job(app, tmp_path):
+    good = frag(tmp_path).read_text()
+    save(frag(tmp_path), with_colour(good, "0.0, 1.0, 0.0"))
+    run_until(app, lambda: app.live.warming, what="the helper to start")
+    first = app.live._warming[2]
+    save(frag(tmp_path), with_colour(good, "1.0, 0.0, 1.0"))
+    run_until(app, lambda: first.outcome is not None, what="the first job to end")
+    run_until(app, lambda: not app.live.warming and np.array_equal(centre(app), MAGENTA),
+              what="the newest save to show")
+    assert first.outcome == "cancelled" or app.prewarmer.jobs_started == 1
+
+
+def test_without_a_helper_the_reload_is_synchronous(tmp_path, monkeypatch):
+    monkeypatch.setenv("MESA_SHADER_CACHE_DISABLE", "true")  # nothing a helper could warm
+    a, wnd = _make_app(tmp_path)
+    try:
+        assert a.prewarmer is None
+        save(frag(tmp_path), with_colour(frag(tmp_path).read_text(), "1.0, 0.0, 1.0"))
+        run_until(a, lambda: np.array_equal(centre(a), MAGENTA), what="the reload")
+        assert not a.live.warming
+    finally:
+        a.shutdown()
+        wnd.destroy()
+
+
+def test_a_helper_that_cannot_start_falls_back_to_a_synchronous_reload(app, tmp_path):
+    app.prewarmer.broken = "no helper in this test"
+    save(frag(tmp_path), with_colour(frag(tmp_path).read_text(), "1.0, 0.0, 1.0"))
+    run_until(app, lambda: np.array_equal(centre(app), MAGENTA), what="the reload")
+    assert app.prewarmer.jobs_started == 0
+
+
+def test_the_cli_turns_the_helper_on_and_sync_reload_off(tmp_path):
+    from shaderplay.cli import build_parser
+    from shaderplay.window import resolve_options
+
+    on = resolve_options(build_parser().parse_args(["run", "brick"]))
+    off = resolve_options(build_parser().parse_args(["run", "brick", "--sync-reload"]))
+    assert on.reload_helper and not off.reload_helper
