@@ -35,6 +35,8 @@ CASES = [
     ("silhouette", "silhouette", {}),
     ("silhouette +creases +bnd", "silhouette", {"creases": True, "boundaries": True}),
     ("silhouette on toon", "silhouette", {"base": "toon"}),
+    ("silhouette outline=image", "silhouette", {"outline": "image"}),
+    ("silhouette outline=both", "silhouette", {"outline": "both"}),
     ("hedgehog vertex", "hedgehog", {"normals": "vertex"}),
     ("hedgehog vertex+face", "hedgehog", {"normals": "both"}),
     ("hedgehog face, every 8", "hedgehog", {"normals": "face", "every": 8}),

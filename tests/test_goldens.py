@@ -178,6 +178,8 @@ SAME_AS_DEFAULT: dict[tuple[str, str], tuple[str, tuple]] = {
     ("silhouette", "crease_color"): (_HIDDEN, ((0.0, 0.0, 0.0), (1.0, 1.0, 1.0))),
     ("silhouette", "boundaries"): ("the default mesh is closed: no boundary edges", (False,)),
     ("silhouette", "boundary_color"): (_HIDDEN, ((0.0, 0.0, 0.0), (1.0, 1.0, 1.0))),
+    ("silhouette", "outline_depth"): (_OFF + " (outline image/both)", (0.001, 0.2)),
+    ("silhouette", "paper_color"): (_OFF + " (paper)", ((0.0, 0.0, 0.0), (1.0, 1.0, 1.0))),
     ("ssao", "orientation"): ("the reference ('truth') view only", ("normal",)),
     ("ssao", "shape"): ("the reference ('truth') view only", ("sphere",)),
     ("ssao", "coverage"): ("the reference ('truth') view only", ("spherical-cap",)),

@@ -7,6 +7,7 @@ import numpy as np
 from shaderplay import Bool, Color, Effect, Enum, Float, Int, Program, Target
 from shaderplay import topology as topo
 from shaderplay.attributes import mesh_key
+from shaderplay.color import srgb_to_linear
 
 #: base passes drawn by this effect's own surface shader (index = u_surface_mode)
 SURFACES = ("phong", "toon", "flat", "normals", "fill")
@@ -15,6 +16,10 @@ COMPOSED = ("brick", "gloss")
 #: contour: "faces" = the lecture's mesh edges between a front- and a back-facing face;
 #: "smooth" = the zero set of the interpolated vertex-normal facing (silhouette.geom)
 CONTOURS = ("faces", "smooth")
+#: outline: "mesh" = the geometry shader's lines only (the lecture's effect); "image" = the
+#: contours as a screen-space outline from the base pass's depth discontinuities (creases and
+#: boundaries still from the geometry shader); "both" = mesh lines plus the image-space outline
+OUTLINES = ("mesh", "image", "both")
 
 _FLOORS: dict[str, float] = {}
 
@@ -77,6 +82,20 @@ class Silhouette(Effect):
         Float("depth_offset", 0.01, min=0.0, max=0.2, soft_max=0.05, step=0.001, group="Lines",
               help="Moves lines this far towards the eye (object units) so the surface does "
                    "not bury them; the screen position is unchanged."),
+        Enum("outline", "mesh", OUTLINES, group="Lines", extra={"host_only": True},
+             help="mesh: the geometry shader's edges only (the lecture's effect); image: the "
+                  "contours drawn as a screen-space outline where the base pass's depth jumps, "
+                  "as NPR tools draw dense scans: continuous where a noisy scan's contour edges "
+                  "lie behind the folds in front of them and break into dashes (the bunny's "
+                  "legs and ears; the toon and hidden-line presets); creases and boundaries "
+                  "still come from the mesh; both: the mesh edges plus the image-space outline "
+                  "(fills the gaps, but keeps the scan's stray contour dashes)."),
+        Float("outline_depth", 0.01, min=0.001, max=1.0, soft_max=0.2, step=0.001,
+              group="Lines",
+              help="Image-space outline: the smallest depth jump that counts, relative to the "
+                   "depth (0.01 = 1% of the distance to the eye; independent of the scene's "
+                   "scale). Lower finds shallower folds; a steep but continuous surface never "
+                   "counts."),
         Bool("creases", False, group="Creases and boundaries",
              help="Also draw edges whose faces meet at more than the crease angle."),
         Float("crease_angle", 40.0, min=0.0, max=180.0, step=1.0, group="Creases and boundaries",
@@ -93,6 +112,11 @@ class Silhouette(Effect):
              help="Also draw open edges of meshes with holes (teapot, bunny), front or back."),
         Color("boundary_color", (0.55, 0.05, 0.05), label="Boundary colour",
               group="Creases and boundaries", help="Colour of boundary edges (sRGB)."),
+        Bool("paper", False, group="Background", extra={"host_only": True},
+             help="Clear to the paper colour instead of the scene background (own base "
+                  "shadings; a composed brick/gloss base keeps its own background)."),
+        Color("paper_color", (0.96, 0.95, 0.92), label="Paper colour", group="Background",
+              extra={"host_only": True}, help="The paper colour (sRGB), with paper on."),
     ]
     programs = {
         "base": Program("mesh.vert", "surface.frag"),
@@ -101,23 +125,37 @@ class Silhouette(Effect):
         # the same detection code, emitting edge records for transform feedback (tests)
         "capture": Program("gs_mesh.vert", None, "silhouette.geom", defines={"SP_CAPTURE": 1},
                            varyings=("cap_edge",)),
+        "outline_edges": Program("fullscreen.vert", "outline_edges.frag"),
+        "outline": Program("fullscreen.vert", "outline.frag"),
     }
 
     #: a copy of the base pass (its depth: the lines' occlusion test)
-    targets = [Target("base", components=4, dtype="f2", filter="nearest")]
+    targets = [Target("base", components=4, dtype="f2", filter="nearest"),
+               # the image-space outline's discontinuous pixel edges (outline_edges.frag)
+               Target("edges", components=2, dtype="f1", depth=False, filter="nearest")]
 
     def render(self, frame) -> None:
-        """Pass 1: the base shading (own or composed); pass 2: the edges, blended on top."""
-        base = frame.values["base"]
+        """Pass 1: the base shading (own or composed); pass 2: the edges, blended on top;
+        with outline image/both, passes 3-4: the image-space outline from pass 1's depth."""
+        v = frame.values
+        base = v["base"]
         if base in COMPOSED:
             frame.draw_effect(base)
         else:
-            frame.clear()
+            if v["paper"]:
+                frame.clear(color=(*(srgb_to_linear(c) for c in v["paper_color"]), 1.0))
+            else:
+                frame.clear()
             frame.draw_mesh("base", uniforms={"u_surface_mode": SURFACES.index(base)})
         base_copy = frame.target("base")
         frame.copy(base_copy)
-        v = frame.values
         floor = crease_floor(frame.mesh.mesh, v["crease_noise"])
         frame.draw_mesh("lines", mode="adjacency", blend=True, depth_test=False,
                         textures={"t_depth": base_copy.depth},
-                        uniforms={"u_crease_floor": floor})
+                        uniforms={"u_crease_floor": floor,
+                                  "u_mesh_contours": int(v["outline"] != "image")})
+        if v["outline"] != "mesh":
+            edges = frame.target("edges")
+            frame.draw_fullscreen("outline_edges", target=edges,
+                                  textures={"t_depth": base_copy.depth})
+            frame.draw_fullscreen("outline", blend=True, textures={"t_edges": edges.color})

@@ -42,6 +42,7 @@ uniform vec3 u_crease_color;
 uniform vec3 u_boundary_color;
 uniform float u_thickness;     // pixels
 uniform float u_depth_offset;  // object units towards the eye
+uniform int u_mesh_contours;   // 0: no silhouettes here (outline=image draws them in image space)
 
 vec3 s_color;
 void sp_line_outputs() { g_color = s_color; }
@@ -84,6 +85,7 @@ void main() {
         EmitVertex();
         EndPrimitive();
 #else
+        if (u_mesh_contours == 0 && kind == SP_EDGE_SILHOUETTE) continue;
         // smooth contours replace the mesh-edge silhouettes, except on sharp edges
         if (smooth_contour && kind == SP_EDGE_SILHOUETTE
             && dot(n, sp_neighbour_normal(p, k)) >= sharp_cos) continue;
@@ -93,7 +95,7 @@ void main() {
 #endif
     }
 #ifndef SP_CAPTURE
-    if (!smooth_contour) return;
+    if (!smooth_contour || u_mesh_contours == 0) return;
     // the zero crossings of g on the face's edges (0 or 2 of them: g > 0 against g <= 0)
     float g[3] = float[3](smooth_facing(0), smooth_facing(2), smooth_facing(4));
     vec3 c[3] = vec3[3](p[0], p[2], p[4]);
