@@ -85,6 +85,13 @@ class Job:
         return (time.perf_counter() - self.started) * 1e3
 
 
+def _lower_priority() -> None:
+    try:
+        os.nice(10)
+    except OSError:
+        pass
+
+
 def _close_pipes(proc: subprocess.Popen) -> None:
     for f in (proc.stdin, proc.stdout):
         try:
@@ -115,10 +122,14 @@ class Prewarmer:
         if context.get("mesh"):
             args += ["--mesh", str(context["mesh"])]
         args += ["--msaa", str(int(context.get("msaa", 4)))]
+        # the helper draws 64x64 pixels: no rasteriser threads of its own (llvmpipe), and it
+        # yields the cores to the window (nice), whose frames matter more than its latency
+        env = dict(os.environ)
+        env.setdefault("LP_NUM_THREADS", "0")
         try:
             return subprocess.Popen(args, stdin=subprocess.PIPE, stdout=subprocess.DEVNULL,
-                                    stderr=subprocess.DEVNULL, env=dict(os.environ),
-                                    close_fds=True)
+                                    stderr=subprocess.DEVNULL, env=env, close_fds=True,
+                                    preexec_fn=_lower_priority if os.name == "posix" else None)
         except OSError as e:
             self.broken = f"the reload helper could not start: {e}"
             return None

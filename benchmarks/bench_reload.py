@@ -341,7 +341,7 @@ def main() -> int:
     print(f"renderer: {get_context().info['GL_RENDERER']}; {os.cpu_count()} CPUs; load "
           f"{os.getloadavg()[0]:.1f}; {a.edits} edits per effect at {size[0]}x{size[1]}, "
           "every compile cold; medians in ms\n")
-    head = (f"{'effect':<13} {'file edited':<30} {'ours':>6} {'floor':>6} {'o-f':>5} "
+    head = (f"{'effect':<13} {'file edited':<30} {'ours':>6} {'floor':>6} {'o-f':>5} {'host':>5} "
             f"{'frame':>6} {'longest':>8} {'watch':>6} {'w p95':>6}   {'CPU: ours':>9} "
             f"{'floor':>6} {'o-f':>5} {'frame':>6}   {'helper: ours':>12} {'longest':>8} "
             f"{'max':>5} {'frame':>6}")
@@ -363,22 +363,27 @@ def main() -> int:
             except Exception as e:
                 print(f"{name:<13} helper failed: {e}")
         host = statistics.median(x - f for x, f in zip(r["lat"], r["floor"], strict=True))
+        # what the host adds beyond the driver's floor and the one frame the latency includes
+        # (the frame's other passes, present, MSAA resolve): ours - floor - frame
+        host_only = host - statistics.median(r["steady"])
         cpu_host = statistics.median(x - f for x, f in zip(r["cpu"], r["floor_cpu"], strict=True))
         wm = f"{statistics.median(w):6.0f} {pct(w, 0.95):6.0f}" if w else f"{'-':>6} {'-':>6}"
         print(f"{name:<13} {r['file']:<30} {statistics.median(r['lat']):6.0f} "
-              f"{statistics.median(r['floor']):6.0f} {host:5.0f} "
+              f"{statistics.median(r['floor']):6.0f} {host:5.0f} {host_only:5.0f} "
               f"{statistics.median(r['steady']):6.0f} {statistics.median(r['longest']):8.0f} "
               f"{wm}   {statistics.median(r['cpu']):9.0f} {statistics.median(r['floor_cpu']):6.0f} "
               f"{cpu_host:5.0f} {statistics.median(r['steady_cpu']):6.0f}   "
               + (f"{statistics.median(h['lat']):12.0f} {statistics.median(h['longest']):8.0f} "
                  f"{max(h['longest']):5.0f} {statistics.median(h['steady']):6.0f}" if h else
                  f"{'-':>12}"), flush=True)
+        r["host_only"] = host_only
         rows.append((name, r, w, h))
     if rows:
         allw = [statistics.median(w) for _, _, w, _ in rows if w]
         print(f"\nmedian over effects: ours {statistics.median(statistics.median(r['lat']) for _, r, _, _ in rows):.0f}, "
               f"floor {statistics.median(statistics.median(r['floor']) for _, r, _, _ in rows):.0f}"
-              + (f", watch {statistics.median(allw):.0f}; slowest watch {max(allw):.0f}" if allw else ""))
+              + (f", watch {statistics.median(allw):.0f}; slowest watch {max(allw):.0f}" if allw else "")
+              + f"; host (beyond floor and one frame) {statistics.median(r['host_only'] for _, r, _, _ in rows):.0f}")
         hs = [h for *_, h in rows if h]
         if hs:
             print(f"with the reload helper: longest frame median {statistics.median(statistics.median(h['longest']) for h in hs):.0f} "
@@ -386,7 +391,8 @@ def main() -> int:
                   f"latency median {statistics.median(statistics.median(h['lat']) for h in hs):.0f}")
     print("ours: file replaced -> first new frame finished (60 Hz loop); floor: bare compile + "
           "first draw of the same sources; o-f: median of ours - floor per edit (what the host "
-          "adds, the rest of the frame included); frame: a frame without a reload; longest: "
+          "adds, the rest of the frame included); host: o-f - frame (what the host adds beyond "
+          "one frame of the effect); frame: a frame without a reload; longest: "
           "the longest frame while reloading; watch: file replaced -> PNG replaced; helper: "
           "the same in-process loop with the window's reload helper (shaderplay run's default: "
           "the edit compiles in a helper process first, the last good version keeps drawing; "
