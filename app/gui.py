@@ -87,8 +87,12 @@ def setup_style(io: Any, font_size: float = 15.0) -> None:
     imgui.style_colors_dark()
     s = imgui.get_style()
     s.window_rounding = 0.0
-    s.frame_rounding = 3.0
-    s.grab_rounding = 3.0
+    # square frames and slider grabs (Dear ImGui's own default): a rounded frame is an
+    # anti-aliased convex path with a fringe, ~1,500 of the GUI's ~8,000 vertices per frame with
+    # every panel open; llvmpipe spends 0.4-0.6 ms a frame setting up those sliver triangles
+    # (`python benchmarks/bench_app.py --only overhead`)
+    s.frame_rounding = 0.0
+    s.grab_rounding = 0.0
     s.popup_rounding = 4.0
     s.scrollbar_rounding = 4.0
     s.tab_rounding = 3.0
