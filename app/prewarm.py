@@ -34,6 +34,8 @@ from typing import Any
 DEFAULT_TIMEOUT_S = 20.0
 #: the helper renders this small a frame: shader variants do not depend on the size
 WARM_SIZE = (64, 64)
+#: what a spare helper is started with (a job with other values gets a fresh spare)
+SPAWN_KEYS = ("mesh", "msaa", "effects_dirs")
 
 
 def cache_disabled(env: dict[str, str] | None = None) -> bool:
@@ -122,6 +124,8 @@ class Prewarmer:
         if context.get("mesh"):
             args += ["--mesh", str(context["mesh"])]
         args += ["--msaa", str(int(context.get("msaa", 4)))]
+        for d in context.get("effects_dirs") or ():
+            args += ["--effects-dir", str(d)]
         # the helper draws 64x64 pixels: no rasteriser threads of its own (llvmpipe), and it
         # yields the cores to the window (nice), whose frames matter more than its latency
         env = dict(os.environ)
@@ -138,7 +142,7 @@ class Prewarmer:
         """Start the spare helper now: while idle it imports, makes its GL context, loads the
         window's mesh and draws one frame of a built-in effect (the process-wide first-frame
         costs), so a job pays only for the edited effect. ``context``: mesh and msaa."""
-        context = context or {}
+        context = {k: v for k, v in (context or {}).items() if k in SPAWN_KEYS}
         if self._spare is not None and self._spare.poll() is not None:
             _close_pipes(self._spare)
             self._spare = None  # it died while idle
@@ -151,7 +155,7 @@ class Prewarmer:
     def submit(self, job: dict[str, Any]) -> Job | None:
         """Hand ``job`` to the spare helper; None when no helper can run (build synchronously)."""
         if self._spare is None:
-            self.ensure_spare({k: job[k] for k in ("mesh", "msaa") if k in job})
+            self.ensure_spare(job)
         proc, self._spare = self._spare, None
         if proc is None:
             return None
@@ -182,10 +186,14 @@ class Prewarmer:
 class _Helper:
     """The helper process's side: one renderer, the window's mesh, a warm-up frame."""
 
-    def __init__(self, mesh: str | None, msaa: int) -> None:
+    def __init__(self, mesh: str | None, msaa: int,
+                 effects_dirs: list[str] | None = None) -> None:
         from shaderplay.headless import get_renderer
+        from shaderplay.registry import discover
 
         self.renderer = get_renderer()
+        # where composed effects (Frame.draw_effect: silhouette over brick) come from
+        self.renderer.registry = discover([Path(d) for d in effects_dirs or ()])
         self.renderer.msaa = msaa
         self.renderer.bake_mode = "chunked"  # one small step of a bake at most
         self.mesh_spec = mesh
@@ -250,10 +258,11 @@ def main(argv: list[str] | None = None) -> int:
                                  description="shaderplay's reload helper (started by the window)")
     ap.add_argument("--mesh", default=None)
     ap.add_argument("--msaa", type=int, default=4)
+    ap.add_argument("--effects-dir", action="append", default=[])
     a = ap.parse_args(argv)
     # everything that does not depend on the edit first, while a spare waits for its job
     try:
-        helper = _Helper(a.mesh, a.msaa)
+        helper = _Helper(a.mesh, a.msaa, a.effects_dir)
     except BaseException:  # noqa: BLE001 - no GL here, a bad mesh: the window builds itself
         return 1
     try:

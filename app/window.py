@@ -326,7 +326,8 @@ class ShaderplayApp(mglw.WindowConfig):
     def _warm_context(self) -> dict[str, Any]:
         """What the reload helper renders with: this window's mesh, MSAA and time."""
         st = self.state
-        return {"mesh": st.mesh_name, "msaa": st.msaa, "time": st.clock.time}
+        return {"mesh": st.mesh_name, "msaa": st.msaa, "time": st.clock.time,
+                "effects_dirs": [str(d) for d in self.opts.effects_dirs]}
 
     def reload_now(self) -> None:
         """F5: rebuild every program and re-import effect.py."""

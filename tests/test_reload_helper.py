@@ -162,3 +162,46 @@ def test_the_cli_turns_the_helper_on_and_sync_reload_off(tmp_path):
     on = resolve_options(build_parser().parse_args(["run", "brick"]))
     off = resolve_options(build_parser().parse_args(["run", "brick", "--sync-reload"]))
     assert on.reload_helper and not off.reload_helper
+
+
+def test_a_composed_effect_reloads_through_the_helper(tmp_path):
+    """silhouette drawn over brick (Frame.draw_effect): the helper finds brick in its registry,
+    so the job warms (it does not fail and leave the compile to the window)."""
+    from moderngl_window.context.headless import Window
+
+    root = Path(__file__).resolve().parents[1]
+    shutil.copytree(root / "effects" / "silhouette", tmp_path / "silcopy")
+    try:
+        wnd = Window(size=SIZE, backend="egl", gl_version=(4, 1))
+    except Exception as exc:  # pragma: no cover - no EGL at all
+        pytest.skip(f"no headless EGL context: {exc}")
+    a = ShaderplayApp(ctx=wnd.ctx, wnd=wnd, options=AppOptions(
+        effect="silcopy", effects_dirs=[tmp_path], watch=True, fixed_dt=1 / 60,
+        backend="headless", reload_helper=True, msaa=0, values={"base": "brick"}))
+    a.t = 0.0
+    try:
+        frames(a, 2)
+        lines = tmp_path / "silcopy" / "silhouette.geom"
+        save(lines, lines.read_text() + "\n// edited\n")
+        run_until(a, lambda: a.live.warming, what="the helper to start")
+        run_until(a, lambda: not a.live.warming, what="the helper to finish")
+        assert a.live.last_warm[0] == "warmed", a.live.last_warm
+        assert not a.live.errors
+    finally:
+        a.shutdown()
+        wnd.destroy()
+
+
+def test_the_spare_is_kept_while_time_runs_and_replaced_for_another_mesh():
+    from shaderplay.prewarm import Prewarmer
+
+    pw = Prewarmer()
+    try:
+        pw.ensure_spare({"mesh": "sphere", "msaa": 4, "time": 0.0, "effects_dirs": []})
+        first = pw._spare
+        pw.ensure_spare({"mesh": "sphere", "msaa": 4, "time": 2.5, "effects_dirs": []})
+        assert pw._spare is first  # time is the job's business, not the spare's
+        pw.ensure_spare({"mesh": "torus", "msaa": 4, "time": 2.5, "effects_dirs": []})
+        assert pw._spare is not first and first.poll() is not None
+    finally:
+        pw.close()
