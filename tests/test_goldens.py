@@ -136,6 +136,8 @@ SAME_AS_DEFAULT: dict[tuple[str, str], tuple[str, tuple]] = {
     ("brick", "color_noise_frequency"): (_OFF + " (colour noise 0)", (0.1, 60.0)),
     ("brick", "dirt_size"): (_OFF + " (dirt density 0)", (0.005, 0.6)),
     ("brick", "edge_frequency"): (_OFF + " (edge amplitude 0)", (0.1, 40.0)),
+    ("warped-noise", "corner_radius"): ("the default points' bends clamp the radius to 0.35 "
+                                        "(half-segment tangents), as 0 (automatic) does", (1.0,)),
     ("displacement", "noise_octaves"): ("not visible at 64x64 in the default scene", (1, 8)),
     ("displacement", "steps"): ("the default already converges", (64,)),
     ("displacement", "refine"): ("the default already converges", (16,)),

@@ -22,7 +22,8 @@ class WarpedNoise(Effect):
              help="plane: full-screen 2D slice (y in [-1, 1]); mesh: solid texture."),
         Enum("display", "color", ("color", "grey"), group="View",
              help="color: the colour ramp; grey: 0.5 + 0.5 n in linear light."),
-        Bool("show_curve", True, group="View", help="Plane view: draw the polyline."),
+        Bool("show_curve", True, group="View",
+             help="Plane view: draw the rounded polyline and its control points."),
         Float("frequency", 3.0, min=0.05, max=64.0, soft_max=16.0, log=True, group="Noise",
               help="Lattice cells per object unit."),
         Int("octaves", 4, min=1, max=10, group="Noise", help="fBm octaves."),
@@ -36,6 +37,10 @@ class WarpedNoise(Effect):
               help="s: frequency across the curve rises by up to 1 + s near it; 0 turns it off."),
         Float("falloff", 0.15, min=0.01, max=2.0, soft_max=1.0, group="Polyline",
               help="w: distance (object units) over which the contraction fades."),
+        Float("corner_radius", 0.0, min=0.0, max=2.0, soft_max=1.0, group="Polyline",
+              help="Radius of the arcs that round the inner points (the contraction follows the "
+                   "rounded curve: no fan on the outer side of a bend); 0: automatic, 2 s w; "
+                   "at most what keeps each arc within half of its two segments."),
         _point(0, (-0.9, -0.6)),
         _point(1, (-0.3, 0.5)),
         _point(2, (0.35, -0.4)),

@@ -15,10 +15,16 @@
 //    the line instead of wrapping around the end (a nearest-point push is radial there: a lens
 //    with starburst streaks; a nearest-segment switch folds the map on the inner side of a bend).
 //    The widths grow with |v| (sqrt(h^2 + (v / 2)^2)): the fade is gentler far from the line.
+//    Each interior vertex is rounded by a circular fillet (make_fillet: radius corner_radius or
+//    2 s w, clamped so its tangent points stay within half of either segment) with its own push
+//    along the arc's radial normal (fillet_push), windowed by the straight pieces' edge steps, so
+//    a straight vertex adds up to one segment exactly. On the inner side of a bend the straight
+//    windows' edges move back to the vertex (fillet_shift) and the arc's push is held below
+//    0.3 rho and faded out at its centre, so nothing is carried past the centre.
 //    Measured (tests/test_warped_contraction.py) on the presets: Jacobian determinant in
-//    [0.58, 12.2], singular values in [0.44, 0.92 (1 + s)] (the old nearest-point map folded:
-//    determinant down to -7.8). A convex bend still fans the noise out smoothly on its outer side:
-//    the push there (about s w) must turn from one segment's normal to the next.
+//    [0.60, 15.7], singular values >= 0.49. The outer side of a convex bend is still fanned, less:
+//    singular-value ratio 3-4 w outside a vertex 2.1-2.2 (sharp corner 2.6-2.8, beside a straight
+//    line 1.0-1.15): the push there (about s w = 0.6) turns around a centre at most ~1 away.
 // 2. domain warping (noise fed by noise): q <- q + k * (fbm(q + o1), fbm(q + o2), fbm(q + o3)),
 //    repeated u_warp_iterations times.
 #include "fbm.glsl"
@@ -29,6 +35,7 @@ uniform vec2 u_p2;
 uniform vec2 u_p3;
 uniform float u_curve_strength;
 uniform float u_falloff;
+uniform float u_corner_radius;
 uniform float u_warp_strength;
 uniform int u_warp_iterations;
 uniform float u_frequency;
@@ -47,9 +54,61 @@ float segment_distance(vec2 p, vec2 a, vec2 b, out vec2 grad) {
     return len;
 }
 
-// one segment's share of the contraction (see the top): win(u, v) m(v) n
+// a rounded interior vertex: the circular fillet of radius rho tangent to the segments a-v and
+// v-b at t1 = v - tau ta and t2 = v + tau tb (tau = rho tan(theta / 2), theta the turn), centre c
+struct Fillet {
+    float rho;
+    float tau;
+    vec2 t1;
+    vec2 t2;
+    vec2 c;
+    vec2 ta;
+    vec2 tb;
+    float turn;
+    float side;   // +1: the centre lies left of the segments (n side), -1: right
+};
+
+// rho: corner_radius, or 0 for 2 s w; at most what keeps tau within half of either segment
+Fillet make_fillet(vec2 a, vec2 v, vec2 b, float rho0) {
+    Fillet f;
+    float la = max(length(v - a), 1e-6);
+    float lb = max(length(b - v), 1e-6);
+    f.ta = (v - a) / la;
+    f.tb = (b - v) / lb;
+    float cr = f.ta.x * f.tb.y - f.ta.y * f.tb.x;
+    f.turn = abs(atan(cr, dot(f.ta, f.tb)));
+    float tn = tan(0.5 * min(f.turn, 3.1));
+    f.rho = max(min(rho0, 0.5 * min(la, lb) / max(tn, 1e-6)), 1e-5);
+    f.tau = f.rho * tn;
+    f.t1 = v - f.tau * f.ta;
+    f.t2 = v + f.tau * f.tb;
+    f.side = cr >= 0.0 ? 1.0 : -1.0;
+    f.c = f.t1 + f.side * f.rho * vec2(-f.ta.y, f.ta.x);
+    return f;
+}
+
+// soft step 0.5 (1 + tanh(x)): a segment's window is sstep((u - u0) / h0) - sstep((u - u1) / h1)
+float sstep(float x) {
+    return 0.5 + 0.5 * tanh(clamp(x, -9.0, 9.0));
+}
+
+// how far a window edge at a fillet's tangent point moves towards the vertex at signed distance
+// v from the segment's line: 0 on the curve and outside the bend, 1 deeper than rho / 2 inside
+// it, where the two segments' pushes then overlap as at a sharp corner (edges through the centre
+// c made their pushes converge there: the noise smeared along the bend, anisotropy 4 round c)
+float fillet_shift(Fillet f, float v) {
+    return sstep((f.side * v - 0.5 * f.rho) / (0.4 * f.rho));
+}
+
+// the profile of the push across the curve
+float push_profile(float v, float s, float w, float R) {
+    return s * w * tanh(clamp(v / w, -9.0, 9.0)) * exp(-(v * v) / (R * R));
+}
+
+// one straight piece's share of the contraction (see the top): win(u, v) m(v) n, the window from
+// u0 to u1 along segment ab (f0, f1: the fillets at a and b, unused at a free end)
 vec2 segment_push(vec2 p, vec2 a, vec2 b, float s, float w, float R, float hj, float he,
-                  bool first, bool last) {
+                  bool first, bool last, Fillet f0, Fillet f1) {
     vec2 ab = b - a;
     float len = max(length(ab), 1e-6);
     vec2 t = ab / len;
@@ -57,16 +116,54 @@ vec2 segment_push(vec2 p, vec2 a, vec2 b, float s, float w, float R, float hj, f
     float u = dot(p - a, t);
     float v = dot(p - a, n);
     float cone = 0.5 * v * 0.5 * v;
-    float u0 = first ? -0.5 * he : 0.0;
-    float u1 = last ? len + 0.5 * he : len;
+    float u0 = first ? -0.5 * he : f0.tau * (1.0 - fillet_shift(f0, v));
+    float u1 = last ? len + 0.5 * he : len - f1.tau * (1.0 - fillet_shift(f1, v));
     float h0 = sqrt((first ? he * he : hj * hj) + cone);
     float h1 = sqrt((last ? he * he : hj * hj) + cone);
-    float win = 0.5 * (tanh(clamp((u - u0) / h0, -9.0, 9.0)) - tanh(clamp((u - u1) / h1, -9.0, 9.0)));
-    float m = s * w * tanh(clamp(v / w, -9.0, 9.0)) * exp(-(v * v) / (R * R));
-    return win * m * n;
+    float win = sstep((u - u0) / h0) - sstep((u - u1) / h1);
+    return win * push_profile(v, s, w, R) * n;
 }
 
-// contraction towards the polyline (object units, x/y only): the sum of the segments' pushes
+// a fillet's share: the same profile of the distance vi = rho - r to the arc (r = |p - c|), along
+// the arc's normal (radial), windowed by the product of the two straight pieces' edge steps (the
+// wedge between the normals at t1 and t2). Inside the arc the push (towards c) is held below
+// 0.3 rho (G tanh(m / G), the same slope s at the arc) and faded out near c by
+// k(r) = 1 - exp(-(r / 0.7 rho)^4), so that it cannot carry points past the centre.
+vec2 fillet_push(vec2 p, Fillet f, float s, float w, float R, float hj) {
+    vec2 na = vec2(-f.ta.y, f.ta.x);
+    vec2 nb = vec2(-f.tb.y, f.tb.x);
+    float l1 = dot(p - f.t1, f.ta);
+    float v1 = dot(p - f.t1, na);
+    float l2 = dot(f.t2 - p, f.tb);
+    float v2 = dot(p - f.t2, nb);
+    float e1 = sstep((l1 - f.tau * fillet_shift(f, v1)) / sqrt(hj * hj + 0.25 * v1 * v1));
+    float e2 = sstep((l2 - f.tau * fillet_shift(f, v2)) / sqrt(hj * hj + 0.25 * v2 * v2));
+    // e1 e2 alone leaves a sliver of double weight e1 (1 - e1) at a straight vertex; the second
+    // term cancels it there (beta = 1 for a straight vertex, under 1e-4 past a turn of 0.75 rad)
+    float beta = exp(-f.turn * f.turn / 0.0625);
+    float win = e1 * e2 - beta * (1.0 - e1) * (1.0 - e2);
+    vec2 d = p - f.c;
+    float r = length(d);
+    float vi = f.rho - r;
+    float m = push_profile(vi, s, w, R);
+    float G = 0.3 * f.rho;
+    if (vi > 0.0) m = G * tanh(clamp(m / G, -9.0, 9.0));
+    float x = r / (0.7 * f.rho);
+    float x2 = x * x;
+    float k = x2 * x2 < 1e-3 ? x2 * x2 * (1.0 - 0.5 * x2 * x2) : 1.0 - exp(-x2 * x2);
+    return -(win * m * k / max(r, 1e-12)) * d;
+}
+
+// the two fillets of the polyline p0-p1-p2-p3
+void polyline_fillets(out Fillet f1, out Fillet f2) {
+    float s = u_curve_strength;
+    float w = max(u_falloff, 1e-4);
+    float rho0 = u_corner_radius > 0.0 ? u_corner_radius : 2.0 * s * w;
+    f1 = make_fillet(u_p0, u_p1, u_p2, rho0);
+    f2 = make_fillet(u_p1, u_p2, u_p3, rho0);
+}
+
+// contraction towards the rounded polyline (object units, x/y only): the sum of the pieces' pushes
 vec3 contract(vec3 p) {
     if (u_curve_strength <= 0.0) return p;
     float s = u_curve_strength;
@@ -74,10 +171,29 @@ vec3 contract(vec3 p) {
     float R = 3.0 * (1.0 + s) * w;
     float hj = w * sqrt(1.0 + s);
     float he = s * w;
-    vec2 d = segment_push(p.xy, u_p0, u_p1, s, w, R, hj, he, true, false)
-           + segment_push(p.xy, u_p1, u_p2, s, w, R, hj, he, false, false)
-           + segment_push(p.xy, u_p2, u_p3, s, w, R, hj, he, false, true);
+    Fillet f1, f2;
+    polyline_fillets(f1, f2);
+    vec2 d = segment_push(p.xy, u_p0, u_p1, s, w, R, hj, he, true, false, f1, f1)
+           + segment_push(p.xy, u_p1, u_p2, s, w, R, hj, he, false, false, f1, f2)
+           + segment_push(p.xy, u_p2, u_p3, s, w, R, hj, he, false, true, f2, f2)
+           + fillet_push(p.xy, f1, s, w, R, hj)
+           + fillet_push(p.xy, f2, s, w, R, hj);
     return vec3(p.xy + d, p.z);
+}
+
+// distance from p to the rounded polyline (the overlay draws it)
+float rounded_polyline_distance(vec2 p) {
+    Fillet f1, f2;
+    polyline_fillets(f1, f2);
+    vec2 g;
+    float d = min(segment_distance(p, u_p0, f1.t1, g),
+                  min(segment_distance(p, f1.t2, f2.t1, g), segment_distance(p, f2.t2, u_p3, g)));
+    for (int i = 0; i < 2; ++i) {
+        Fillet f = i == 0 ? f1 : f2;
+        if (dot(p - f.t1, f.ta) >= 0.0 && dot(f.t2 - p, f.tb) >= 0.0)
+            d = min(d, abs(length(p - f.c) - f.rho));
+    }
+    return d;
 }
 
 // the noise value in [-1, 1] at object-space point p (time offsets the third coordinate)
