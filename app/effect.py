@@ -126,6 +126,11 @@ class Effect:
     default_camera: ClassVar[tuple[float, float, float]] = (30.0, 20.0, 3.2)
     #: the effect changes with time (fur, animated noise): the window keeps redrawing
     animated: ClassVar[bool] = False
+    #: the image changes between frames without time, parameters, camera, mesh or files
+    #: changing (state the effect keeps itself: accumulation, a counter): the window then draws
+    #: it every frame; otherwise a still image is drawn once and presented again while nothing
+    #: it depends on changes
+    redraw_every_frame: ClassVar[bool] = False
     #: short status lines an effect may set in render() (timings...); the window's HUD shows them
     hud_lines: ClassVar[tuple[str, ...]] = ()
 

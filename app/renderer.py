@@ -770,6 +770,7 @@ class Renderer:
         self.bake_mode = "block"
         #: draw calls issued in the current frame (reset by :meth:`render`)
         self.draw_count = 0
+        self.render_serial = 0
         self.present = build_program(ctx, {"vertex": GLSL_DIR / "fullscreen.vert",
                                            "fragment": GLSL_DIR / "present.frag"}).program
 
@@ -870,6 +871,9 @@ class Renderer:
         """Run the effect into the linear output, then encode to sRGB into ``dest_fbo``."""
         out = self.output_target(size)
         self.draw_count = 0
+        #: counts renders into the output: a window re-presenting its last image checks that
+        #: nothing else (a capture, a thumbnail) rendered into the output since
+        self.render_serial += 1
         # every frame starts from the default state, whatever the last one (or a plugin) left
         drawstate.restore(self.ctx, out.fbo)
         runtime.begin_frame()
@@ -884,6 +888,21 @@ class Renderer:
         import moderngl
 
         image = self.output_texture()  # resolves a multisampled output
+        self._presented = (image, self.render_serial)
+        self._present_image(image, fbo, viewport)
+
+    def present_again(self, fbo: Any, viewport: tuple[int, int, int, int]) -> None:
+        """The last presented output again, without resolving it again (the window's frames
+        while nothing changed); a render since then presents afresh."""
+        last = getattr(self, "_presented", None)
+        if last is None or last[1] != self.render_serial:
+            self.present_to(fbo, viewport)
+            return
+        self._present_image(last[0], fbo, viewport)
+
+    def _present_image(self, image: Any, fbo: Any, viewport: tuple[int, int, int, int]) -> None:
+        import moderngl
+
         fbo.use()
         self.ctx.viewport = viewport
         self.ctx.enable_only(0)

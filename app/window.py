@@ -242,6 +242,9 @@ class ShaderplayApp(mglw.WindowConfig):
         self.sequence: SequenceJob | None = None
         self.stats = FrameStats()
         self._wire: WireOverlay | None = None
+        #: (the key of the image the effect last drew, the renderer's serial after it)
+        self._still: tuple[Any, int] = (None, -1)
+        self.effect_redrawn = True
         self._thumbs: dict[int, tuple[Any, Any]] = {}
         self._entries: list[dict[str, Any]] | None = None
         self._mesh_names: tuple[float, list[str]] | None = None
@@ -546,13 +549,46 @@ class ShaderplayApp(mglw.WindowConfig):
         """The effect through the shared Renderer (via LiveEffect), then the wireframe overlay."""
         st = self.state
         self.renderer.msaa = st.msaa
+        key = self._still_key(vp)
+        if key is not None and key == self._still[0] and \
+                self.renderer.render_serial == self._still[1]:
+            self.renderer.present_again(fbo, vp)  # nothing changed: the same image again
+            self.effect_redrawn = False
+            return True
+        self.effect_redrawn = True
         ok = self.live.render(fbo, st.mesh, st.scene, (vp[2], vp[3]), st.clock.time, vp)
         if ok and st.wireframe:
             self.wire.draw(self.renderer, st.mesh, st.scene, (vp[2], vp[3]), st.wire_color)
             self.renderer.present_to(fbo, vp)
         if not ok:
             fbo.use()
+        self._still = (key if ok else None, self.renderer.render_serial)
         return ok
+
+    def _still_key(self, vp: tuple[int, int, int, int]) -> tuple | None:
+        """Everything the effect's image depends on, for an effect that does not animate; None:
+        draw it this frame (it animates, a bake is running, accurate timing is on, or the
+        effect asks for every frame with ``redraw_every_frame = True``).
+
+        A still image is drawn once and presented again while this key stays the same: an idle
+        window costs the GUI only, and a reload's helper process gets the cores."""
+        st, live = self.state, self.live
+        eff = live.effect
+        if st.accurate_timing or eff.animated or getattr(eff, "redraw_every_frame", False):
+            return None
+        rt = live.runtime
+        bakes = tuple((n, b.status, b.progress) for n, b in rt.bakes.states.items())
+        if any(b[1] == "running" for b in bakes):
+            return None
+        sc = st.scene
+        c, li = sc.camera, sc.light
+        return (id(rt), rt.build_count, live.reload_count, len(live.errors),
+                tuple(sorted((k, repr(v)) for k, v in live.values.items())),
+                id(st.mesh), vp, st.msaa, st.clock.time, st.wireframe, tuple(st.wire_color),
+                (c.yaw, c.pitch, c.distance, tuple(c.target), c.fov, c.near, c.far),
+                (tuple(li.direction), tuple(li.color), li.ambient),
+                sc.model.tobytes(), tuple(sc.background), sc.headlight, bakes,
+                tuple(sorted(rt.textures)))
 
     def on_render(self, time_s: float, frame_time: float) -> None:
         """One frame: reload check, effect into the viewport, overlay, GUI, captures, timing."""
@@ -920,8 +956,15 @@ def run_loop(app: ShaderplayApp, opts: AppOptions) -> int:
     t_prev = time.perf_counter()
     t_start = t_prev
     n = 0
+    # at most ~60 frames a second when the driver does not wait for the display (Xvfb, a
+    # compositor without vsync): a still image is presented again in a few ms, and spinning
+    # faster would only burn the cores a reload's helper process needs
+    min_period = 0.0 if opts.frames else 1.0 / 60
     while not wnd.is_closing:
         now = time.perf_counter()
+        if now - t_prev < min_period:
+            time.sleep(min_period - (now - t_prev))
+            now = time.perf_counter()
         dt, t_prev = now - t_prev, now
         last = opts.frames and n == opts.frames - 1
         if last and opts.screenshot is not None:

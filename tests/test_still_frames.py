@@ -1,0 +1,146 @@
+"""A still effect is drawn once and its image presented again while nothing it depends on
+changes (an idle window costs the GUI only); anything that changes the image draws it again.
+
+Driven through the real app on the headless window; asserted: whether the effect was drawn
+(the renderer's render count) and the viewport's pixels.
+"""
+
+from __future__ import annotations
+
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pytest
+from shaderplay.window import AppOptions, ShaderplayApp
+
+from tests.gui_input import frames
+
+FIXTURE = Path(__file__).resolve().parent / "reload_fixture" / "brickcopy"
+
+
+def _app(tmp_path, effect="brickcopy", **kw):
+    from moderngl_window.context.headless import Window
+
+    if effect == "brickcopy":
+        shutil.copytree(FIXTURE, tmp_path / "brickcopy")
+    try:
+        wnd = Window(size=(1100, 720), backend="egl", gl_version=(4, 1))
+    except Exception as exc:  # pragma: no cover - no EGL at all
+        pytest.skip(f"no headless EGL context: {exc}")
+    a = ShaderplayApp(ctx=wnd.ctx, wnd=wnd, options=AppOptions(
+        effect=effect, effects_dirs=[tmp_path], watch=False, fixed_dt=1 / 60,
+        backend="headless", **kw))
+    a.t = 0.0
+    a.panels.show_hud = False  # its frame-time text changes every frame, over the viewport
+    frames(a, 2)
+    return a, wnd
+
+
+@pytest.fixture
+def app(tmp_path):
+    a, wnd = _app(tmp_path)
+    yield a
+    a.shutdown()
+    wnd.destroy()
+
+
+def viewport(app) -> np.ndarray:
+    """The middle of the viewport (the mesh; the status messages sit along its edges)."""
+    x, y, w, h = app.viewport_px
+    x, y, w, h = x + w // 4, y + h // 4, w // 2, h // 2
+    data = app.wnd.fbo.read(viewport=(x, y, w, h), components=3)
+    return np.frombuffer(data, np.uint8).reshape(h, w, 3)
+
+
+def renders(app, n=3) -> int:
+    """How many times the effect was drawn in ``n`` frames."""
+    before = app.renderer.render_serial
+    frames(app, n)
+    return app.renderer.render_serial - before
+
+
+def test_an_idle_still_effect_is_drawn_once_and_shown_unchanged(app):
+    img = viewport(app)
+    assert renders(app, 5) == 0
+    assert np.array_equal(viewport(app), img)
+    assert not app.effect_redrawn
+
+
+@pytest.mark.parametrize("change", ["value", "camera", "light", "background", "msaa",
+                                    "wireframe", "mesh"])
+def test_whatever_changes_the_image_draws_it_again(app, change):
+    img = viewport(app)
+    st = app.state
+    if change == "value":
+        st.set_value("brick_color", (0.1, 0.2, 0.9))
+    elif change == "camera":
+        st.scene.camera.orbit(25.0, 0.0)
+    elif change == "light":
+        st.scene.light.direction = (-0.6, 0.2, 0.7)
+    elif change == "background":
+        st.scene.background = (0.6, 0.7, 0.8)
+    elif change == "msaa":
+        st.msaa = 0 if st.msaa else 4
+    elif change == "wireframe":
+        st.wireframe = True
+    elif change == "mesh":
+        assert app.set_mesh("torus")
+    # drawn again (twice at most: the panels' widgets hand a value typed in here back as a
+    # 32-bit float), then still again
+    assert 1 <= renders(app, 3) <= 2
+    assert renders(app, 3) == 0
+    assert not np.array_equal(viewport(app), img)
+
+
+def test_a_render_elsewhere_draws_the_window_image_again(app, tmp_path):
+    img = viewport(app)
+    app.capture_render(tmp_path / "c.png", size=(64, 64))  # F12 renders into the output
+    assert renders(app, 3) == 1
+    assert np.array_equal(viewport(app), img)
+
+
+def test_accurate_timing_draws_every_frame(app):
+    app.state.accurate_timing = True
+    assert renders(app, 3) == 3
+
+
+def test_an_animated_effect_draws_every_frame(tmp_path):
+    a, wnd = _app(tmp_path, effect="fur")
+    try:
+        assert a.live.effect.animated
+        assert renders(a, 3) == 3
+    finally:
+        a.shutdown()
+        wnd.destroy()
+
+
+def test_an_effect_can_ask_for_every_frame(app):
+    type(app.live.effect).redraw_every_frame = True
+    try:
+        assert renders(app, 3) == 3
+    finally:
+        type(app.live.effect).redraw_every_frame = False
+
+
+def test_a_reload_draws_the_new_program(app, tmp_path):
+    img = viewport(app)
+    frag = tmp_path / "brickcopy" / "brick.frag"
+    text = frag.read_text()
+    end = text.rindex("}")
+    frag.write_text(text[:end] + "    f_color = vec4(1.0, 0.0, 1.0, 1.0);\n" + text[end:])
+    app.live.reload({frag.resolve()})
+    assert renders(app, 3) == 1
+    assert not np.array_equal(viewport(app), img)
+
+
+def test_a_running_bake_draws_every_frame(tmp_path):
+    a, wnd = _app(tmp_path, effect="ao-bake")
+    try:
+        if not a.live.runtime.bakes.running():
+            pytest.skip("the bake finished before the test could look (a warm bake cache)")
+        assert renders(a, 2) == 2
+    finally:
+        a.live.runtime.bakes.cancel()
+        a.shutdown()
+        wnd.destroy()
