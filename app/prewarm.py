@@ -126,14 +126,13 @@ class Prewarmer:
         args += ["--msaa", str(int(context.get("msaa", 4)))]
         for d in context.get("effects_dirs") or ():
             args += ["--effects-dir", str(d)]
-        # the helper draws 64x64 pixels: no rasteriser threads of its own (llvmpipe), and it
-        # yields the cores to the window (nice), whose frames matter more than its latency
+        # the helper draws 64x64 pixels: no rasteriser threads of its own (llvmpipe); once it
+        # is ready it lowers its own priority (see main), so the job yields to the window
         env = dict(os.environ)
         env.setdefault("LP_NUM_THREADS", "0")
         try:
             return subprocess.Popen(args, stdin=subprocess.PIPE, stdout=subprocess.DEVNULL,
-                                    stderr=subprocess.DEVNULL, env=env, close_fds=True,
-                                    preexec_fn=_lower_priority if os.name == "posix" else None)
+                                    stderr=subprocess.DEVNULL, env=env, close_fds=True)
         except OSError as e:
             self.broken = f"the reload helper could not start: {e}"
             return None
@@ -269,15 +268,38 @@ def main(argv: list[str] | None = None) -> int:
         helper.warm_up()
     except BaseException:  # noqa: BLE001
         pass
+    # ready: from now on the window's frames come first (its GUI, its apply frame); getting
+    # ready ran at normal priority so that a spare is ready when the next save comes
+    _lower_priority()
+    log_path = os.environ.get("SHADERPLAY_PREWARM_LOG")  # phase timings, for benchmarks
     line = sys.stdin.readline()
     if not line.strip():
         return 0  # closed without a job
+    t0 = time.perf_counter()
+    rc = 0
     try:
         helper.job(json.loads(line))
     except BaseException:  # noqa: BLE001 - the window reports the user's error itself
-        return 1
-    return 0
+        rc = 1
+    if log_path:
+        with open(log_path, "a", encoding="utf-8") as f:
+            f.write(f"job {(time.perf_counter() - t0) * 1e3:.1f} ms rc {rc}\n")
+    return rc
+
+
+def _exit_now(rc: int) -> None:
+    """Exit without Python's teardown (tens of ms of module cleanup the window waits for),
+    after the GL context is gone: destroying it makes Mesa finish its queued shader-cache
+    writes, which are the whole point of the job."""
+    try:
+        from shaderplay.headless import get_context
+
+        get_context().release()
+    except BaseException:  # noqa: BLE001 - then the normal exit below flushes the cache
+        sys.exit(rc)
+    sys.stdout.flush()
+    os._exit(rc)
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    _exit_now(main())

@@ -480,6 +480,7 @@ class LiveEffect:
         #: (files changed, first detection, the helper's job) while the helper compiles
         self._warming: tuple[set[Path], float | None, Any] | None = None
         self.last_warm: tuple[str, float] | None = None  # (outcome, ms) of the last helper
+        self._spare_due = False
 
         cls = cls or load_effect_class(name, self.folder, class_name)  # EffectError: no effect
         # the plugin's __init__/on_load raising anything is an EffectError (located)
@@ -630,6 +631,10 @@ class LiveEffect:
         """A helper process is compiling the changed files; the last good version still draws."""
         return self._warming is not None
 
+    def warm_done(self) -> bool:
+        """The helper has finished (the next :meth:`update` builds the new version)."""
+        return self._warming is not None and self._warming[2].done()
+
     @property
     def warming_files(self) -> set[Path]:
         """The changed files the helper is compiling (empty when none)."""
@@ -655,9 +660,13 @@ class LiveEffect:
                 return None
             self._warming = None
             self.last_warm = (job.outcome, job.elapsed_ms)
-            # the next save's helper starts while the user types
-            self.prewarm.ensure_spare(self._warm_context_only())
+            self._spare_due = True  # after the new frame is on screen: see below
             return self.reload(files, first)
+        if self._spare_due and self.ever_rendered:
+            # the next save's helper starts while the user types (not during the frame that
+            # shows the new program: its imports would compete with that frame)
+            self._spare_due = False
+            self.prewarm.ensure_spare(self._warm_context_only())
         changed = changed | self._deferred
         self._deferred = set()
         if not changed:

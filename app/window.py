@@ -68,6 +68,12 @@ class AppOptions:
     registry: Any = field(default=None, repr=False, compare=False)
 
 
+#: while a reload's helper process compiles, an animated effect is drawn this often at most
+WARMING_PERIOD = 1 / 12
+#: ... and the whole window (GUI) this often
+WARMING_FRAME_PERIOD = 1 / 20
+
+
 # --- the GUI stack (imgui-bundle, ~0.15 s of imports) loads while the window opens -----------
 _gui_preload: threading.Thread | None = None
 _gui_preload_error: BaseException | None = None
@@ -244,6 +250,9 @@ class ShaderplayApp(mglw.WindowConfig):
         self._wire: WireOverlay | None = None
         #: (the key of the image the effect last drew, the renderer's serial after it)
         self._still: tuple[Any, int] = (None, -1)
+        self._last_draw = 0.0
+        self._draw_cost = 0.0
+        self._frame_t0 = 0.0
         self.effect_redrawn = True
         self._thumbs: dict[int, tuple[Any, Any]] = {}
         self._entries: list[dict[str, Any]] | None = None
@@ -550,12 +559,20 @@ class ShaderplayApp(mglw.WindowConfig):
         st = self.state
         self.renderer.msaa = st.msaa
         key = self._still_key(vp)
-        if key is not None and key == self._still[0] and \
-                self.renderer.render_serial == self._still[1]:
+        now = time.perf_counter()
+        # while a reload's helper compiles, an animated effect is drawn at most ~12 times a
+        # second and at most half the time (the GUI keeps its rate): the helper gets the cores
+        # and the new shader shows sooner
+        throttled = (key is None and self.live.warming and self._still[0] is None
+                     and now - self._last_draw < max(WARMING_PERIOD, 2 * self._draw_cost)
+                     and self.renderer.render_serial == self._still[1])
+        if throttled or (key is not None and key == self._still[0] and
+                         self.renderer.render_serial == self._still[1]):
             self.renderer.present_again(fbo, vp)  # nothing changed: the same image again
             self.effect_redrawn = False
             return True
         self.effect_redrawn = True
+        self._last_draw = now
         ok = self.live.render(fbo, st.mesh, st.scene, (vp[2], vp[3]), st.clock.time, vp)
         if ok and st.wireframe:
             self.wire.draw(self.renderer, st.mesh, st.scene, (vp[2], vp[3]), st.wire_color)
@@ -564,6 +581,24 @@ class ShaderplayApp(mglw.WindowConfig):
             fbo.use()
         self._still = (key if ok else None, self.renderer.render_serial)
         return ok
+
+    def frame_period(self) -> float:
+        """The shortest time between frames the main loop keeps: 60 Hz; 20 Hz while a reload's
+        helper process compiles (a 1280x800 frame of GUI alone keeps a core of llvmpipe busy
+        at 60 Hz; the GUI stays usable at 20 and the new shader shows sooner)."""
+        return WARMING_FRAME_PERIOD if self.live.warming else 1.0 / 60
+
+    def pace(self, t_prev: float) -> float:
+        """Wait until the next frame is due after the one that started at ``t_prev`` (see
+        :meth:`frame_period`); a reload's helper finishing ends the wait at once, so the new
+        shader shows without waiting out a slow frame period. Returns the time now."""
+        live = self.live
+        while True:
+            now = time.perf_counter()
+            left = t_prev + self.frame_period() - now
+            if left <= 0 or (live.warming and live.warm_done()):
+                return now
+            time.sleep(min(left, 0.004) if live.warming else left)
 
     def _still_key(self, vp: tuple[int, int, int, int]) -> tuple | None:
         """Everything the effect's image depends on, for an effect that does not animate; None:
@@ -593,6 +628,9 @@ class ShaderplayApp(mglw.WindowConfig):
     def on_render(self, time_s: float, frame_time: float) -> None:
         """One frame: reload check, effect into the viewport, overlay, GUI, captures, timing."""
         t0 = time.perf_counter()
+        if self.effect_redrawn and self._frame_t0:  # the last frame drew the effect: its cost,
+            self._draw_cost = t0 - self._frame_t0   # start to start (swap and waits included)
+        self._frame_t0 = t0
         st, ctx = self.state, self.ctx
         dt = self.opts.fixed_dt if self.opts.fixed_dt is not None else frame_time
         if self.frame_index > 0 and self.effect_animated():  # time stands still otherwise
@@ -959,12 +997,8 @@ def run_loop(app: ShaderplayApp, opts: AppOptions) -> int:
     # at most ~60 frames a second when the driver does not wait for the display (Xvfb, a
     # compositor without vsync): a still image is presented again in a few ms, and spinning
     # faster would only burn the cores a reload's helper process needs
-    min_period = 0.0 if opts.frames else 1.0 / 60
     while not wnd.is_closing:
-        now = time.perf_counter()
-        if now - t_prev < min_period:
-            time.sleep(min_period - (now - t_prev))
-            now = time.perf_counter()
+        now = time.perf_counter() if opts.frames else app.pace(t_prev)
         dt, t_prev = now - t_prev, now
         last = opts.frames and n == opts.frames - 1
         if last and opts.screenshot is not None:
