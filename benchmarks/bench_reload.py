@@ -327,8 +327,9 @@ def main() -> int:
     ap.add_argument("--size", default="256x256")
     ap.add_argument("--effects", default="", help="comma-separated (default: every built-in)")
     ap.add_argument("--no-watch", action="store_true", help="skip the shaderplay watch column")
-    ap.add_argument("--no-helper", action="store_true",
-                    help="skip the window's reload-helper columns (shaderplay.prewarm)")
+    ap.add_argument("--helper", action="store_true",
+                    help="also the reload helper's columns (shaderplay.prewarm) in this bare "
+                         "loop; benchmarks/bench_reload_window.py measures it in the real window")
     a = ap.parse_args()
     size = tuple(int(x) for x in a.size.split("x"))
     from shaderplay.headless import get_context
@@ -357,7 +358,7 @@ def main() -> int:
             continue
         w = [] if a.no_watch else external(name, folder, base, r["file"], a.edits, size)
         h = None
-        if not a.no_helper:
+        if a.helper:
             try:
                 h = in_process(name, folder, base, a.edits, size, helper=True)
             except Exception as e:
