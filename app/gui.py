@@ -996,11 +996,14 @@ class Panels:
         imgui.text_colored(DIM, (f"GL {gl:5.2f} ms (finish)" if st.accurate_timing else
                                  "GL  - (turn on accurate timing)")
                            + (f"   GPU query {q:5.2f} ms" if q > 0 else ""))
+        if not getattr(h, "effect_redrawn", True):
+            imgui.text_colored(DIM, "still image: shown again, not drawn (idle: 10 fps)")
         _, st.accurate_timing = imgui.checkbox("Accurate timing (ctx.finish)",
                                                st.accurate_timing)
         imgui.set_item_tooltip(
             "Waits for the GL to finish after the effect and after the GUI each frame, so the GL "
-            "time is real wall time (and the frame rate drops a little).\nGPU timer queries "
+            "time is real wall time (and the frame rate drops a little). Draws the effect every "
+            "frame, also when its image does not change.\nGPU timer queries "
             "under-report 10-70x on software renderers such as llvmpipe: trust the finish time.")
         # the plot takes what is left of the panel (60..130 px): not cut off at the bottom
         plot_h = float(_clip(imgui.get_content_region_avail().y
@@ -1032,7 +1035,9 @@ class Panels:
             imgui.set_next_window_bg_alpha(0.55)
             if imgui.begin("##hud", None, flags):
                 m = self.summary
-                imgui.text(f"{m['fps']:5.1f} fps  {m['frame']:5.2f} ms")
+                idle = not getattr(h, "effect_redrawn", True)
+                imgui.text(f"{m['fps']:5.1f} fps  {m['frame']:5.2f} ms"
+                           + ("  still" if idle else ""))
                 imgui.text_colored(DIM, f"t = {st.clock.time:7.3f} s"
                                         f"{'' if st.clock.playing else '  (paused)'}")
                 imgui.text_colored(DIM, f"{st.mesh_name}  {h.viewport_px[2]}x{h.viewport_px[3]}")

@@ -72,6 +72,9 @@ class AppOptions:
 WARMING_PERIOD = 1 / 12
 #: ... and the whole window (GUI) this often
 WARMING_FRAME_PERIOD = 1 / 20
+#: an idle window (a still image, no input for IDLE_AFTER seconds) draws this often
+IDLE_FRAME_PERIOD = 1 / 10
+IDLE_AFTER = 0.5
 
 
 # --- the GUI stack (imgui-bundle, ~0.15 s of imports) loads while the window opens -----------
@@ -251,6 +254,8 @@ class ShaderplayApp(mglw.WindowConfig):
         #: (the key of the image the effect last drew, the renderer's serial after it)
         self._still: tuple[Any, int] = (None, -1)
         self._last_draw = 0.0
+        self._last_input = time.perf_counter()
+        self._wake = threading.Event()
         self._draw_cost = 0.0
         self._frame_t0 = 0.0
         self.effect_redrawn = True
@@ -308,6 +313,8 @@ class ShaderplayApp(mglw.WindowConfig):
                               class_name=entry.class_name, watch=self.watching)
             live.prewarm = self.prewarmer
             live.warm_context = self._warm_context
+            if live.watcher is not None:
+                live.watcher.on_change = self.wake
         except (EffectError, UserError) as e:
             if initial:
                 raise
@@ -357,6 +364,7 @@ class ShaderplayApp(mglw.WindowConfig):
             from shaderplay.reload import Watcher
 
             self.live.watcher = Watcher(self.live.watch_files())
+            self.live.watcher.on_change = self.wake
         self.live.enabled = self.watching
 
     def reload_info(self) -> str:
@@ -585,20 +593,53 @@ class ShaderplayApp(mglw.WindowConfig):
     def frame_period(self) -> float:
         """The shortest time between frames the main loop keeps: 60 Hz; 20 Hz while a reload's
         helper process compiles (a 1280x800 frame of GUI alone keeps a core of llvmpipe busy
-        at 60 Hz; the GUI stays usable at 20 and the new shader shows sooner)."""
-        return WARMING_FRAME_PERIOD if self.live.warming else 1.0 / 60
+        at 60 Hz; the GUI stays usable at 20 and the new shader shows sooner); 10 Hz when idle:
+        a still image presented again, no input for half a second, no text being typed (any
+        input or a file change wakes the loop at once, see :meth:`pace`)."""
+        if self.live.warming:
+            return WARMING_FRAME_PERIOD
+        if (not self.effect_redrawn and self._still[0] is not None
+                and time.perf_counter() - self._last_input > IDLE_AFTER
+                and not self.gui.events.want_text_input and not self.panels.quit_prompt):
+            return IDLE_FRAME_PERIOD
+        return 1.0 / 60
 
     def pace(self, t_prev: float) -> float:
         """Wait until the next frame is due after the one that started at ``t_prev`` (see
-        :meth:`frame_period`); a reload's helper finishing ends the wait at once, so the new
-        shader shows without waiting out a slow frame period. Returns the time now."""
+        :meth:`frame_period`). Input, a watched file changing and a reload's helper finishing
+        end the wait at once. Returns the time now."""
         live = self.live
+        period = self.frame_period()
         while True:
             now = time.perf_counter()
-            left = t_prev + self.frame_period() - now
-            if left <= 0 or (live.warming and live.warm_done()):
+            left = t_prev + period - now
+            if left <= 0 or (live.warming and live.warm_done()) or self._last_input > t_prev:
                 return now
-            time.sleep(min(left, 0.004) if live.warming else left)
+            if self._wake.is_set():
+                self._wake.clear()
+                return now
+            self._wait_events(min(left, 0.004) if live.warming else left)
+
+    def _wait_events(self, timeout: float) -> None:
+        """Sleep up to ``timeout``; glfw: until an input event (its callbacks run here) or
+        :meth:`wake` posts an empty event."""
+        if self.opts.backend == "glfw" and getattr(self.wnd, "_window", None) is not None:
+            import glfw
+
+            glfw.wait_events_timeout(max(timeout, 0.0))
+        else:
+            self._wake.wait(timeout)
+
+    def wake(self) -> None:
+        """From any thread: end the main loop's wait now (a watched file changed)."""
+        self._wake.set()
+        if self.opts.backend == "glfw":
+            try:
+                import glfw
+
+                glfw.post_empty_event()
+            except Exception:  # noqa: BLE001 - no glfw: the event above is enough
+                pass
 
     def _still_key(self, vp: tuple[int, int, int, int]) -> tuple | None:
         """Everything the effect's image depends on, for an effect that does not animate; None:
@@ -703,6 +744,7 @@ class ShaderplayApp(mglw.WindowConfig):
     # --- events: imgui first; the camera and shortcuts get what imgui does not want ----------
     def on_resize(self, width: int, height: int) -> None:
         """Window resized (HiDPI aware: window units and framebuffer pixels)."""
+        self._last_input = time.perf_counter()
         self.gui.events.resize(*self.wnd.size, *self.wnd.buffer_size)
 
     def on_key_event(self, key: Any, action: Any, modifiers: Any) -> None:
@@ -712,6 +754,7 @@ class ShaderplayApp(mglw.WindowConfig):
         / want_text_input are set (the editor sets them every frame it is focused), so Space
         types a space instead of toggling play.
         """
+        self._last_input = time.perf_counter()
         wants = self.gui.events.key_event(key, action, modifiers)
         wants = wants or self.gui.events.want_text_input or self.panels.editor.focused
         k = self.gui.events.keys
@@ -770,6 +813,7 @@ class ShaderplayApp(mglw.WindowConfig):
 
     def on_unicode_char_entered(self, char: str) -> None:
         """Typed text goes to imgui only."""
+        self._last_input = time.perf_counter()
         self.gui.events.unicode_char_entered(char)
 
     def _in_viewport(self, x: float, y: float) -> bool:
@@ -778,21 +822,25 @@ class ShaderplayApp(mglw.WindowConfig):
 
     def on_mouse_position_event(self, x: int, y: int, dx: int, dy: int) -> None:
         """Cursor motion."""
+        self._last_input = time.perf_counter()
         self.gui.events.mouse_position_event(x, y, dx, dy)
 
     def on_mouse_press_event(self, x: int, y: int, button: int) -> None:
         """A press starts a camera drag only over the viewport and when imgui does not want it."""
+        self._last_input = time.perf_counter()
         wants = self.gui.events.mouse_press_event(x, y, button)
         if not wants and self._in_viewport(x, y):
             self._cam_buttons.add(button)
 
     def on_mouse_release_event(self, x: int, y: int, button: int) -> None:
         """Ends a camera drag (imgui always sees the release)."""
+        self._last_input = time.perf_counter()
         self.gui.events.mouse_release_event(x, y, button)
         self._cam_buttons.discard(button)
 
     def on_mouse_drag_event(self, x: int, y: int, dx: int, dy: int) -> None:
         """Left drag orbits, right/middle drag pans (only drags that started on the viewport)."""
+        self._last_input = time.perf_counter()
         self.gui.events.mouse_drag_event(x, y, dx, dy)
         if not self._cam_buttons:
             return
@@ -805,12 +853,14 @@ class ShaderplayApp(mglw.WindowConfig):
 
     def on_mouse_scroll_event(self, x_offset: float, y_offset: float) -> None:
         """Wheel zooms over the viewport."""
+        self._last_input = time.perf_counter()
         wants = self.gui.events.mouse_scroll_event(x_offset, y_offset)
         if not wants:
             self.state.scene.camera.zoom(0.9 ** float(y_offset))
 
     def on_files_dropped_event(self, x: int, y: int, paths: list[str]) -> None:
         """Drop a mesh file on the window to load it."""
+        self._last_input = time.perf_counter()
         if paths:
             self.set_mesh(str(paths[0]))
 

@@ -144,3 +144,40 @@ def test_a_running_bake_draws_every_frame(tmp_path):
         a.live.runtime.bakes.cancel()
         a.shutdown()
         wnd.destroy()
+
+
+def test_an_idle_window_slows_down_and_input_or_a_file_change_wakes_it(app, monkeypatch):
+    import threading
+    import time
+
+    from shaderplay import window
+
+    frames(app, 2)
+    assert app.frame_period() == pytest.approx(1 / 60)  # input just now (the fixture's frames)
+    app._last_input -= 1.0  # nothing for a second
+    assert app.frame_period() == window.IDLE_FRAME_PERIOD
+    app.on_mouse_position_event(10, 10, 0, 0)
+    assert app.frame_period() == pytest.approx(1 / 60)
+
+    # a long idle period, cut short by wake() from another thread (what a file change does)
+    app._last_input -= 1.0
+    monkeypatch.setattr(window, "IDLE_FRAME_PERIOD", 30.0)
+    t0 = time.perf_counter()
+    threading.Timer(0.05, app.wake).start()
+    app.pace(t0)
+    assert time.perf_counter() - t0 < 20.0
+
+
+def test_the_watcher_wakes_the_window(tmp_path):
+    from moderngl_window.context.headless import Window
+
+    shutil.copytree(FIXTURE, tmp_path / "brickcopy")
+    wnd = Window(size=(1100, 720), backend="egl", gl_version=(4, 1))
+    a = ShaderplayApp(ctx=wnd.ctx, wnd=wnd, options=AppOptions(
+        effect="brickcopy", effects_dirs=[tmp_path], watch=True, fixed_dt=1 / 60,
+        backend="headless"))
+    try:
+        assert a.live.watcher.on_change == a.wake
+    finally:
+        a.shutdown()
+        wnd.destroy()
