@@ -135,10 +135,10 @@ def test_a_reload_draws_the_new_program(app, tmp_path):
 
 
 def test_a_running_bake_draws_every_frame(tmp_path):
-    a, wnd = _app(tmp_path, effect="ao-bake")
+    # a feeler no other test bakes with: the bake cannot come from the bake cache
+    a, wnd = _app(tmp_path, effect="ao-bake", values={"feeler": 0.4321})
     try:
-        if not a.live.runtime.bakes.running():
-            pytest.skip("the bake finished before the test could look (a warm bake cache)")
+        assert a.live.runtime.bakes.running(), "the bake should still be running"
         assert renders(a, 2) == 2
     finally:
         a.live.runtime.bakes.cancel()
