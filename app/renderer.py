@@ -771,6 +771,7 @@ class Renderer:
         #: draw calls issued in the current frame (reset by :meth:`render`)
         self.draw_count = 0
         self.render_serial = 0
+        self._resolve_program: Any = None  # built on the first multisampled frame
         self.present = build_program(ctx, {"vertex": GLSL_DIR / "fullscreen.vert",
                                            "fragment": GLSL_DIR / "present.frag"}).program
 
@@ -847,7 +848,8 @@ class Renderer:
     def _make_output(self, size: tuple[int, int], samples: int) -> tuple:
         if samples <= 1:
             return make_target(self.ctx, self.OUTPUT, size), None
-        color = self.ctx.renderbuffer(size, 4, samples=samples, dtype="f2")
+        # a multisample texture (not a renderbuffer): the resolve pass reads its samples
+        color = self.ctx.texture(size, 4, samples=samples, dtype="f2")
         depth = self.ctx.depth_renderbuffer(size, samples=samples)
         fbo = self.ctx.framebuffer(color_attachments=[color], depth_attachment=depth)
         return (RenderTarget(self.OUTPUT, size, [color], depth, fbo),
@@ -858,8 +860,25 @@ class Renderer:
         resolved = next((r for o, r in self._outputs.values() if o is rt), None)
         if resolved is None:
             return rt
-        self.ctx.copy_framebuffer(resolved.fbo, rt.fbo)
+        self._resolve(rt, resolved)
         return resolved
+
+    def _resolve(self, ms: RenderTarget, dest: RenderTarget) -> None:
+        """The mean of each pixel's samples into ``dest`` (see glsl/resolve.frag)."""
+        import moderngl
+
+        if self._resolve_program is None:
+            self._resolve_program = build_program(
+                self.ctx, {"vertex": GLSL_DIR / "fullscreen.vert",
+                           "fragment": GLSL_DIR / "resolve.frag"}).program
+        prog = self._resolve_program
+        dest.fbo.use()
+        self.ctx.viewport = (0, 0, *dest.size)
+        self.ctx.enable_only(0)
+        ms.color.use(0)
+        prog["t_samples"].value = 0
+        prog["u_samples"].value = int(ms.color.samples)
+        self.empty_vao(prog).render(moderngl.TRIANGLES, vertices=3)
 
     def output_texture(self) -> Any:
         """The output as a single-sample float texture (multisampled output resolved first)."""
