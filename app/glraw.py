@@ -62,6 +62,7 @@ _SIGNATURES = {
     "glTexParameteri": (None, [_u, _u, ctypes.c_int]),
     "glGetTexImage": (None, [_u, ctypes.c_int, _u, _u, ctypes.c_void_p]),
     "glGetIntegerv": (None, [_u, ctypes.POINTER(ctypes.c_int)]),
+    "glGetTexLevelParameteriv": (None, [_u, ctypes.c_int, _u, ctypes.POINTER(ctypes.c_int)]),
     "glPixelStorei": (None, [_u, ctypes.c_int]),
     "glIsTexture": (ctypes.c_ubyte, [_u]),
     "glIsFramebuffer": (ctypes.c_ubyte, [_u]),
@@ -91,6 +92,22 @@ def gl() -> Any:
             raise GLRawError("cube-map and layered-depth targets need libGL.so.1 (glvnd) for "
                              "raw GL calls; it was not found")
     return _LIB
+
+
+def texture_samples(texture: Any, requested: int) -> int:
+    """The samples per pixel a multisample texture really has: drivers may round the count up
+    (llvmpipe makes every 2x a 4x). ``requested`` when GL cannot be asked."""
+    try:
+        lib = gl()
+        binding = ctypes.c_int(0)
+        lib.glGetIntegerv(0x9104, ctypes.byref(binding))  # GL_TEXTURE_BINDING_2D_MULTISAMPLE
+        lib.glBindTexture(0x9100, texture.glo)  # GL_TEXTURE_2D_MULTISAMPLE
+        n = ctypes.c_int(0)
+        lib.glGetTexLevelParameteriv(0x9100, 0, 0x9106, ctypes.byref(n))  # GL_TEXTURE_SAMPLES
+        lib.glBindTexture(0x9100, binding.value)
+        return int(n.value) if n.value > 0 else requested
+    except (GLRawError, OSError, AttributeError):
+        return requested
 
 
 def _current_fbo() -> int:

@@ -772,6 +772,8 @@ class Renderer:
         self.draw_count = 0
         self.render_serial = 0
         self._resolve_program: Any = None  # built on the first multisampled frame
+        #: (texture name, samples asked for) -> the samples per pixel it really has
+        self._true_samples: dict[tuple[int, int], int] = {}
         self.present = build_program(ctx, {"vertex": GLSL_DIR / "fullscreen.vert",
                                            "fragment": GLSL_DIR / "present.frag"}).program
 
@@ -877,7 +879,13 @@ class Renderer:
         self.ctx.enable_only(0)
         ms.color.use(0)
         prog["t_samples"].value = 0
-        prog["u_samples"].value = int(ms.color.samples)
+        key = (ms.color.glo, ms.color.samples)
+        n = self._true_samples.get(key)
+        if n is None:
+            from shaderplay.glraw import texture_samples
+
+            n = self._true_samples[key] = texture_samples(ms.color, ms.color.samples)
+        prog["u_samples"].value = n
         self.empty_vao(prog).render(moderngl.TRIANGLES, vertices=3)
 
     def output_texture(self) -> Any:

@@ -112,3 +112,24 @@ def test_frame_read_of_a_multisampled_output_is_resolved(fx):
     rt.effect.render(frame)
     got = frame.read()[::-1, :, 0]
     assert np.array_equal(got, coverage(fx, 4))
+
+
+@pytest.mark.parametrize("msaa", [2, 4])
+def test_the_resolve_pass_equals_the_drivers_blit_resolve(session, msaa):
+    """The host resolves the multisampled output with its own shader (the mean of the real
+    samples: llvmpipe makes a 2x target 4x); it must give exactly what glBlitFramebuffer gives."""
+    session.render_array("silhouette", mesh="torus", size=(96, 80), msaa=msaa)
+    r = session.renderer
+    out = r._output
+    ours = np.frombuffer(r.readable(out).fbo.read(components=4, dtype="f2"), np.float16)
+    ctx = r.ctx
+    tex = ctx.texture(out.size, 4, dtype="f2")
+    fbo = ctx.framebuffer([tex])
+    try:
+        ctx.copy_framebuffer(fbo, out.fbo)
+        blit = np.frombuffer(fbo.read(components=4, dtype="f2"), np.float16)
+    finally:
+        fbo.release()
+        tex.release()
+    assert np.count_nonzero((ours > 0) & (ours < 1)) > 50  # there are anti-aliased edges
+    assert np.array_equal(ours, blit)
