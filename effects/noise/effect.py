@@ -14,7 +14,7 @@ class NoiseExplorer(Effect):
     default_mesh = "sphere"
     animated = True
     params = [
-        Enum("view", "slice", VIEWS, group="View", uniform="u_view_mode",
+        Enum("view", "slice", VIEWS, group="View", extra={"host_only": True},
              help="slice: a full-screen 2D slice (grey = 0.5 + 0.5 n, linear); graph: the curve "
                   "n(x) along y = 0 over the lattice grid; mesh: a solid texture on the mesh."),
         Enum("noise_type", "gradient-quintic", TYPES, group="Noise",
@@ -41,9 +41,14 @@ class NoiseExplorer(Effect):
               help="t = time_offset + speed * u_time (seconds): the animation."),
     ]
     # one program per dimension (EXPLORER_DIM): each holds only its dimension's noise
-    # functions, a quarter of the code llvmpipe compiles (and runs) with a uniform dimension
+    # functions, a quarter of the code llvmpipe compiles (and runs) with a uniform dimension;
+    # and per full-screen view (EXPLORER_GRAPH): the slice's program holds no graph code (the
+    # default frame's first draw 518 -> 281 ms on llvmpipe: the graph inlines the noise again)
     programs = {
         **{f"view{d}": Program("fullscreen.vert", "view.frag", defines={"EXPLORER_DIM": d})
+           for d in range(1, 5)},
+        **{f"graph{d}": Program("fullscreen.vert", "view.frag",
+                                defines={"EXPLORER_DIM": d, "EXPLORER_GRAPH": 1})
            for d in range(1, 5)},
         **{f"solid{d}": Program("mesh.vert", "solid.frag", defines={"EXPLORER_DIM": d})
            for d in range(1, 5)},
@@ -55,5 +60,7 @@ class NoiseExplorer(Effect):
         dim = int(frame.values["dimension"])
         if frame.values["view"] == "mesh":
             frame.draw_mesh(f"solid{dim}")
+        elif frame.values["view"] == "graph":
+            frame.draw_fullscreen(f"graph{dim}")
         else:
             frame.draw_fullscreen(f"view{dim}")

@@ -1,13 +1,16 @@
 #version 410 core
-// Full-screen views of the noise explorer:
-//   u_view_mode 0 (slice): grey = 0.5 + 0.5 n in *linear* light, n at q = (x, y, 0) where the image
+// Full-screen views of the noise explorer, one program each (EXPLORER_GRAPH):
+//   slice (EXPLORER_GRAPH 0): grey = 0.5 + 0.5 n in *linear* light, n at q = (x, y, 0) where the image
 //       spans y in [-1, 1] object units (x scaled by the aspect ratio) -- tested pixel-exact
 //       against app/noise_ref.py;
-//   u_view_mode 1 (graph): the curve n(x) along y = z = 0 as an anti-aliased line over the lattice
+//   graph (EXPLORER_GRAPH 1): the curve n(x) along y = z = 0 as an anti-aliased line over the lattice
 //       grid, optionally with every octave's contribution as its own coloured curve.
 #include "explorer.glsl"
 
-uniform int u_view_mode;
+#ifndef EXPLORER_GRAPH
+#define EXPLORER_GRAPH 0
+#endif
+
 uniform bool u_show_octaves;
 uniform float u_line_width;
 uniform vec2 u_resolution;
@@ -15,6 +18,9 @@ uniform vec2 u_resolution;
 in vec2 v_uv;
 out vec4 f_color;
 
+float aspect() { return u_resolution.x / u_resolution.y; }
+
+#if EXPLORER_GRAPH
 // octave k's curve colour (a switch, not a const array: an array indexed by the octave loop's
 // counter makes Mesa unroll the loop, inlining every noise function ten times over)
 vec3 octave_color(int k) {
@@ -33,8 +39,6 @@ vec3 octave_color(int k) {
 }
 
 const float GRAPH_RANGE = 1.25;   // the graph shows values in [-1.25, 1.25]
-
-float aspect() { return u_resolution.x / u_resolution.y; }
 
 // object-space x of a pixel column (the same mapping as the slice view)
 float graph_x(float px) { return (px / u_resolution.x * 2.0 - 1.0) * aspect(); }
@@ -98,13 +102,15 @@ vec3 graph(vec2 px) {
     return c;
 }
 
+#endif
+
 void main() {
     vec2 px = gl_FragCoord.xy;
-    if (u_view_mode == 1) {
-        f_color = vec4(graph(px), 1.0);
-        return;
-    }
+#if EXPLORER_GRAPH
+    f_color = vec4(graph(px), 1.0);
+#else
     vec2 q = (px / u_resolution * 2.0 - 1.0) * vec2(aspect(), 1.0);
     float n = explorer_value(vec3(q, 0.0));
     f_color = vec4(vec3(0.5 + 0.5 * n), 1.0);
+#endif
 }
