@@ -90,7 +90,7 @@ class Job:
 def _lower_priority() -> None:
     try:
         os.nice(10)
-    except OSError:
+    except (OSError, AttributeError):  # AttributeError: no os.nice (Windows)
         pass
 
 
@@ -115,7 +115,9 @@ class Prewarmer:
 
     @staticmethod
     def available() -> bool:
-        return not cache_disabled()
+        """A helper can help here: the disk cache is on and ``sys.executable -m`` runs Python
+        (not a frozen app, which would start itself again)."""
+        return not cache_disabled() and not getattr(sys, "frozen", False)
 
     def _spawn(self, context: dict[str, Any]) -> subprocess.Popen | None:
         if self.broken:
