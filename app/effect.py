@@ -131,6 +131,11 @@ class Effect:
     #: it every frame; otherwise a still image is drawn once and presented again while nothing
     #: it depends on changes
     redraw_every_frame: ClassVar[bool] = False
+    #: on a save, the window's reload helper imports this plugin and renders one small frame of
+    #: it in a separate process first (see shaderplay.prewarm); False: reload on the window's
+    #: thread instead (a plugin whose __init__/on_load/render must not run twice, e.g. one that
+    #: talks to a device or writes files)
+    reload_helper: ClassVar[bool] = True
     #: short status lines an effect may set in render() (timings...); the window's HUD shows them
     hud_lines: ClassVar[tuple[str, ...]] = ()
 

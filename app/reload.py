@@ -675,7 +675,8 @@ class LiveEffect:
 
     def _start_warm(self, changed: set[Path], first: float | None,
                     detected: float | None) -> ReloadEvent | None:
-        if not self._needs_compile(changed) or not self.ever_rendered:
+        if not self._needs_compile(changed) or not self.ever_rendered or \
+                not getattr(self.effect, "reload_helper", True):
             return self.reload(changed, first if first is not None else detected)
         job = self.prewarm.submit(self._warm_job())
         if job is None:  # no helper here: build on this thread as before

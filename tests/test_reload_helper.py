@@ -205,3 +205,13 @@ def test_the_spare_is_kept_while_time_runs_and_replaced_for_another_mesh():
         assert pw._spare is not first and first.poll() is not None
     finally:
         pw.close()
+
+
+def test_a_plugin_can_opt_out_of_the_helper(app, tmp_path):
+    type(app.live.effect).reload_helper = False
+    try:
+        save(frag(tmp_path), with_colour(frag(tmp_path).read_text(), "1.0, 0.0, 1.0"))
+        run_until(app, lambda: np.array_equal(centre(app), MAGENTA), what="the reload")
+        assert app.prewarmer.jobs_started == 0
+    finally:
+        type(app.live.effect).reload_helper = True
