@@ -547,6 +547,13 @@ class LiveEffect:
     @enabled.setter
     def enabled(self, value: bool) -> None:
         self._enabled = bool(value)
+        if not self._enabled and self._warming is not None:
+            # update() is not called while off: a helper job left running would keep the
+            # window "compiling" (20 Hz, and flat out once the job ends); its files wait
+            files, _first, job = self._warming
+            job.cancel()
+            self._warming = None
+            self._deferred |= files
 
     def _python_files(self) -> list[Path]:
         """effect.py and the plugin's other modules beside it (a plugin folder is a package)."""

@@ -1,0 +1,36 @@
+"""Review of the reload helper, still frames, pacing and the resolve pass (2026-12-18): each
+test is a bug a user could meet, driven through the real app on the headless window."""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+import pytest
+
+from tests.gui_input import frames
+from tests.test_reload_helper import MAGENTA, centre, frag, run_until, save, with_colour
+from tests.test_reload_helper import app  # noqa: F401 - the fixture
+
+
+def test_turning_watching_off_while_the_helper_compiles_does_not_spin_or_lose_the_save(
+        app, tmp_path):  # noqa: F811
+    save(frag(tmp_path), with_colour(frag(tmp_path).read_text(), "1.0, 0.0, 1.0"))
+    run_until(app, lambda: app.live.warming, what="the helper to start")
+    job = app.live._warming[2]
+    app.set_watching(False)  # the Watch checkbox, while the helper still compiles
+    deadline = time.monotonic() + 60
+    while job.proc.poll() is None and time.monotonic() < deadline:
+        frames(app)
+        time.sleep(0.01)
+    frames(app, 2)
+    # not stuck "compiling": the window paces itself as usual (before: the finished job made
+    # pace() return at once, every frame, and the window ran flat out until watching came back)
+    assert not app.live.warming
+    app.pace(time.perf_counter())  # a wake-up the save left pending
+    t0 = time.perf_counter()
+    app.pace(t0)
+    assert time.perf_counter() - t0 >= 0.9 / 60
+    # the save is not lost: watching on again applies it
+    app.set_watching(True)
+    run_until(app, lambda: np.array_equal(centre(app), MAGENTA), what="the deferred save")
