@@ -874,6 +874,9 @@ class Renderer:
                 self.ctx, {"vertex": GLSL_DIR / "fullscreen.vert",
                            "fragment": GLSL_DIR / "resolve.frag"}).program
         prog = self._resolve_program
+        # put back what the blit it replaces left alone: a plugin reading the output mid-frame
+        # (Frame.read) and then drawing with its own moderngl calls draws into the output
+        prev, prev_viewport = self.ctx.fbo, self.ctx.viewport
         dest.fbo.use()
         self.ctx.viewport = (0, 0, *dest.size)
         self.ctx.enable_only(0)
@@ -887,6 +890,11 @@ class Renderer:
             n = self._true_samples[key] = texture_samples(ms.color, ms.color.samples)
         prog["u_samples"].value = n
         self.empty_vao(prog).render(moderngl.TRIANGLES, vertices=3)
+        try:
+            drawstate.restore(self.ctx, prev)
+            self.ctx.viewport = prev_viewport
+        except AttributeError:  # it was released since it was bound: nothing to go back to
+            pass
 
     def output_texture(self) -> Any:
         """The output as a single-sample float texture (multisampled output resolved first)."""

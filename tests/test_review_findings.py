@@ -34,3 +34,34 @@ def test_turning_watching_off_while_the_helper_compiles_does_not_spin_or_lose_th
     # the save is not lost: watching on again applies it
     app.set_watching(True)
     run_until(app, lambda: np.array_equal(centre(app), MAGENTA), what="the deferred save")
+
+
+def test_reading_the_multisampled_output_mid_frame_leaves_the_output_bound(session):
+    """Frame.read() of a multisampled output resolves it (since today with a shader pass of
+    ours, before with glBlitFramebuffer, which put the bound framebuffer back). A plugin that
+    reads and then draws with its own moderngl calls (``frame.program``: "for what a draw
+    method doesn't cover") must still draw into the output, in the default state."""
+    from pathlib import Path
+
+    from shaderplay.headless import Session
+    from shaderplay.registry import discover
+    from shaderplay.renderer import Frame
+    from shaderplay.scene import Camera, Scene
+
+    fx = Session(discover([Path(__file__).resolve().parent / "fixtures" / "effects"],
+                          entry_points=False))
+    r, size = fx.renderer, (64, 64)
+    r.msaa = 4
+    rt = fx.runtime("flatfill")
+    mesh = fx.mesh("cube")
+    frame = Frame(r, rt, rt.schema.defaults(), r.gpu_mesh(mesh),
+                  Scene(camera=Camera(yaw=30.0, pitch=20.0, distance=6.0)), size, 0.0,
+                  r.output_target(size))
+    frame.clear(color=(0.0, 0.0, 0.0, 1.0))
+    assert frame.read()[..., :3].max() == 0.0
+    assert r.ctx.fbo is frame.output.fbo
+    assert tuple(r.ctx.viewport) == (0, 0, *size)
+    # the plugin's own draw of the mesh after the read
+    prog = frame.program("main")
+    frame.mesh.vao(prog, "triangles").render()
+    assert frame.read()[..., 0].max() == 1.0, "the raw draw went somewhere else"
