@@ -627,6 +627,16 @@ class ShaderplayApp(mglw.WindowConfig):
             import glfw
 
             glfw.wait_events_timeout(max(timeout, 0.0))
+        elif self.opts.backend == "pyglet" and getattr(self.wnd, "_window", None) is not None:
+            # pyglet cannot be woken from another thread: its events are dispatched here in
+            # short slices (else input is only seen at the next swap, up to an idle period late)
+            native, t0 = self.wnd._window, time.perf_counter()
+            while True:
+                native.dispatch_events()
+                left = t0 + timeout - time.perf_counter()
+                if left <= 0 or self._last_input > t0 or self._wake.is_set():
+                    return
+                self._wake.wait(min(left, 0.005))
         else:
             self._wake.wait(timeout)
 

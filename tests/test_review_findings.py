@@ -65,3 +65,51 @@ def test_reading_the_multisampled_output_mid_frame_leaves_the_output_bound(sessi
     prog = frame.program("main")
     frame.mesh.vao(prog, "triangles").render()
     assert frame.read()[..., 0].max() == 1.0, "the raw draw went somewhere else"
+
+
+PYGLET_IDLE_SCRIPT = r"""
+import threading, time
+from pyglet.libs.x11 import xlib
+from shaderplay.window import AppOptions, ShaderplayApp, create_window
+opts = AppOptions(effect="brick", backend="pyglet", watch=False, fixed_dt=1 / 60)
+wnd = create_window(opts)
+app = ShaderplayApp(ctx=wnd.ctx, wnd=wnd, options=opts)
+wnd.config = app
+native = wnd._window
+
+def frame():
+    wnd.use(); wnd.render(0.0, 1 / 60); wnd.swap_buffers()
+
+def move():  # the pointer moves over the window (a second X connection, as a user's mouse)
+    d = xlib.XOpenDisplay(None)
+    xlib.XWarpPointer(d, 0, native._window, 0, 0, 0, 0, 321, 234)
+    xlib.XFlush(d); xlib.XCloseDisplay(d)
+
+for _ in range(5):
+    frame()
+app._last_input -= 5  # nothing for seconds: the window idles at 10 Hz
+frame()
+print("period", app.frame_period())
+t0 = time.perf_counter()
+threading.Timer(0.02, move).start()
+app.pace(t0)
+print("waited_ms", round((time.perf_counter() - t0) * 1e3))
+"""
+
+
+def test_pyglet_input_ends_an_idle_wait_at_once(xvfb):
+    """glfw's wait wakes on input; pyglet's wait slept the whole idle period (100 ms) with the
+    mouse moving, its events dispatched only at the next swap."""
+    import os
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    env = {**os.environ, "DISPLAY": xvfb}
+    env.pop("WAYLAND_DISPLAY", None)
+    r = subprocess.run([sys.executable, "-c", PYGLET_IDLE_SCRIPT], env=env, capture_output=True,
+                       text=True, timeout=120, cwd=Path(__file__).resolve().parents[1])
+    assert r.returncode == 0, r.stderr
+    assert "period 0.1" in r.stdout, r.stdout + r.stderr
+    waited = int(r.stdout.split("waited_ms")[1])
+    assert waited < 70, r.stdout
