@@ -610,10 +610,14 @@ class ShaderplayApp(mglw.WindowConfig):
         end the wait at once. Returns the time now."""
         live = self.live
         period = self.frame_period()
+        # input ends a slowed-down wait (idle, or while the helper compiles) at once; at the
+        # normal 60 Hz it waits its turn (a stream of mouse events must not spin the loop)
+        slowed = period > 1.0 / 60 + 1e-9
         while True:
             now = time.perf_counter()
             left = t_prev + period - now
-            if left <= 0 or (live.warming and live.warm_done()) or self._last_input > t_prev:
+            if left <= 0 or (live.warming and live.warm_done()) or \
+                    (slowed and self._last_input > t_prev):
                 return now
             if self._wake.is_set():
                 self._wake.clear()

@@ -181,3 +181,17 @@ def test_the_watcher_wakes_the_window(tmp_path):
     finally:
         a.shutdown()
         wnd.destroy()
+
+
+def test_a_stream_of_input_does_not_spin_the_loop_past_60_hz(app):
+    import time
+
+    frames(app, 2)
+    t0 = time.perf_counter()
+    n = 0
+    while time.perf_counter() - t0 < 0.25:  # mouse events between every frame
+        t_prev = time.perf_counter()  # a frame starts; input arrives during it
+        app.on_mouse_position_event(10 + n % 7, 10, 1, 0)
+        app.pace(t_prev)
+        n += 1
+    assert n <= 0.25 * 60 + 3  # each wait took its 1/60 s
