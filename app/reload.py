@@ -487,7 +487,7 @@ class LiveEffect:
         self.runtime = EffectRuntime(renderer, call_plugin(name, self.folder, "__init__", cls),
                                      self.folder)
         self.runtime.build()
-        self._seen_builds = self.runtime.build_count
+        self._seen_builds = self._builds_seen_now()
         try:
             self._on_load(self.runtime)
         except BaseException:
@@ -522,6 +522,8 @@ class LiveEffect:
         plain and noisy builds of one file) is listed once.
         """
         live = {id(e): (p, e) for p, e in self.runtime.errors.items()}
+        for crt in self.runtime.composed_runtimes():  # a composed base pass that broke
+            live.update({id(e): (f"{crt.effect.name}/{p}", e) for p, e in crt.errors.items()})
         cache = {k: v for k, v in self._located.items()
                  if k in live and v[0] is live[k][1]}
         out, seen = [], set()
@@ -566,6 +568,8 @@ class LiveEffect:
     def watch_files(self) -> list[Path]:
         """Every file the effect depends on: shaders + includes, effect.py, presets, textures."""
         files = [Path(p).resolve() for p in self.runtime.files]
+        for crt in self.runtime.composed_runtimes():  # a base pass's shaders (silhouette/brick)
+            files.extend(Path(p).resolve() for p in crt.files)
         files.extend(self._python_files())
         presets = self.folder / "presets"
         if presets.is_dir():
@@ -606,10 +610,15 @@ class LiveEffect:
         self._track_files()
         return ev
 
+    def _builds_seen_now(self) -> tuple[int, int]:
+        return self.runtime.build_count, len(self.runtime.composed)
+
     def _track_files(self) -> None:
-        """A program built on first use may include files nobody watched yet."""
-        if self.runtime.build_count != self._seen_builds:
-            self._seen_builds = self.runtime.build_count
+        """A program built on first use (or an effect composed for the first time) may include
+        files nobody watched yet."""
+        seen = self._builds_seen_now()
+        if seen != self._seen_builds:
+            self._seen_builds = seen
             if self.watcher is not None:
                 self.watcher.set_paths(self.watch_files())
 
@@ -649,7 +658,8 @@ class LiveEffect:
 
     def _needs_compile(self, changed: set[Path]) -> bool:
         return (any(p in changed for p in self._python_files())
-                or bool(changed & set(self.runtime.files)))
+                or bool(changed & set(self.runtime.files))
+                or any(changed & set(c.files) for c in self.runtime.composed_runtimes()))
 
     def _warm_then_apply(self, changed: set[Path], detected: float | None
                          ) -> ReloadEvent | None:
@@ -740,13 +750,19 @@ class LiveEffect:
                 programs = [p for p, prog in self.runtime.programs.items()
                             if before.get(p) is not prog]
                 self.warnings = list(self.runtime.warnings)
+            for crt in self.runtime.composed_runtimes():  # the base pass's own shaders
+                if (changed & set(crt.files)) or crt.errors:
+                    before = dict(crt.programs)
+                    crt.build(only=changed)
+                    programs += [f"{crt.effect.name}/{p}" for p, prog in crt.programs.items()
+                                 if before.get(p) is not prog]
         ms = (time.perf_counter() - t0) * 1e3
         self.reload_count += 1
         self.last_reload_ms = ms
         self.notes = notes
         if self.watcher is not None:
             self.watcher.set_paths(self.watch_files())
-            self._seen_builds = self.runtime.build_count
+            self._seen_builds = self._builds_seen_now()
             self.watcher.loose = bool(self.runtime.errors or self._plugin_error)
         errors = self.errors
         ev = ReloadEvent(set(changed or ()), not errors, errors, notes + self.warnings, ms,

@@ -173,6 +173,13 @@ class EffectRuntime:
         #: the mesh the effect last drew and the vertex data it attached to it
         self._mesh: Mesh | None = None
         self._store: AttributeStore | None = None
+        #: other effects this one drew with Frame.draw_effect (their files are watched too)
+        self.composed: set[str] = set()
+
+    def composed_runtimes(self) -> list[EffectRuntime]:
+        """The runtimes of the effects this one composed (see :meth:`Frame.draw_effect`)."""
+        have = self.renderer._composed
+        return [have[n] for n in sorted(self.composed) if n in have]
 
     # --- programs --------------------------------------------------------------------------
     def shader_path(self, name: str) -> Path:
@@ -644,6 +651,7 @@ class Frame:
         if name == self.effect.name:
             raise ValueError(f"effect {name!r} cannot compose itself")
         rt = self.renderer.effect_runtime(name)
+        self.runtime.composed.add(name)
         vals = rt.schema.defaults()
         vals.update(values or {})
         sub = Frame(self.renderer, rt, vals, self.mesh, self.scene, self.size, self.time,

@@ -673,6 +673,7 @@ class ShaderplayApp(mglw.WindowConfig):
         sc = st.scene
         c, li = sc.camera, sc.light
         return (id(rt), rt.build_count, live.reload_count, len(live.errors),
+                tuple((id(c), c.build_count) for c in rt.composed_runtimes()),
                 tuple(sorted((k, repr(v)) for k, v in live.values.items())),
                 id(st.mesh), vp, st.msaa, st.clock.time, st.wireframe, tuple(st.wire_color),
                 (c.yaw, c.pitch, c.distance, tuple(c.target), c.fov, c.near, c.far),

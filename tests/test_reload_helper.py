@@ -215,3 +215,52 @@ def test_a_plugin_can_opt_out_of_the_helper(app, tmp_path):
         assert app.prewarmer.jobs_started == 0
     finally:
         type(app.live.effect).reload_helper = True
+
+
+OVERLAY = '''
+from shaderplay import Effect, Program
+
+
+class Overlay(Effect):
+    title = "Overlay"
+    description = "brickcopy's look as a base pass (Frame.draw_effect)"
+    params = []
+    programs = {"unused": Program("fullscreen.vert", "unused.frag")}  # never drawn
+
+    def render(self, frame):
+        frame.draw_effect("brickcopy")
+'''
+
+
+@pytest.mark.parametrize("helper", [True, False])
+def test_a_composed_base_effects_shader_reloads_too(tmp_path, helper):
+    """Viewing an effect drawn over another (silhouette over brick), a save of the base effect's
+    shader shows, through the helper or on the window's thread; a broken one is reported."""
+    from moderngl_window.context.headless import Window
+
+    shutil.copytree(FIXTURE, tmp_path / "brickcopy")
+    (tmp_path / "overlay").mkdir()
+    (tmp_path / "overlay" / "effect.py").write_text(OVERLAY)
+    (tmp_path / "overlay" / "unused.frag").write_text(
+        "#version 410 core\nout vec4 f_color;\nvoid main() { f_color = vec4(0.0); }\n")
+    try:
+        wnd = Window(size=SIZE, backend="egl", gl_version=(4, 1))
+    except Exception as exc:  # pragma: no cover - no EGL at all
+        pytest.skip(f"no headless EGL context: {exc}")
+    a = ShaderplayApp(ctx=wnd.ctx, wnd=wnd, options=AppOptions(
+        effect="overlay", effects_dirs=[tmp_path], watch=True, fixed_dt=1 / 60,
+        backend="headless", reload_helper=helper, msaa=0))
+    a.t = 0.0
+    try:
+        frames(a, 3)
+        assert frag(tmp_path).resolve() in a.live.watcher.paths
+        good = frag(tmp_path).read_text()
+        save(frag(tmp_path), with_colour(good, "1.0, 0.0, 1.0"))
+        run_until(a, lambda: np.array_equal(centre(a), MAGENTA), what="the base's new shader")
+        save(frag(tmp_path), good.replace("f_color", "f_colour", 1))
+        run_until(a, lambda: bool(a.live.errors), what="the base's compile error")
+        assert Path(a.live.errors[0].file).name == "brick.frag"
+        assert np.array_equal(centre(a), MAGENTA)  # the last good version keeps drawing
+    finally:
+        a.shutdown()
+        wnd.destroy()
