@@ -70,6 +70,7 @@ class AppOptions:
 
 #: while a reload's helper process compiles, an animated effect is drawn this often at most
 WARMING_PERIOD = 1 / 12
+WARMING_HOLD = 0.15
 #: ... and the whole window (GUI) this often
 WARMING_FRAME_PERIOD = 1 / 20
 #: an idle window (a still image, no input for IDLE_AFTER seconds) draws this often
@@ -571,8 +572,11 @@ class ShaderplayApp(mglw.WindowConfig):
         # while a reload's helper compiles, an animated effect is drawn at most ~12 times a
         # second and at most half the time (the GUI keeps its rate): the helper gets the cores
         # and the new shader shows sooner
+        # (an effect whose frame takes longer than WARMING_HOLD waits for the new shader: its
+        # frames would leave the helper almost nothing)
         throttled = (key is None and self.live.warming and self._still[0] is None
-                     and now - self._last_draw < max(WARMING_PERIOD, 2 * self._draw_cost)
+                     and (self._draw_cost > WARMING_HOLD or
+                          now - self._last_draw < max(WARMING_PERIOD, 2 * self._draw_cost))
                      and self.renderer.render_serial == self._still[1])
         if throttled or (key is not None and key == self._still[0] and
                          self.renderer.render_serial == self._still[1]):
