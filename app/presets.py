@@ -163,10 +163,15 @@ def parse_preset_json(text: str, path: Path | str) -> Any:
         raise PresetError(f"preset file {path} is not a valid preset: {e}.") from None
 
 
-def preset_json(effect: str, schema: Schema, values: dict[str, Any]) -> str:
+def plain_values(schema: Schema, values: dict[str, Any]) -> dict[str, Any]:
+    """The values that differ from the defaults, as JSON types (vectors and colours as lists)."""
     diff = schema.diff_from_defaults(values)
-    plain = {k: list(v) if isinstance(v, tuple) else v for k, v in diff.items()}
-    return json.dumps({"effect": effect, "schema": SCHEMA_VERSION, "values": plain},
+    return {k: list(v) if isinstance(v, tuple) else v for k, v in diff.items()}
+
+
+def preset_json(effect: str, schema: Schema, values: dict[str, Any]) -> str:
+    return json.dumps({"effect": effect, "schema": SCHEMA_VERSION,
+                       "values": plain_values(schema, values)},
                       indent=2, sort_keys=False) + "\n"
 
 

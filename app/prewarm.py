@@ -30,6 +30,8 @@ import time
 from pathlib import Path
 from typing import Any
 
+from shaderplay.meshes import get_mesh
+
 #: a helper that takes longer than this is given up on (the window then compiles itself)
 DEFAULT_TIMEOUT_S = 20.0
 #: the helper renders this small a frame: shader variants do not depend on the size
@@ -38,13 +40,10 @@ WARM_SIZE = (64, 64)
 SPAWN_KEYS = ("mesh", "msaa", "effects_dirs")
 
 
-def cache_disabled(env: dict[str, str] | None = None) -> bool:
+def cache_disabled() -> bool:
     """Mesa's shader disk cache is switched off in this environment (nothing to pre-warm)."""
-    env = os.environ if env is None else env
-    for var in ("MESA_SHADER_CACHE_DISABLE", "MESA_GLSL_CACHE_DISABLE"):
-        if env.get(var, "").strip().lower() in ("1", "true", "yes", "on"):
-            return True
-    return False
+    return any(os.environ.get(var, "").strip().lower() in ("1", "true", "yes", "on")
+               for var in ("MESA_SHADER_CACHE_DISABLE", "MESA_GLSL_CACHE_DISABLE"))
 
 
 class Job:
@@ -63,7 +62,7 @@ class Job:
             self.outcome = "warmed" if rc == 0 else "failed"
             return True
         if time.perf_counter() - self.started > self.timeout:
-            self._kill()
+            _stop(self.proc)
             self.outcome = "timeout"
             return True
         return False
@@ -71,16 +70,8 @@ class Job:
     def cancel(self) -> None:
         """Newer files came in: this version is stale."""
         if self.outcome is None:
-            self._kill()
+            _stop(self.proc)
             self.outcome = "cancelled"
-
-    def _kill(self) -> None:
-        try:
-            self.proc.kill()
-            self.proc.wait(timeout=5)
-        except (OSError, subprocess.TimeoutExpired):
-            pass
-        _close_pipes(self.proc)
 
     @property
     def elapsed_ms(self) -> float:
@@ -92,6 +83,16 @@ def _lower_priority() -> None:
         os.nice(10)
     except (OSError, AttributeError):  # AttributeError: no os.nice (Windows)
         pass
+
+
+def _stop(proc: subprocess.Popen) -> None:
+    """Kill a helper (a stale job, a spare made for another mesh) and reap it."""
+    try:
+        proc.kill()
+        proc.wait(timeout=5)
+    except (OSError, subprocess.TimeoutExpired):
+        pass
+    _close_pipes(proc)
 
 
 def _close_pipes(proc: subprocess.Popen) -> None:
@@ -171,12 +172,7 @@ class Prewarmer:
 
     def _discard_spare(self) -> None:
         if self._spare is not None:
-            try:
-                self._spare.kill()
-                self._spare.wait(timeout=5)
-            except (OSError, subprocess.TimeoutExpired):
-                pass
-            _close_pipes(self._spare)
+            _stop(self._spare)
             self._spare = None
 
     def close(self) -> None:
@@ -198,14 +194,22 @@ class _Helper:
         self.renderer.msaa = msaa
         self.renderer.bake_mode = "chunked"  # one small step of a bake at most
         self.mesh_spec = mesh
-        self.mesh = self._mesh(mesh) if mesh else None
+        self.mesh = get_mesh(mesh) if mesh else None
         ctx = self.renderer.ctx
         self.fbo = ctx.framebuffer(color_attachments=[ctx.renderbuffer(WARM_SIZE, 4)])
 
-    def _mesh(self, spec: str) -> Any:
-        from shaderplay.meshes import get_mesh
-
-        return get_mesh(spec)
+    def _mesh_for(self, spec: str | None, effect: Any) -> Any:
+        """The window's mesh (loaded while a spare), another one the job names, or the effect's
+        default when neither loads."""
+        if spec is None or spec == self.mesh_spec:
+            if self.mesh is not None:
+                return self.mesh
+        else:
+            try:
+                return get_mesh(spec)
+            except Exception:  # noqa: BLE001 - a mesh the window could load and we cannot
+                pass
+        return get_mesh(effect.default_mesh)
 
     def warm_up(self) -> None:
         """One frame of the built-in brick (targets, present and resolve passes, first-draw
@@ -232,14 +236,7 @@ class _Helper:
                         vals.update(rt.schema.validate({k: v}))
                     except Exception:  # a value the new schema refuses: its default
                         pass
-            m = self.mesh if (mesh is None or mesh == self.mesh_spec) else None
-            if m is None:
-                try:
-                    m = self._mesh(mesh) if mesh else None
-                except Exception:
-                    m = None
-            if m is None:
-                m = self._mesh(rt.effect.default_mesh)
+            m = self._mesh_for(mesh, rt.effect)
             scene = Scene(camera=Camera.of(rt.effect, m))
             self.renderer.render(rt, vals, m, scene, WARM_SIZE, time_s, self.fbo)
             rt.build_pending()  # the variants the window builds in the frames after
@@ -273,20 +270,14 @@ def main(argv: list[str] | None = None) -> int:
     # ready: from now on the window's frames come first (its GUI, its apply frame); getting
     # ready ran at normal priority so that a spare is ready when the next save comes
     _lower_priority()
-    log_path = os.environ.get("SHADERPLAY_PREWARM_LOG")  # phase timings, for benchmarks
     line = sys.stdin.readline()
     if not line.strip():
         return 0  # closed without a job
-    t0 = time.perf_counter()
-    rc = 0
     try:
         helper.job(json.loads(line))
     except BaseException:  # noqa: BLE001 - the window reports the user's error itself
-        rc = 1
-    if log_path:
-        with open(log_path, "a", encoding="utf-8") as f:
-            f.write(f"job {(time.perf_counter() - t0) * 1e3:.1f} ms rc {rc}\n")
-    return rc
+        return 1
+    return 0
 
 
 def _exit_now(rc: int) -> None:

@@ -549,13 +549,10 @@ class LiveEffect:
     @enabled.setter
     def enabled(self, value: bool) -> None:
         self._enabled = bool(value)
-        if not self._enabled and self._warming is not None:
+        if not self._enabled:
             # update() is not called while off: a helper job left running would keep the
             # window "compiling" (20 Hz, and flat out once the job ends); its files wait
-            files, _first, job = self._warming
-            job.cancel()
-            self._warming = None
-            self._deferred |= files
+            self._deferred |= self._cancel_warming()
 
     def _python_files(self) -> list[Path]:
         """effect.py and the plugin's other modules beside it (a plugin folder is a package)."""
@@ -670,8 +667,7 @@ class LiveEffect:
         if self._warming is not None:
             files, first, job = self._warming
             if changed:  # newer files: the helper's version is stale, start again
-                job.cancel()
-                self._warming = None
+                self._cancel_warming()
                 return self._start_warm(files | changed, first, detected)
             if not job.done():
                 return None
@@ -692,38 +688,42 @@ class LiveEffect:
 
     def _start_warm(self, changed: set[Path], first: float | None,
                     detected: float | None) -> ReloadEvent | None:
-        if not self._needs_compile(changed) or not self.ever_rendered or \
-                not getattr(self.effect, "reload_helper", True):
-            return self.reload(changed, first if first is not None else detected)
-        job = self.prewarm.submit(self._warm_job())
-        if job is None:  # no helper here: build on this thread as before
-            return self.reload(changed, first if first is not None else detected)
-        self._warming = (set(changed), first if first is not None else detected, job)
+        first = first if first is not None else detected
+        job = None
+        if self._needs_compile(changed) and self.ever_rendered and \
+                getattr(self.effect, "reload_helper", True):
+            job = self.prewarm.submit(self._warm_job())
+        if job is None:  # nothing to compile, or no helper: build on this thread as before
+            return self.reload(changed, first)
+        self._warming = (set(changed), first, job)
         return None
+
+    def _cancel_warming(self) -> set[Path]:
+        """Stop the helper's job, if any; returns the files it was compiling."""
+        if self._warming is None:
+            return set()
+        files, _first, job = self._warming
+        job.cancel()
+        self._warming = None
+        return files
 
     def _warm_context_only(self) -> dict[str, Any]:
         try:
             return dict(self.warm_context()) if self.warm_context is not None else {}
-        except Exception:
+        except Exception:  # the helper is an optimisation: never break a reload for it
             log.exception("reload helper context failed")
             return {}
 
     def _warm_job(self) -> dict[str, Any]:
-        job: dict[str, Any] = {"name": self.name, "folder": str(self.folder),
-                               "class_name": self.class_name,
-                               "values": json_values(self.values)}
-        if self.warm_context is not None:
-            try:
-                job.update(self.warm_context())
-            except Exception:  # the helper is an optimisation: never break a reload for it
-                log.exception("reload helper context failed")
-        return job
+        from shaderplay.presets import plain_values
+
+        return {"name": self.name, "folder": str(self.folder), "class_name": self.class_name,
+                "values": plain_values(self.runtime.schema, self.values),
+                **self._warm_context_only()}
 
     def reload_now(self) -> ReloadEvent:
         """Reload everything now (F5): re-import effect.py and rebuild every program."""
-        if self._warming is not None:  # F5 wins over a helper still compiling
-            self._warming[2].cancel()
-            self._warming = None
+        self._cancel_warming()  # F5 wins over a helper still compiling
         return self.reload(None)
 
     def reload(self, changed: set[Path] | None, detected: float | None = None) -> ReloadEvent:
@@ -868,25 +868,12 @@ class LiveEffect:
 
     def close(self) -> None:
         """Stop watching and release every GL object this effect holds."""
-        if self._warming is not None:
-            self._warming[2].cancel()
-            self._warming = None
+        self._cancel_warming()
         if self.watcher is not None:
             self.watcher.close()
             self.watcher = None
         self._release_fallback()
         self.runtime.release()
-
-
-def json_values(values: dict[str, Any]) -> dict[str, Any]:
-    """Parameter values as JSON (tuples become lists; anything else unknown is left out)."""
-    out = {}
-    for k, v in values.items():
-        if isinstance(v, (bool, int, float, str)):
-            out[k] = v
-        elif isinstance(v, (tuple, list)) and all(isinstance(x, (int, float)) for x in v):
-            out[k] = list(v)
-    return out
 
 
 def carry_values(old_schema: Any, new_schema: Any, values: dict[str, Any],

@@ -569,17 +569,17 @@ class ShaderplayApp(mglw.WindowConfig):
         self.renderer.msaa = st.msaa
         key = self._still_key(vp)
         now = time.perf_counter()
-        # while a reload's helper compiles, an animated effect is drawn at most ~12 times a
-        # second and at most half the time (the GUI keeps its rate): the helper gets the cores
-        # and the new shader shows sooner
-        # (an effect whose frame takes longer than WARMING_HOLD waits for the new shader: its
-        # frames would leave the helper almost nothing)
-        throttled = (key is None and self.live.warming and self._still[0] is None
+        unchanged = self.renderer.render_serial == self._still[1]  # nothing else drew since
+        if key is not None:  # a still effect: again while nothing it depends on changed
+            reuse = unchanged and key == self._still[0]
+        else:
+            # while a reload's helper compiles, an animated effect is drawn at most ~12 times a
+            # second and at most half the time (the GUI keeps its rate), and one whose frame
+            # takes over WARMING_HOLD waits for the new shader: the helper gets the cores
+            reuse = (unchanged and self.live.warming and self._still[0] is None
                      and (self._draw_cost > WARMING_HOLD or
-                          now - self._last_draw < max(WARMING_PERIOD, 2 * self._draw_cost))
-                     and self.renderer.render_serial == self._still[1])
-        if throttled or (key is not None and key == self._still[0] and
-                         self.renderer.render_serial == self._still[1]):
+                          now - self._last_draw < max(WARMING_PERIOD, 2 * self._draw_cost)))
+        if reuse:
             self.renderer.present_again(fbo, vp)  # nothing changed: the same image again
             self.effect_redrawn = False
             return True
@@ -677,7 +677,7 @@ class ShaderplayApp(mglw.WindowConfig):
         sc = st.scene
         c, li = sc.camera, sc.light
         return (id(rt), rt.build_count, live.reload_count, len(live.errors),
-                tuple((id(c), c.build_count) for c in rt.composed_runtimes()),
+                tuple((id(crt), crt.build_count) for crt in rt.composed_runtimes()),
                 tuple(sorted((k, repr(v)) for k, v in live.values.items())),
                 id(st.mesh), vp, st.msaa, st.clock.time, st.wireframe, tuple(st.wire_color),
                 (c.yaw, c.pitch, c.distance, tuple(c.target), c.fov, c.near, c.far),

@@ -45,9 +45,6 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 _K = iter(range(1, 10**9))
-#: with the reload helper, seconds of 60 Hz frames between saves (a user typing): the window
-#: starts the next save's helper process after each reload, and it takes ~0.3 s to be ready
-THINK_S = 1.5
 
 
 def pct(xs: list[float], q: float) -> float:
@@ -163,23 +160,17 @@ class Floor:
 
 # --- in process ------------------------------------------------------------------------------
 def in_process(name: str, src_folder: Path, base: Path, edits: int, size: tuple[int, int],
-               fps: float = 60.0, helper: bool = False) -> dict:
+               fps: float = 60.0) -> dict:
     from shaderplay.headless import get_renderer
     from shaderplay.meshes import get_mesh
     from shaderplay.reload import LiveEffect
     from shaderplay.scene import Camera, Scene
 
-    d = base / ("helper" if helper else "inproc") / name
+    d = base / "inproc" / name
     shutil.copytree(src_folder, d)
     renderer = get_renderer()
     ctx = renderer.ctx
     live = LiveEffect(renderer, name, d)
-    if helper:  # as the window does (shaderplay run): the helper process compiles first
-        from shaderplay.prewarm import Prewarmer
-
-        live.prewarm = Prewarmer()
-        live.warm_context = lambda: {"mesh": live.effect.default_mesh,
-                                     "msaa": renderer.msaa, "time": 0.0}
     rb = ctx.renderbuffer(size, 4)
     fbo = ctx.framebuffer(color_attachments=[rb])
     mesh = get_mesh(live.effect.default_mesh)
@@ -194,15 +185,7 @@ def in_process(name: str, src_folder: Path, base: Path, edits: int, size: tuple[
     period = 1.0 / fps
     lat, longest, floors, builds, steady, cpu, floor_cpu = [], [], [], [], [], [], []
     steady_cpu: list[float] = []
-    helper_ms: list = []
     for i in range(edits + 1):
-        if helper:  # a user types between saves: the next helper gets ready meanwhile
-            t_think = time.perf_counter() + THINK_S
-            while time.perf_counter() < t_think:
-                live.update()
-                live.render(fbo, mesh, scene, size)
-                ctx.finish()
-                time.sleep(period)
         for _ in range(3):  # a frame without a reload, for scale
             t_f, c_f = time.perf_counter(), time.process_time()
             live.update()
@@ -235,14 +218,6 @@ def in_process(name: str, src_folder: Path, base: Path, edits: int, size: tuple[
             ctx.finish()
             worst = max(worst, time.perf_counter() - t_f)
             time.sleep(period)
-        if helper:
-            if i:
-                lat.append((t_done - t_replace) * 1e3)
-                longest.append(worst * 1e3)
-                cpu.append((c_done - c_replace) * 1e3)
-                builds.append(ev.build_ms)
-                helper_ms.append(live.last_warm)
-            continue
         sources = {s: p.text for s, p in live.runtime.builds[pname].sources.items()}
         k2 = next(_K)
         old = f"{1.0 - k * 1e-6:.7f}"
@@ -257,14 +232,12 @@ def in_process(name: str, src_folder: Path, base: Path, edits: int, size: tuple[
         floors.append(f_ms)
         builds.append(ev.build_ms)
     floor.release()
-    if live.prewarm is not None:
-        live.prewarm.close()
     live.close()
     fbo.release()
     rb.release()
     return {"file": f"{path.parent.name}/{path.name}", "program": pname, "lat": lat,
             "floor": floors, "longest": longest, "build": builds, "steady": steady[3:], "cpu": cpu, "floor_cpu": floor_cpu,
-            "steady_cpu": steady_cpu[3:], "helper": helper_ms}
+            "steady_cpu": steady_cpu[3:]}
 
 
 # --- shaderplay watch ------------------------------------------------------------------------
@@ -327,9 +300,6 @@ def main() -> int:
     ap.add_argument("--size", default="256x256")
     ap.add_argument("--effects", default="", help="comma-separated (default: every built-in)")
     ap.add_argument("--no-watch", action="store_true", help="skip the shaderplay watch column")
-    ap.add_argument("--helper", action="store_true",
-                    help="also the reload helper's columns (shaderplay.prewarm) in this bare "
-                         "loop; benchmarks/bench_reload_window.py measures it in the real window")
     a = ap.parse_args()
     size = tuple(int(x) for x in a.size.split("x"))
     from shaderplay.headless import get_context
@@ -344,8 +314,7 @@ def main() -> int:
           "every compile cold; medians in ms\n")
     head = (f"{'effect':<13} {'file edited':<30} {'ours':>6} {'floor':>6} {'o-f':>5} {'host':>5} "
             f"{'frame':>6} {'longest':>8} {'watch':>6} {'w p95':>6}   {'CPU: ours':>9} "
-            f"{'floor':>6} {'o-f':>5} {'frame':>6}   {'helper: ours':>12} {'longest':>8} "
-            f"{'max':>5} {'frame':>6}")
+            f"{'floor':>6} {'o-f':>5} {'frame':>6}")
     print(head)
     print("-" * len(head))
     rows = []
@@ -357,47 +326,29 @@ def main() -> int:
             print(f"{name:<13} failed: {e}")
             continue
         w = [] if a.no_watch else external(name, folder, base, r["file"], a.edits, size)
-        h = None
-        if a.helper:
-            try:
-                h = in_process(name, folder, base, a.edits, size, helper=True)
-            except Exception as e:
-                print(f"{name:<13} helper failed: {e}")
         host = statistics.median(x - f for x, f in zip(r["lat"], r["floor"], strict=True))
         # what the host adds beyond the driver's floor and the one frame the latency includes
         # (the frame's other passes, present, MSAA resolve): ours - floor - frame
-        host_only = host - statistics.median(r["steady"])
+        r["host_only"] = host - statistics.median(r["steady"])
         cpu_host = statistics.median(x - f for x, f in zip(r["cpu"], r["floor_cpu"], strict=True))
         wm = f"{statistics.median(w):6.0f} {pct(w, 0.95):6.0f}" if w else f"{'-':>6} {'-':>6}"
         print(f"{name:<13} {r['file']:<30} {statistics.median(r['lat']):6.0f} "
-              f"{statistics.median(r['floor']):6.0f} {host:5.0f} {host_only:5.0f} "
+              f"{statistics.median(r['floor']):6.0f} {host:5.0f} {r['host_only']:5.0f} "
               f"{statistics.median(r['steady']):6.0f} {statistics.median(r['longest']):8.0f} "
               f"{wm}   {statistics.median(r['cpu']):9.0f} {statistics.median(r['floor_cpu']):6.0f} "
-              f"{cpu_host:5.0f} {statistics.median(r['steady_cpu']):6.0f}   "
-              + (f"{statistics.median(h['lat']):12.0f} {statistics.median(h['longest']):8.0f} "
-                 f"{max(h['longest']):5.0f} {statistics.median(h['steady']):6.0f}" if h else
-                 f"{'-':>12}"), flush=True)
-        r["host_only"] = host_only
-        rows.append((name, r, w, h))
+              f"{cpu_host:5.0f} {statistics.median(r['steady_cpu']):6.0f}", flush=True)
+        rows.append((name, r, w))
     if rows:
-        allw = [statistics.median(w) for _, _, w, _ in rows if w]
-        print(f"\nmedian over effects: ours {statistics.median(statistics.median(r['lat']) for _, r, _, _ in rows):.0f}, "
-              f"floor {statistics.median(statistics.median(r['floor']) for _, r, _, _ in rows):.0f}"
+        allw = [statistics.median(w) for _, _, w in rows if w]
+        print(f"\nmedian over effects: ours {statistics.median(statistics.median(r['lat']) for _, r, _ in rows):.0f}, "
+              f"floor {statistics.median(statistics.median(r['floor']) for _, r, _ in rows):.0f}"
               + (f", watch {statistics.median(allw):.0f}; slowest watch {max(allw):.0f}" if allw else "")
-              + f"; host (beyond floor and one frame) {statistics.median(r['host_only'] for _, r, _, _ in rows):.0f}")
-        hs = [h for *_, h in rows if h]
-        if hs:
-            print(f"with the reload helper: longest frame median {statistics.median(statistics.median(h['longest']) for h in hs):.0f} "
-                  f"(without: {statistics.median(statistics.median(r['longest']) for _, r, _, _ in rows):.0f}); "
-                  f"latency median {statistics.median(statistics.median(h['lat']) for h in hs):.0f}")
+              + f"; host (beyond floor and one frame) {statistics.median(r['host_only'] for _, r, _ in rows):.0f}")
     print("ours: file replaced -> first new frame finished (60 Hz loop); floor: bare compile + "
           "first draw of the same sources; o-f: median of ours - floor per edit (what the host "
           "adds, the rest of the frame included); host: o-f - frame (what the host adds beyond "
           "one frame of the effect); frame: a frame without a reload; longest: "
-          "the longest frame while reloading; watch: file replaced -> PNG replaced; helper: "
-          "the same in-process loop with the window's reload helper (shaderplay run's default: "
-          "the edit compiles in a helper process first, the last good version keeps drawing; "
-          f"{THINK_S:.1f} s of frames between saves), max = the worst frame of all edits; CPU: the same "
+          "the longest frame while reloading; watch: file replaced -> PNG replaced; CPU: the same "
           "spans in process CPU time (llvmpipe's threads included), which a busy machine does not "
           "inflate")
     shutil.rmtree(base, ignore_errors=True)

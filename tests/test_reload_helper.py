@@ -25,7 +25,8 @@ SIZE = (640, 480)
 MAGENTA = np.array([255, 0, 255])
 
 
-def _make_app(tmp_path, helper=True):
+def _make_app(tmp_path, helper=True, effect="brickcopy", values=None):
+    """The app on ``effect`` from ``tmp_path`` (which gets a copy of the brick fixture too)."""
     from moderngl_window.context.headless import Window
 
     shutil.copytree(FIXTURE, tmp_path / "brickcopy")
@@ -34,8 +35,8 @@ def _make_app(tmp_path, helper=True):
     except Exception as exc:  # pragma: no cover - no EGL at all
         pytest.skip(f"no headless EGL context: {exc}")
     a = ShaderplayApp(ctx=wnd.ctx, wnd=wnd, options=AppOptions(
-        effect="brickcopy", effects_dirs=[tmp_path], watch=True, fixed_dt=1 / 60,
-        backend="headless", reload_helper=helper, msaa=0))
+        effect=effect, effects_dirs=[tmp_path], watch=True, fixed_dt=1 / 60,
+        backend="headless", reload_helper=helper, msaa=0, values=values or {}))
     a.t = 0.0
     frames(a, 2)
     return a, wnd
@@ -167,20 +168,10 @@ def test_the_cli_turns_the_helper_on_and_sync_reload_off(tmp_path):
 def test_a_composed_effect_reloads_through_the_helper(tmp_path):
     """silhouette drawn over brick (Frame.draw_effect): the helper finds brick in its registry,
     so the job warms (it does not fail and leave the compile to the window)."""
-    from moderngl_window.context.headless import Window
-
     root = Path(__file__).resolve().parents[1]
     shutil.copytree(root / "effects" / "silhouette", tmp_path / "silcopy")
+    a, wnd = _make_app(tmp_path, effect="silcopy", values={"base": "brick"})
     try:
-        wnd = Window(size=SIZE, backend="egl", gl_version=(4, 1))
-    except Exception as exc:  # pragma: no cover - no EGL at all
-        pytest.skip(f"no headless EGL context: {exc}")
-    a = ShaderplayApp(ctx=wnd.ctx, wnd=wnd, options=AppOptions(
-        effect="silcopy", effects_dirs=[tmp_path], watch=True, fixed_dt=1 / 60,
-        backend="headless", reload_helper=True, msaa=0, values={"base": "brick"}))
-    a.t = 0.0
-    try:
-        frames(a, 2)
         lines = tmp_path / "silcopy" / "silhouette.geom"
         save(lines, lines.read_text() + "\n// edited\n")
         run_until(a, lambda: a.live.warming, what="the helper to start")
@@ -236,23 +227,13 @@ class Overlay(Effect):
 def test_a_composed_base_effects_shader_reloads_too(tmp_path, helper):
     """Viewing an effect drawn over another (silhouette over brick), a save of the base effect's
     shader shows, through the helper or on the window's thread; a broken one is reported."""
-    from moderngl_window.context.headless import Window
-
-    shutil.copytree(FIXTURE, tmp_path / "brickcopy")
     (tmp_path / "overlay").mkdir()
     (tmp_path / "overlay" / "effect.py").write_text(OVERLAY)
     (tmp_path / "overlay" / "unused.frag").write_text(
         "#version 410 core\nout vec4 f_color;\nvoid main() { f_color = vec4(0.0); }\n")
+    a, wnd = _make_app(tmp_path, helper=helper, effect="overlay")
     try:
-        wnd = Window(size=SIZE, backend="egl", gl_version=(4, 1))
-    except Exception as exc:  # pragma: no cover - no EGL at all
-        pytest.skip(f"no headless EGL context: {exc}")
-    a = ShaderplayApp(ctx=wnd.ctx, wnd=wnd, options=AppOptions(
-        effect="overlay", effects_dirs=[tmp_path], watch=True, fixed_dt=1 / 60,
-        backend="headless", reload_helper=helper, msaa=0))
-    a.t = 0.0
-    try:
-        frames(a, 3)
+        frames(a)
         assert frag(tmp_path).resolve() in a.live.watcher.paths
         good = frag(tmp_path).read_text()
         save(frag(tmp_path), with_colour(good, "1.0, 0.0, 1.0"))

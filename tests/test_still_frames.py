@@ -19,7 +19,7 @@ from tests.gui_input import frames
 FIXTURE = Path(__file__).resolve().parent / "reload_fixture" / "brickcopy"
 
 
-def _app(tmp_path, effect="brickcopy", **kw):
+def _app(tmp_path, effect="brickcopy", watch=False, **kw):
     from moderngl_window.context.headless import Window
 
     if effect == "brickcopy":
@@ -29,7 +29,7 @@ def _app(tmp_path, effect="brickcopy", **kw):
     except Exception as exc:  # pragma: no cover - no EGL at all
         pytest.skip(f"no headless EGL context: {exc}")
     a = ShaderplayApp(ctx=wnd.ctx, wnd=wnd, options=AppOptions(
-        effect=effect, effects_dirs=[tmp_path], watch=False, fixed_dt=1 / 60,
+        effect=effect, effects_dirs=[tmp_path], watch=watch, fixed_dt=1 / 60,
         backend="headless", **kw))
     a.t = 0.0
     a.panels.show_hud = False  # its frame-time text changes every frame, over the viewport
@@ -169,13 +169,7 @@ def test_an_idle_window_slows_down_and_input_or_a_file_change_wakes_it(app, monk
 
 
 def test_the_watcher_wakes_the_window(tmp_path):
-    from moderngl_window.context.headless import Window
-
-    shutil.copytree(FIXTURE, tmp_path / "brickcopy")
-    wnd = Window(size=(1100, 720), backend="egl", gl_version=(4, 1))
-    a = ShaderplayApp(ctx=wnd.ctx, wnd=wnd, options=AppOptions(
-        effect="brickcopy", effects_dirs=[tmp_path], watch=True, fixed_dt=1 / 60,
-        backend="headless"))
+    a, wnd = _app(tmp_path, watch=True)
     try:
         assert a.live.watcher.on_change == a.wake
     finally:
