@@ -43,10 +43,13 @@ def make_current(ctx: Any) -> None:
 
 
 def get_renderer() -> Any:
+    """The process's headless renderer, its context made current (callers draw with it; a
+    window made in this process since may have taken the thread's current context)."""
     global _RENDERER
     if _RENDERER is None:
         from shaderplay.renderer import Renderer
         _RENDERER = Renderer(get_context())
+    make_current(_RENDERER.ctx)
     return _RENDERER
 
 
