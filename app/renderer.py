@@ -928,7 +928,6 @@ class Renderer:
 
     def present_to(self, fbo: Any, viewport: tuple[int, int, int, int]) -> None:
         """Linear float output -> sRGB-encoded 8-bit destination (once, the same everywhere)."""
-        import moderngl
 
         image = self.output_texture()  # resolves a multisampled output
         self._presented = (image, self.render_serial)

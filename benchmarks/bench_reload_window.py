@@ -38,6 +38,7 @@ sys.path.insert(0, str(ROOT / "benchmarks"))
 
 import bench_reload as br  # noqa: E402  (pick_file, edited, save_atomic)
 
+
 def run_effect(name: str, src: Path, base: Path, helper: bool, edits: int, think: float) -> dict:
     from moderngl_window.context.headless import Window
     from shaderplay.window import AppOptions, ShaderplayApp

@@ -27,6 +27,35 @@ ROOT = Path(__file__).resolve().parents[1]
 SHARED_MODELS = ROOT.parent / "shared" / "models"
 
 
+#: a test that takes longer than this says why in its docstring ("slow on purpose: ..."); the
+#: terminal summary lists the ones that do not (a list, not a failure: a loaded machine may
+#: push any test over it)
+SLOW_TEST_S = 5.0
+
+
+@pytest.hookimpl(hookwrapper=True)
+def pytest_runtest_makereport(item, call):
+    outcome = yield
+    rep = outcome.get_result()
+    if rep.when == "call" and rep.duration > SLOW_TEST_S:
+        doc = (getattr(getattr(item, "obj", None), "__doc__", None) or "").lower()
+        if "slow on purpose" not in doc:
+            # user_properties travel from pytest-xdist's workers to the summary
+            rep.user_properties.append(("slow_without_reason", rep.duration))
+
+
+def pytest_terminal_summary(terminalreporter) -> None:
+    slow = sorted(((d, r.nodeid) for reports in terminalreporter.stats.values()
+                   for r in reports if getattr(r, "when", None) == "call"
+                   for k, d in getattr(r, "user_properties", ()) if k == "slow_without_reason"),
+                  reverse=True)
+    if slow:
+        terminalreporter.section(f"tests slower than {SLOW_TEST_S:.0f} s whose docstring does "
+                                 "not say why (\"slow on purpose: ...\")")
+        for d, nodeid in slow:
+            terminalreporter.write_line(f"{d:6.1f} s  {nodeid}")
+
+
 def pytest_addoption(parser: pytest.Parser) -> None:
     parser.addoption("--regen-goldens", action="store_true",
                      help="rewrite screenshots/<effect>/<preset>.png from the current renders")

@@ -87,7 +87,8 @@ def test_stdout_a_pipe_closed_early():
 
 def test_no_display_exits_2_every_time():
     """The window fails to open while the GUI stack imports on a thread; the exit must wait
-    for that import (a thread inside an extension import at shutdown crashed it: 139/134)."""
+    for that import (a thread inside an extension import at shutdown crashed it: 139/134).
+    Slow on purpose (~4 s): six processes, since the crash came only in some runs."""
     codes = []
     for _ in range(6):
         r = sp("run", "brick", env={"DISPLAY": ":250", "WAYLAND_DISPLAY": ""})

@@ -191,22 +191,39 @@ SAME_AS_DEFAULT: dict[tuple[str, str], tuple[str, tuple]] = {
     ("ssao", "truth_scale"): ("the reference ('truth') view only", (0.05, 1.0)),
     ("warped-noise", "speed"): (_ANIM, (0.0, 1.0)),
 }
-_DEFAULT_RENDERS: dict[str, np.ndarray] = {}
+_DEFAULT_RENDERS: dict[tuple[str, int | None], np.ndarray] = {}
+
+
+def _changed_share(session, name: str, img: np.ndarray, msaa: int | None) -> float:
+    """Share of pixels of ``img`` more than 2 levels from the default render (same MSAA)."""
+    if (name, msaa) not in _DEFAULT_RENDERS:
+        _DEFAULT_RENDERS[name, msaa] = session.render_array(name, {}, size=(64, 64),
+                                                            msaa=msaa).astype(np.int16)
+    diff = np.abs(img.astype(np.int16) - _DEFAULT_RENDERS[name, msaa]).max(axis=2)
+    return float((diff > 2).mean())
 
 
 @pytest.mark.parametrize("name,pid,value", SWEEP,
                          ids=[f"{n}.{pid}={v}" for n, pid, v in SWEEP])
 def test_parameter_extremes_render_sane_images(session, name, pid, value):
-    linear = session.render_array(name, {pid: value}, size=(64, 64), linear=True)
-    img = session.render_array(name, {pid: value}, size=(64, 64))
+    """Every parameter at its ends draws a sane image that differs from the default one.
+
+    Without MSAA (``msaa=0``): NaNs, black frames, clipping or a parameter that does nothing do
+    not depend on anti-aliasing, which at 64x64 on llvmpipe doubles each new variant's JIT and
+    triples the draw (this test is the suite's biggest: one new variant per value). The goldens
+    and tests/test_msaa.py check the default 4x output. A change visible only in the edge
+    samples is looked for again with MSAA before the test calls the parameter inert."""
+    linear = session.render_array(name, {pid: value}, size=(64, 64), linear=True, msaa=0)
+    img = session.render_array(name, {pid: value}, size=(64, 64), msaa=0)
     problems = sanity_problems(img, linear)
     assert not problems, f"{name} with {pid}={value}: " + "; ".join(problems)
     param = EFFECTS[name].params[[p.id for p in EFFECTS[name].params].index(pid)]
     if value == param.default or value in SAME_AS_DEFAULT.get((name, pid), ("", ()))[1]:
         return
-    if name not in _DEFAULT_RENDERS:
-        _DEFAULT_RENDERS[name] = session.render_array(name, {}, size=(64, 64)).astype(np.int16)
-    changed = float((np.abs(img.astype(np.int16) - _DEFAULT_RENDERS[name]).max(axis=2) > 2).mean())
+    changed = _changed_share(session, name, img, msaa=0)
+    if changed < 0.002:  # e.g. refraction's tir: reached only by some edge samples at 64x64
+        changed = _changed_share(session, name, session.render_array(name, {pid: value},
+                                                                     size=(64, 64)), msaa=None)
     assert changed >= 0.002, (f"{name} with {pid}={value} draws the default image "
                               f"({changed:.2%} of pixels changed): the parameter does nothing "
                               "here (or say why in SAME_AS_DEFAULT)")

@@ -183,7 +183,8 @@ def test_window_says_no_good_version_exists(tmp_path):
 
 def test_an_installed_wheel_claims_no_generic_top_level_names(tmp_path):
     """Build the wheel as pip would and list its top-level entries: only `shaderplay` (with the
-    built-in effects, assets and GLSL inside) and its metadata."""
+    built-in effects, assets and GLSL inside) and its metadata. Slow on purpose (~4 s): a
+    real build by pip in a clean copy of the checkout."""
     src = tmp_path / "src"   # a clean copy: the build writes no egg-info into the checkout
     shutil.copytree(ROOT, src, ignore=shutil.ignore_patterns(
         ".git", "test-output", "*.egg-info", "build", "__pycache__", ".ruff_cache"))

@@ -119,6 +119,8 @@ def ctx():
 @SETTINGS
 @given(shader_set())
 def test_error_lines_match_the_driver(ctx, tmp_path_factory, case):
+    """Slow on purpose (~6 s): 40 generated include trees, each compiled by the driver (the
+    line the driver reports is the truth the preprocessor's mapping is checked against)."""
     texts, err_file, err_line = case
     d = tmp_path_factory.mktemp("pp")
     for name, text in texts.items():
@@ -135,6 +137,8 @@ def test_error_lines_match_the_driver(ctx, tmp_path_factory, case):
 @SETTINGS
 @given(shader_set())
 def test_without_the_error_every_shader_compiles(ctx, tmp_path_factory, case):
+    """Slow on purpose (~6 s): the same 40 generated trees without their error, each compiled
+    and linked by the driver."""
     texts, err_file, _ = case
     texts = dict(texts)
     texts[err_file] = texts[err_file].replace("float err_here = undefined_identifier_xyz;", "")

@@ -29,6 +29,8 @@ def readme_render_commands() -> list[list[str]]:
 
 
 def test_readme_render_examples_run_in_an_empty_folder(tmp_path):
+    """Every ``shaderplay render`` example in the README runs as written in an empty folder.
+    Slow on purpose (~4 s): each example is its own process, as a user runs it."""
     cmds = readme_render_commands()
     assert len(cmds) >= 4 and any("--from" in c for c in cmds)
     for args in cmds:

@@ -375,8 +375,8 @@ def test_enabled_toggle_and_reload_now(fx, live, snap):
 
 # --- leaks -----------------------------------------------------------------------------------
 def test_thousand_reloads_do_not_leak(fx, live, snap):
-    """Slow on purpose (~6 s): a thousand real rebuilds (half of them failing compiles) and
-    renders, so a leak of one GL object, GL name or a few KB per reload adds up to something
+    """Slow on purpose (12 s alone, up to 19 s in the full suite): a thousand real rebuilds
+    (half of them failing compiles) and renders, so a leak of one GL object, GL name or a few KB per reload adds up to something
     the assertions see; fewer reloads would hide a small per-reload leak in RSS noise."""
     frag = fx / "brick.frag"
     good = frag.read_text()

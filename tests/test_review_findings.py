@@ -6,11 +6,17 @@ from __future__ import annotations
 import time
 
 import numpy as np
-import pytest
 
 from tests.gui_input import frames
-from tests.test_reload_helper import MAGENTA, centre, frag, run_until, save, with_colour
-from tests.test_reload_helper import app  # noqa: F401 - the fixture
+from tests.test_reload_helper import (
+    MAGENTA,
+    app,  # noqa: F401 - the fixture
+    centre,
+    frag,
+    run_until,
+    save,
+    with_colour,
+)
 
 
 def test_turning_watching_off_while_the_helper_compiles_does_not_spin_or_lose_the_save(

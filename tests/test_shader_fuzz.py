@@ -18,6 +18,8 @@ _spec.loader.exec_module(soak)
 
 
 def test_watch_survives_random_shader_edits(tmp_path):
+    """Slow on purpose (~7 s): 16 real saves through a real ``shaderplay watch`` process, each
+    a compile (most of them cold: every mutation is new source) and a PNG."""
     stats = soak.fuzz_effect(ROOT / "tests" / "reload_fixture" / "brickcopy", tmp_path,
                              edits=16, seed=14, restore_every=8)
     assert stats["edits"] == 16 and stats["errors"] > 0

@@ -106,7 +106,8 @@ def test_accurate_timing_draws_every_frame(app):
 
 
 def test_an_animated_effect_draws_every_frame(tmp_path):
-    a, wnd = _app(tmp_path, effect="fur")
+    """noise (animated): every frame is drawn, none presented again (fur took 4 s here)."""
+    a, wnd = _app(tmp_path, effect="noise")
     try:
         assert a.live.effect.animated
         assert renders(a, 3) == 3

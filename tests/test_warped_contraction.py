@@ -341,8 +341,8 @@ def test_gpu_rounded_corner_has_no_fan(warp_program, name):
     e = 2e-3
     got = {}
     for cr in (0.0, 0.01):
-        J = jacobian(lambda q: gpu_contract(warp_program, q, pts, s, w, cr), ring, e)
-        Jref = jacobian(lambda q: contract_ref(q, pts, s, w, cr), ring, e)
+        J = jacobian(lambda q, cr=cr: gpu_contract(warp_program, q, pts, s, w, cr), ring, e)
+        Jref = jacobian(lambda q, cr=cr: contract_ref(q, pts, s, w, cr), ring, e)
         assert np.abs(J - Jref).max() < 0.05
         got[cr] = anisotropy(J).max()
     assert got[0.0] < FAN_BOUND < FAN_SHARP_MIN < got[0.01]
