@@ -126,11 +126,27 @@ class Session:
 
         make_current(self.renderer.ctx)
         self.renderer.msaa = DEFAULT_MSAA if msaa is None else msaa
-        return self._render_array(effect, values, mesh, scene, size, time, linear)
+        srgb, lin = self._render_array(effect, values, mesh, scene, size, time,
+                                       srgb=not linear, linear=linear)
+        return lin if linear else srgb
+
+    def render_both(self, effect: str, values: dict[str, Any] | None = None,
+                    mesh: str | None = None, scene: Scene | None = None,
+                    size: tuple[int, int] = (512, 512), time: float = 0.0,
+                    msaa: int | None = None) -> tuple[Any, Any]:
+        """One frame read back both ways: (sRGB uint8, linear float32), as ``render_array``
+        returns them without and with ``linear`` -- half the rendering of two calls."""
+        from shaderplay.renderer import DEFAULT_MSAA
+
+        make_current(self.renderer.ctx)
+        self.renderer.msaa = DEFAULT_MSAA if msaa is None else msaa
+        return self._render_array(effect, values, mesh, scene, size, time, srgb=True,
+                                  linear=True)
 
     def _render_array(self, effect: str, values: dict[str, Any] | None, mesh: str | None,
                       scene: Scene | None, size: tuple[int, int], time: float,
-                      linear: bool) -> Any:
+                      srgb: bool, linear: bool) -> tuple[Any, Any]:
+        """(sRGB uint8 or None, linear float32 or None) of one frame."""
         import numpy as np
 
         rt = self.runtime(effect)
@@ -159,12 +175,15 @@ class Session:
             if err.source_line:
                 text += f"\n    {err.line} | {err.source_line.strip()}"
             raise EffectError(text) from None
+        lin = out = None
         if linear:
             data = self.renderer.output_texture().read()
             a = np.frombuffer(data, dtype=np.float16).reshape(size[1], size[0], 4)
-            return a[::-1, :, :3].astype(np.float32)
-        raw = dest.read(components=3, alignment=1)
-        return np.frombuffer(raw, dtype=np.uint8).reshape(size[1], size[0], 3)[::-1]
+            lin = a[::-1, :, :3].astype(np.float32)
+        if srgb:
+            raw = dest.read(components=3, alignment=1)
+            out = np.frombuffer(raw, dtype=np.uint8).reshape(size[1], size[0], 3)[::-1]
+        return out, lin
 
     def _dest(self, size: tuple[int, int]) -> Any:
         fbo = self._dests.get(size)

@@ -22,7 +22,8 @@ change of machine load hits both alike; the tables then give ``new / baseline`` 
    time is not a stall on the effect's rasterisation. The GUI's draw-call submission is listed
    apart: on llvmpipe, vertex processing and binning run synchronously inside each draw call
    (software-GPU work a hardware GPU does not charge to the CPU). A second row opens the code
-   editor (F4) as well. Each tree runs in its own process, ``--reps`` times, interleaved.
+   editor (F4) as well, and a third the default layout of a first start (an empty config folder). Each
+   tree runs in its own process, ``--reps`` times, interleaved.
 
 Prints Markdown tables.
 """
@@ -127,8 +128,10 @@ def bench_startup(trees: dict[str, Path], runs: int) -> dict[str, dict[str, list
 # --- overhead (one process per tree and repetition) -----------------------------------------
 
 
-def overhead_worker(root: Path, frames: int, editor: bool) -> dict[str, float]:
-    """Median per-frame timings (ms) of the app in ``root``, every panel open, headless."""
+def overhead_worker(root: Path, frames: int, layout: str) -> dict[str, float]:
+    """Median per-frame timings (ms) of the app in ``root``, headless; ``layout``: "all" (every
+    panel and section open), "editor" (all + the code editor) or "default" (the layout a first
+    start shows, from an empty config folder)."""
     sys.path.insert(0, str(root))
     from moderngl_window.context.headless import Window
     from shaderplay.window import AppOptions, ShaderplayApp
@@ -151,13 +154,15 @@ def overhead_worker(root: Path, frames: int, editor: bool) -> dict[str, float]:
 
     renderer._vao = TimedVao()
     p = app.panels
-    p.show_left = p.show_right = p.show_hud = p.show_help = True
-    p.show_editor = editor
+    if layout != "default":
+        p.show_left = p.show_right = p.show_hud = p.show_help = True
+        p.show_editor = layout == "editor"
     app.state.accurate_timing = True
 
     def run(n: int, force: bool = False) -> None:
         for i in range(n):
-            p.force_open = True if force else None  # opened once, they stay open
+            if layout != "default":
+                p.force_open = True if force else None  # opened once, they stay open
             wnd.use()
             wnd.render(i / 60, 1 / 60)
             wnd.swap_buffers()
@@ -180,14 +185,16 @@ def overhead_worker(root: Path, frames: int, editor: bool) -> dict[str, float]:
 
 
 def bench_overhead(trees: dict[str, Path], frames: int, reps: int,
-                   editor: bool) -> dict[str, dict[str, float]]:
+                   layout: str) -> dict[str, dict[str, float]]:
     """{tree: median over ``reps`` processes of each timing}, trees interleaved."""
     runs: dict[str, list[dict[str, float]]] = {name: [] for name in trees}
     for _ in range(reps):
         for name, root in trees.items():
             cmd = [sys.executable, __file__, "--overhead-worker", str(root),
-                   "--frames", str(frames)] + (["--editor"] if editor else [])
-            res = subprocess.run(cmd, cwd=root, capture_output=True, text=True, check=True)
+                   "--frames", str(frames), "--layout", layout]
+            with tempfile.TemporaryDirectory() as config:  # no saved layout of the user's
+                res = subprocess.run(cmd, cwd=root, capture_output=True, text=True, check=True,
+                                     env={**os.environ, "XDG_CONFIG_HOME": config})
             runs[name].append(json.loads(res.stdout.strip().splitlines()[-1]))
     return {name: {k: statistics.median(r[k] for r in rs) for k in rs[0]}
             for name, rs in runs.items()}
@@ -208,20 +215,21 @@ def main() -> int:
     ap.add_argument("--baseline", type=Path, help="another shaderplay checkout to compare with")
     ap.add_argument("--only", choices=("startup", "overhead"), help="measure one of the two")
     ap.add_argument("--overhead-worker", type=Path, help=argparse.SUPPRESS)
-    ap.add_argument("--editor", action="store_true", help=argparse.SUPPRESS)
+    ap.add_argument("--layout", default="all", help=argparse.SUPPRESS)
     args = ap.parse_args()
     if args.overhead_worker is not None:
-        print(json.dumps(overhead_worker(args.overhead_worker, args.frames, args.editor)))
+        print(json.dumps(overhead_worker(args.overhead_worker, args.frames, args.layout)))
         return 0
     trees = {"this tree": ROOT}
     if args.baseline is not None:
         trees = {"baseline": args.baseline.resolve(), "this tree": ROOT}
     load0 = os.getloadavg()[0]
     starts = bench_startup(trees, args.runs) if args.only != "overhead" else {}
-    ov = ov_ed = {}
+    ov = ov_ed = ov_def = {}
     if args.only != "startup":
-        ov = bench_overhead(trees, args.frames, args.reps, editor=False)
-        ov_ed = bench_overhead(trees, args.frames, args.reps, editor=True)
+        ov = bench_overhead(trees, args.frames, args.reps, layout="all")
+        ov_ed = bench_overhead(trees, args.frames, args.reps, layout="editor")
+        ov_def = bench_overhead(trees, args.frames, args.reps, layout="default")
     load1 = os.getloadavg()[0]
     print(f"\nmachine: {os.cpu_count()} CPUs, {sys.platform}, Python {sys.version.split()[0]}; "
           f"load average {load0:.2f} before, {load1:.2f} after"
@@ -230,7 +238,7 @@ def main() -> int:
     if args.only != "overhead":
         _print_startup(starts)
     if args.only != "startup":
-        _print_overhead(list(trees), ov, ov_ed)
+        _print_overhead(list(trees), ov, ov_ed, ov_def)
     return 0
 
 
@@ -259,7 +267,8 @@ def _print_startup(starts: dict[str, dict[str, list[float]]]) -> None:
 
 
 def _print_overhead(names: list[str], ov: dict[str, dict[str, float]],
-                    ov_ed: dict[str, dict[str, float]]) -> None:
+                    ov_ed: dict[str, dict[str, float]],
+                    ov_def: dict[str, dict[str, float]]) -> None:
     print("\n### Per-frame overhead, 1280x800 headless, every section open, accurate timing "
           "(ms, median; target < 2 ms)\n")
     head = " | ".join(names)
@@ -273,6 +282,9 @@ def _print_overhead(names: list[str], ov: dict[str, dict[str, float]],
         ("**overhead, code editor (F4) open as well**", ov_ed, "overhead"),
         ("- Python", ov_ed, "overhead_python"),
         ("- GUI draw-call submission", ov_ed, "gui_draw_calls"),
+        ("**overhead, default layout (a first start)**", ov_def, "overhead"),
+        ("- Python", ov_def, "overhead_python"),
+        ("- GUI draw-call submission", ov_def, "gui_draw_calls"),
         ("effect CPU (Renderer.render submission), not overhead", ov, "effect"),
         ("effect GL time (ctx.finish), not overhead", ov, "gl"),
     ]

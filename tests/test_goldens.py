@@ -213,8 +213,7 @@ def test_parameter_extremes_render_sane_images(session, name, pid, value):
     triples the draw (this test is the suite's biggest: one new variant per value). The goldens
     and tests/test_msaa.py check the default 4x output. A change visible only in the edge
     samples is looked for again with MSAA before the test calls the parameter inert."""
-    linear = session.render_array(name, {pid: value}, size=(64, 64), linear=True, msaa=0)
-    img = session.render_array(name, {pid: value}, size=(64, 64), msaa=0)
+    img, linear = session.render_both(name, {pid: value}, size=(64, 64), msaa=0)
     problems = sanity_problems(img, linear)
     assert not problems, f"{name} with {pid}={value}: " + "; ".join(problems)
     param = EFFECTS[name].params[[p.id for p in EFFECTS[name].params].index(pid)]

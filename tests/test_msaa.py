@@ -133,3 +133,15 @@ def test_the_resolve_pass_equals_the_drivers_blit_resolve(session, msaa):
         tex.release()
     assert np.count_nonzero((ours > 0) & (ours < 1)) > 50  # there are anti-aliased edges
     assert np.array_equal(ours, blit)
+
+
+@pytest.mark.parametrize("msaa", [0, 4])
+def test_render_both_reads_one_frame_both_ways(session, msaa):
+    """Session.render_both gives exactly what render_array gives without and with linear."""
+    srgb, lin = session.render_both("brick", {}, size=(48, 40), msaa=msaa)
+    assert srgb.dtype == np.uint8 and srgb.shape == (40, 48, 3)
+    assert lin.dtype == np.float32 and lin.shape == (40, 48, 3)
+    assert np.array_equal(srgb, session.render_array("brick", {}, size=(48, 40), msaa=msaa))
+    assert np.array_equal(lin, session.render_array("brick", {}, size=(48, 40), msaa=msaa,
+                                                    linear=True))
+    assert 0.2 < (srgb > 0).mean() and lin.max() > 0.1  # the brick sphere is there
