@@ -1,7 +1,8 @@
 """sRGB <-> linear conversions (IEC 61966-2-1), shared by the CPU side and the tests.
 
 Colour parameters are sRGB (what a colour picker shows); lighting happens in linear light;
-the final image is encoded to sRGB exactly once, by the host's present pass (app/glsl/present.frag).
+the final image is encoded to sRGB exactly once, by the host's present pass (app/glsl/present.frag;
+present_ms.frag for a multisampled output, resolving it in the same pass).
 """
 
 from __future__ import annotations

@@ -779,11 +779,12 @@ class Renderer:
         #: draw calls issued in the current frame (reset by :meth:`render`)
         self.draw_count = 0
         self.render_serial = 0
-        self._resolve_program: Any = None  # built on the first multisampled frame
+        #: the host's own passes, each built when first needed: resolve (a multisampled output
+        #: read as one sample), present (single-sample output -> sRGB), present_ms (resolve +
+        #: present in one pass, every multisampled frame)
+        self._programs: dict[str, Any] = {}
         #: (texture name, samples asked for) -> the samples per pixel it really has
         self._true_samples: dict[tuple[int, int], int] = {}
-        self.present = build_program(ctx, {"vertex": GLSL_DIR / "fullscreen.vert",
-                                           "fragment": GLSL_DIR / "present.frag"}).program
 
     def forget_program(self, program: Any) -> None:
         for gm in self._meshes.values():
@@ -877,11 +878,7 @@ class Renderer:
         """The mean of each pixel's samples into ``dest`` (see glsl/resolve.frag)."""
         import moderngl
 
-        if self._resolve_program is None:
-            self._resolve_program = build_program(
-                self.ctx, {"vertex": GLSL_DIR / "fullscreen.vert",
-                           "fragment": GLSL_DIR / "resolve.frag"}).program
-        prog = self._resolve_program
+        prog = self.host_program("resolve")
         # put back what the blit it replaces left alone: a plugin reading the output mid-frame
         # (Frame.read) and then drawing with its own moderngl calls draws into the output
         prev, prev_viewport = self.ctx.fbo, self.ctx.viewport
@@ -890,19 +887,37 @@ class Renderer:
         self.ctx.enable_only(0)
         ms.color.use(0)
         prog["t_samples"].value = 0
-        key = (ms.color.glo, ms.color.samples)
-        n = self._true_samples.get(key)
-        if n is None:
-            from shaderplay.glraw import texture_samples
-
-            n = self._true_samples[key] = texture_samples(ms.color, ms.color.samples)
-        prog["u_samples"].value = n
+        prog["u_samples"].value = self._samples_of(ms.color)
         self.empty_vao(prog).render(moderngl.TRIANGLES, vertices=3)
         try:
             drawstate.restore(self.ctx, prev)
             self.ctx.viewport = prev_viewport
         except AttributeError:  # it was released since it was bound: nothing to go back to
             pass
+
+    def host_program(self, name: str) -> Any:
+        """The host's pass ``name`` (glsl/NAME.frag over the full-screen triangle), built once."""
+        prog = self._programs.get(name)
+        if prog is None:
+            prog = self._programs[name] = build_program(
+                self.ctx, {"vertex": GLSL_DIR / "fullscreen.vert",
+                           "fragment": GLSL_DIR / f"{name}.frag"}).program
+        return prog
+
+    @property
+    def present(self) -> Any:
+        """The present pass of a single-sample output (glsl/present.frag)."""
+        return self.host_program("present")
+
+    def _samples_of(self, texture: Any) -> int:
+        """The samples per pixel a multisample texture really has (llvmpipe turns 2x into 4x)."""
+        key = (texture.glo, texture.samples)
+        n = self._true_samples.get(key)
+        if n is None:
+            from shaderplay.glraw import texture_samples
+
+            n = self._true_samples[key] = texture_samples(texture, texture.samples)
+        return n
 
     def output_texture(self) -> Any:
         """The output as a single-sample float texture (multisampled output resolved first)."""
@@ -927,9 +942,11 @@ class Renderer:
         return frame
 
     def present_to(self, fbo: Any, viewport: tuple[int, int, int, int]) -> None:
-        """Linear float output -> sRGB-encoded 8-bit destination (once, the same everywhere)."""
+        """Linear float output -> sRGB-encoded 8-bit destination (once, the same everywhere).
 
-        image = self.output_texture()  # resolves a multisampled output
+        A multisampled output is resolved and encoded in one pass (glsl/present_ms.frag); its
+        single-sample copy is made only when something reads it (:meth:`output_texture`)."""
+        image = self._output.color
         self._presented = (image, self.render_serial)
         self._present_image(image, fbo, viewport)
 
@@ -949,6 +966,12 @@ class Renderer:
         self.ctx.viewport = viewport
         self.ctx.enable_only(0)
         image.use(0)
-        self.present["t_image"].value = 0
-        self.present["u_origin"].value = (int(viewport[0]), int(viewport[1]))
-        self.empty_vao(self.present).render(moderngl.TRIANGLES, vertices=3)
+        if image.samples > 1:
+            prog = self.host_program("present_ms")
+            prog["t_samples"].value = 0
+            prog["u_samples"].value = self._samples_of(image)
+        else:
+            prog = self.present
+            prog["t_image"].value = 0
+        prog["u_origin"].value = (int(viewport[0]), int(viewport[1]))
+        self.empty_vao(prog).render(moderngl.TRIANGLES, vertices=3)

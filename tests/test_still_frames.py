@@ -154,7 +154,8 @@ def test_an_idle_window_slows_down_and_input_or_a_file_change_wakes_it(app, monk
     from shaderplay import window
 
     frames(app, 2)
-    assert app.frame_period() == pytest.approx(1 / 60)  # input just now (the fixture's frames)
+    app.on_mouse_position_event(5, 5, 0, 0)  # input just now (not the fixture's frames: on a
+    assert app.frame_period() == pytest.approx(1 / 60)  # loaded machine they take over 0.5 s)
     app._last_input -= 1.0  # nothing for a second
     assert app.frame_period() == window.IDLE_FRAME_PERIOD
     app.on_mouse_position_event(10, 10, 0, 0)
