@@ -59,6 +59,8 @@ _SIGNATURES = {
     "glActiveTexture": (None, [_u]),
     "glTexImage3D": (None, [_u, ctypes.c_int, ctypes.c_int, ctypes.c_int, ctypes.c_int,
                             ctypes.c_int, ctypes.c_int, _u, _u, ctypes.c_void_p]),
+    "glTexImage2D": (None, [_u, ctypes.c_int, ctypes.c_int, ctypes.c_int, ctypes.c_int,
+                            ctypes.c_int, _u, _u, ctypes.c_void_p]),
     "glTexParameteri": (None, [_u, _u, ctypes.c_int]),
     "glGetTexImage": (None, [_u, ctypes.c_int, _u, _u, ctypes.c_void_p]),
     "glGetIntegerv": (None, [_u, ctypes.POINTER(ctypes.c_int)]),
@@ -67,6 +69,8 @@ _SIGNATURES = {
     "glIsTexture": (ctypes.c_ubyte, [_u]),
     "glIsFramebuffer": (ctypes.c_ubyte, [_u]),
     "glEnable": (None, [_u]),
+    "glBindBuffer": (None, [_u, _u]),
+    "glGetTexParameteriv": (None, [_u, _u, ctypes.POINTER(ctypes.c_int)]),
 }
 
 
@@ -108,6 +112,62 @@ def texture_samples(texture: Any, requested: int) -> int:
         return int(n.value) if n.value > 0 else requested
     except (GLRawError, OSError, AttributeError):
         return requested
+
+
+_GL_TEXTURE_3D, _GL_TEXTURE_2D, _GL_TEXTURE_CUBE_MAP = 0x806F, 0x0DE1, 0x8513
+#: moderngl texture class -> (target, binding query)
+_TEX_TARGETS = {"Texture": (_GL_TEXTURE_2D, 0x8069), "TextureArray": (GL_TEXTURE_2D_ARRAY, 0x8C1D),
+                "Texture3D": (_GL_TEXTURE_3D, 0x806A), "TextureCube": (_GL_TEXTURE_CUBE_MAP, 0x8514)}
+_FORMATS = {1: 0x1903, 2: 0x8227, 3: 0x1907, 4: 0x1908}      # RED, RG, RGB, RGBA
+_TYPES = {"uint8": 0x1401, "uint16": 0x1403, "float16": 0x140B, "float32": 0x1406}
+
+
+def upload_mip_levels(texture: Any, levels: list[Any]) -> None:
+    """Define mip levels 1.. of a moderngl texture from arrays (level i of the chain at index
+    i - 1), in the texture's own internal format, and make them all of its levels.
+
+    ``levels``: numpy arrays shaped like the texture's data at each level ((H, W, C);
+    (L, H, W, C) for an array or a 3D texture; (6, S, S, C) for a cube map). What
+    ``build_mipmaps`` does, without Mesa's blitter: llvmpipe JIT-compiles the blitter's shader
+    in every process (~90 ms the first time per texture kind), its disk cache does not keep it.
+    """
+    g = gl()
+    target, binding_query = _TEX_TARGETS[type(texture).__name__]
+    ints = {q: ctypes.c_int(0) for q in (0x84E0, 0x0CF5, 0x88EF)}
+    for q, v in ints.items():  # ACTIVE_TEXTURE, UNPACK_ALIGNMENT, PIXEL_UNPACK_BUFFER_BINDING
+        g.glGetIntegerv(q, ctypes.byref(v))
+    g.glActiveTexture(GL_TEXTURE0)
+    unit0 = ctypes.c_int(0)
+    g.glGetIntegerv(binding_query, ctypes.byref(unit0))
+    g.glBindTexture(target, texture.glo)
+    if ints[0x88EF].value:
+        g.glBindBuffer(0x88EC, 0)  # GL_PIXEL_UNPACK_BUFFER: read from client memory
+    g.glPixelStorei(0x0CF5, 1)
+    try:
+        face0 = GL_TEXTURE_CUBE_MAP_POSITIVE_X if target == _GL_TEXTURE_CUBE_MAP else target
+        ifmt = ctypes.c_int(0)
+        g.glGetTexLevelParameteriv(face0, 0, 0x1003, ctypes.byref(ifmt))  # INTERNAL_FORMAT
+        for level, a in enumerate(levels, start=1):
+            fmt, typ = _FORMATS[a.shape[-1]], _TYPES[a.dtype.name]
+            if target == _GL_TEXTURE_2D:
+                h, w = a.shape[:2]
+                g.glTexImage2D(target, level, ifmt.value, w, h, 0, fmt, typ, a.ctypes.data)
+            elif target == _GL_TEXTURE_CUBE_MAP:
+                s = a.shape[1]
+                for face in range(6):
+                    g.glTexImage2D(GL_TEXTURE_CUBE_MAP_POSITIVE_X + face, level, ifmt.value, s, s,
+                                   0, fmt, typ, a[face].ctypes.data)
+            else:
+                d, h, w = a.shape[:3]
+                g.glTexImage3D(target, level, ifmt.value, w, h, d, 0, fmt, typ, a.ctypes.data)
+        g.glTexParameteri(target, 0x813C, 0)            # TEXTURE_BASE_LEVEL
+        g.glTexParameteri(target, 0x813D, len(levels))  # TEXTURE_MAX_LEVEL
+    finally:
+        g.glPixelStorei(0x0CF5, ints[0x0CF5].value)
+        if ints[0x88EF].value:
+            g.glBindBuffer(0x88EC, ints[0x88EF].value)
+        g.glBindTexture(target, unit0.value)
+        g.glActiveTexture(ints[0x84E0].value)
 
 
 def _current_fbo() -> int:

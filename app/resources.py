@@ -49,7 +49,9 @@ class Sampler:
         if not self.anisotropy >= 1.0:
             raise ValueError(f"Sampler anisotropy {self.anisotropy!r} must be >= 1")
 
-    def apply(self, tex: Any, axes: int = 2) -> None:
+    def apply(self, tex: Any, axes: int = 2, mipmaps_built: bool = False) -> None:
+        """Set wrap, filter and anisotropy on ``tex``; with ``mipmaps``, build its mip levels
+        on the GPU unless ``mipmaps_built`` (upload_texture builds them from the array)."""
         import moderngl
 
         wraps = (self.wrap,) * 3 if isinstance(self.wrap, str) else tuple(self.wrap) * 3
@@ -61,7 +63,8 @@ class Sampler:
             _mirror(tex, [w == "mirror" for w in wraps[:axes]])
         lin = self.filter == "linear"
         if self.mipmaps:
-            tex.build_mipmaps()
+            if not mipmaps_built:
+                tex.build_mipmaps()
             tex.filter = ((moderngl.LINEAR_MIPMAP_LINEAR if lin else moderngl.NEAREST_MIPMAP_NEAREST),
                           moderngl.LINEAR if lin else moderngl.NEAREST)
         else:
@@ -127,8 +130,57 @@ def upload_texture(ctx: Any, data: np.ndarray, kind: str, sampler: Sampler,
             raise EffectError(f"{what}: a cube map takes 6 square faces (+X -X +Y -Y +Z -Z); "
                               f"got {n} faces of {w}x{h}")
         tex = ctx.texture_cube((w, h), comps, raw, dtype=dt)
-    sampler.apply(tex, axes=3 if kind == "3d" else 2)
+    built = sampler.mipmaps and _upload_mip_chain(tex, data, kind)
+    sampler.apply(tex, axes=3 if kind == "3d" else 2, mipmaps_built=built)
     return tex
+
+
+def _halve(a: np.ndarray, axis: int) -> np.ndarray:
+    """``a`` at half size along ``axis`` (size n -> max(1, n // 2), as GL's mip levels): a box
+    filter, also for odd sizes (each output texel covers 2 + 1/m input texels, the edge texels
+    weighted by their share), so every level keeps the mean of the level above."""
+    n = a.shape[axis]
+    if n == 1:
+        return a
+    m = n // 2
+    take = lambda s: np.take(a, np.arange(s, s + 2 * m, 2), axis=axis)  # noqa: E731
+    if n % 2 == 0:
+        return 0.5 * (take(0) + take(1))
+    shape = [1] * a.ndim
+    shape[axis] = m
+    j = np.arange(m, dtype=np.float32).reshape(shape)
+    return ((m - j) * take(0) + m * take(1) + (j + 1) * take(2)) / np.float32(2 * m + 1)
+
+
+def mip_chain(data: np.ndarray, kind: str) -> list[np.ndarray]:
+    """Mip levels 1.. of a texture's array (its spatial axes halved until all are 1), in its own
+    dtype; normalised integers rounded to nearest."""
+    axes = {"2d": (0, 1), "2d_array": (1, 2), "3d": (0, 1, 2), "cube": (1, 2)}[kind]
+    level = data.astype(np.float32)
+    out = []
+    while any(level.shape[ax] > 1 for ax in axes):
+        for ax in axes:
+            level = _halve(level, ax)
+        if data.dtype.kind == "u":
+            top = np.iinfo(data.dtype).max
+            out.append(np.ascontiguousarray(np.clip(np.floor(level + 0.5), 0, top)
+                                            .astype(data.dtype)))
+        else:
+            out.append(np.ascontiguousarray(level.astype(data.dtype)))
+    return out
+
+
+def _upload_mip_chain(tex: Any, data: np.ndarray, kind: str) -> bool:
+    """The texture's mip levels from the array, on the CPU (True), else False: the GPU builds
+    them (no raw GL here). A 1024^2 map's levels take ~3 ms; the GPU's first build in a process
+    costs ~90 ms of llvmpipe JIT (its blitter's shader is not disk-cached)."""
+    from shaderplay.glraw import GLRawError, upload_mip_levels
+
+    try:
+        upload_mip_levels(tex, mip_chain(data, kind))
+    except (GLRawError, OSError, AttributeError):
+        return False
+    return True
 
 
 @dataclass
