@@ -640,8 +640,11 @@ class Frame:
         return data, int(query.primitives)
 
     def copy(self, dst: RenderTarget, src: RenderTarget | None = None) -> None:
-        """Copy colour and depth of ``src`` (default: the output) into ``dst`` (same sizes)."""
-        self.ctx.copy_framebuffer((dst or self.output).fbo, (src or self.output).fbo)
+        """Copy colour and depth of ``src`` (default: the output) into ``dst`` (same sizes);
+        a multisampled output is resolved (colour: the mean of the samples; depth: sample 0)."""
+        dst, src = dst or self.output, src or self.output
+        if not self.renderer.copy_resolving(dst, src):
+            self.ctx.copy_framebuffer(dst.fbo, src.fbo)
 
     def draw_effect(self, name: str, values: Mapping[str, Any] | None = None) -> None:
         """Render another effect's look into this frame's output (a base pass to draw over).
@@ -861,7 +864,8 @@ class Renderer:
             return make_target(self.ctx, self.OUTPUT, size), None
         # a multisample texture (not a renderbuffer): the resolve pass reads its samples
         color = self.ctx.texture(size, 4, samples=samples, dtype="f2")
-        depth = self.ctx.depth_renderbuffer(size, samples=samples)
+        # a texture too (not a renderbuffer): frame.copy's pass reads its samples
+        depth = self.ctx.depth_texture(size, samples=samples)
         fbo = self.ctx.framebuffer(color_attachments=[color], depth_attachment=depth)
         return (RenderTarget(self.OUTPUT, size, [color], depth, fbo),
                 make_target(self.ctx, self.RESOLVED, size))
@@ -894,6 +898,38 @@ class Renderer:
             self.ctx.viewport = prev_viewport
         except AttributeError:  # it was released since it was bound: nothing to go back to
             pass
+
+    def copy_resolving(self, dst: RenderTarget, src: RenderTarget) -> bool:
+        """Copy a multisampled ``src`` (the output) into a single-sample ``dst`` of its size
+        with the host's own pass (glsl/copy_ms.frag) instead of glBlitFramebuffer; False (and
+        nothing done) for any other pair: the caller blits."""
+        import moderngl
+
+        color, depth = src.color, src.depth
+        if (color is None or getattr(color, "samples", 0) <= 1 or len(src.colors) != 1
+                or len(dst.colors) != 1 or getattr(dst.color, "samples", 0) > 1
+                or tuple(dst.size) != tuple(src.size)
+                or (dst.depth is not None and getattr(depth, "samples", 0) <= 1)):
+            return False
+        prog = self.host_program("copy_ms")
+        prev, prev_viewport = self.ctx.fbo, self.ctx.viewport
+        # GL writes depth only with the depth test on: it always passes here
+        drawstate.apply(self.ctx, dst.fbo, drawstate.make_state(
+            depth_test=dst.depth is not None, depth_func="always", depth_write=True))
+        self.ctx.viewport = (0, 0, *dst.size)
+        color.use(0)
+        prog["t_samples"].value = 0
+        prog["u_samples"].value = self._samples_of(color)
+        if dst.depth is not None:
+            depth.use(1)
+            prog["t_depth"].value = 1
+        self.empty_vao(prog).render(moderngl.TRIANGLES, vertices=3)
+        try:
+            drawstate.restore(self.ctx, prev)
+            self.ctx.viewport = prev_viewport
+        except AttributeError:  # released since it was bound: nothing to go back to
+            pass
+        return True
 
     def host_program(self, name: str) -> Any:
         """The host's pass ``name`` (glsl/NAME.frag over the full-screen triangle), built once."""

@@ -130,6 +130,8 @@ def test_environment_input_errors(fx, tmp_path):
 
 
 def test_hundred_reloads_leave_gl_objects_unchanged(fx):
+    """Cube-map and layered targets (raw GL framebuffers) are released on every reload. Slow
+    on purpose (~3 s): 100 real rebuilds, so one leaked object per reload shows."""
     from shaderplay.meshes import get_mesh
     from shaderplay.reload import LiveEffect, Snapshot, live_gl_objects
 

@@ -135,6 +135,49 @@ def test_the_resolve_pass_equals_the_drivers_blit_resolve(session, msaa):
     assert np.array_equal(ours, blit)
 
 
+@pytest.mark.parametrize("msaa", [2, 4])
+def test_frame_copy_equals_the_drivers_blit(session, msaa):
+    """frame.copy() of the multisampled output into a plain target (the host's own pass,
+    glsl/copy_ms.frag) gives exactly glBlitFramebuffer's colour (the mean) and depth
+    (sample 0), where the torus's slanted surface gives every sample its own depth."""
+    from shaderplay.targets import Target, make_target
+
+    session.render_array("silhouette", mesh="torus", size=(96, 80), msaa=msaa)
+    r = session.renderer
+    out = r._output
+    spec = Target("probe", components=4, dtype="f2")
+    ours, blit = make_target(r.ctx, spec, out.size), make_target(r.ctx, spec, out.size)
+    try:
+        for rt in (ours, blit):  # something else first: a pass that writes nothing would pass
+            rt.fbo.use()
+            rt.fbo.clear(0.3, 0.2, 0.1, 1.0, depth=0.25)
+        assert r.copy_resolving(ours, out)
+        r.ctx.copy_framebuffer(blit.fbo, out.fbo)
+        got = [np.frombuffer(rt.color.read(), np.float16) for rt in (ours, blit)]
+        depth = [np.frombuffer(rt.depth.read(), np.float32) for rt in (ours, blit)]
+    finally:
+        ours.release()
+        blit.release()
+    assert np.count_nonzero((got[1] > 0) & (got[1] < 1)) > 50  # anti-aliased edges
+    assert 0.2 < (depth[1] < 1.0).mean() < 0.95  # the torus, and the background at 1
+    assert np.array_equal(got[0], got[1])
+    assert np.array_equal(depth[0], depth[1])
+
+
+def test_frame_copy_of_a_plain_output_is_the_blit(session):
+    """Without MSAA frame.copy() blits (a copy of equal formats, no shader): the host's pass
+    declines the pair."""
+    from shaderplay.targets import Target, make_target
+
+    session.render_array("brick", size=(32, 32), msaa=0)
+    r = session.renderer
+    rt = make_target(r.ctx, Target("probe", components=4, dtype="f2"), (32, 32))
+    try:
+        assert not r.copy_resolving(rt, r._output)
+    finally:
+        rt.release()
+
+
 @pytest.mark.parametrize("msaa", [0, 4])
 def test_render_both_reads_one_frame_both_ways(session, msaa):
     """Session.render_both gives exactly what render_array gives without and with linear."""

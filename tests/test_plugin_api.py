@@ -247,7 +247,8 @@ def test_standard_screen_uniforms_of_a_frame(fx):
 # --- ownership: nothing leaks -------------------------------------------------------------
 def test_gl_objects_unchanged_after_100_reloads_mesh_changes_and_switches(fx, tmp_path):
     """Every resource kind (array textures of each kind, buffers, attributes, compute, targets)
-    is released on reload, mesh change and effect switch."""
+    is released on reload, mesh change and effect switch. Slow on purpose (~4 s): 100 real
+    rebuilds, so one leaked object per reload adds up to something the count sees."""
     from shaderplay.reload import LiveEffect, Snapshot, live_gl_objects
 
     cases = [dict(case="arrays", kind=k, dtype="u16", channels=2)
