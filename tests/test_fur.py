@@ -263,3 +263,37 @@ def test_fields_cover_the_mesh_box() -> None:
     assert col.dtype == np.uint8 and col[..., :3].std() > 10  # a pattern, not a flat colour
     fin = ft.fin_texture()
     assert fin.shape == (1, ft.FIN_STRANDS * ft.CELL, 4)
+
+
+def _strand_texture_by_gathering(size: int, seed: int) -> np.ndarray:
+    """The strand texture the plain way: every texel looks up its 27 neighbouring cells'
+    strands one by one (the shipped version groups texels by cell and broadcasts)."""
+    n = size // ft.CELL
+    c = np.arange(n)
+    cz, cy, cx = np.meshgrid(c, c, c, indexing="ij")
+    cells = np.stack([cx, cy, cz], axis=-1)
+    a, b = ft._cell_values(cells, seed)
+    centre = cells + a
+    axis = (np.arange(size) + 0.5) / ft.CELL
+    z, y, x = np.meshgrid(axis, axis, axis, indexing="ij")
+    pos = np.stack([x, y, z], axis=-1)
+    home = np.floor(pos).astype(np.int64)
+    best = np.zeros(pos.shape[:-1])
+    owner = np.zeros(pos.shape[:-1] + (3,), np.int64)
+    for off in np.ndindex(3, 3, 3):
+        ci = home + (np.array(off) - 1)
+        wrapped = ci % n
+        cen = centre[wrapped[..., 2], wrapped[..., 1], wrapped[..., 0]] + (ci - wrapped)
+        prof = 1.0 - np.linalg.norm(pos - cen, axis=-1) / ft.R_MAX
+        better = prof > best
+        best = np.where(better, prof, best)
+        owner[better] = wrapped[better]
+    bb = b[owner[..., 2], owner[..., 1], owner[..., 0]]
+    return np.stack([ft._to_u8(best), ft._to_u8(ft._strand_ids(bb)),
+                     ft._to_u8(ft.MIN_LENGTH + (1.0 - ft.MIN_LENGTH) * bb[..., 1]),
+                     ft._to_u8(bb[..., 2])], axis=-1)
+
+
+@pytest.mark.parametrize("size,seed", [(16, 0), (32, 3), (24, 7)])
+def test_strand_texture_equals_the_plain_neighbour_search(size, seed):
+    assert np.array_equal(ft.strand_texture(size, seed), _strand_texture_by_gathering(size, seed))

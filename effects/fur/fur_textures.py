@@ -65,29 +65,41 @@ def strand_texture(size: int = STRAND_SIZE, seed: int = 0) -> np.ndarray:
     One strand per cell at a uniformly random point of the cell (a jittered grid: no lattice
     planes, so a surface through the volume sees no bands); each texel keeps the highest
     profile of the strands of its own and the 26 neighbouring cells, and that strand's id,
-    length and tint."""
+    length and tint (the first of equal ones, in the order of ``np.ndindex(3, 3, 3)``).
+
+    The texels are grouped by their home cell ((n, CELL) per axis), so each neighbour offset
+    is one broadcast over the whole volume -- 0.08 s, where gathering each texel's neighbour
+    took 0.74 s in every process that drew fur (the same bytes)."""
     n = size // CELL
     c = np.arange(n)
     cz, cy, cx = np.meshgrid(c, c, c, indexing="ij")
     cells = np.stack([cx, cy, cz], axis=-1)                 # (n, n, n, 3) x, y, z
     a, b = _cell_values(cells, seed)
     centre = cells + a                                      # strand centres, cell units
-    axis = (np.arange(size) + 0.5) / CELL                   # texel centres in cell units
-    z, y, x = np.meshgrid(axis, axis, axis, indexing="ij")
-    pos = np.stack([x, y, z], axis=-1)
-    home = np.floor(pos).astype(np.int64)
-    best = np.zeros(pos.shape[:-1])
-    owner = np.zeros(pos.shape[:-1] + (3,), np.int64)
+    axis = ((np.arange(size) + 0.5) / CELL).reshape(n, CELL)  # texel centres in cell units
+    # texel coordinates, indexed [home z, sub z, home y, sub y, home x, sub x]
+    px = axis[None, None, None, None, :, :]
+    py = axis[None, None, :, :, None, None]
+    pz = axis[:, :, None, None, None, None]
+    blocked = (n, CELL, n, CELL, n, CELL)
+    best = np.zeros(blocked)
+    owner = np.zeros(blocked, np.int64)                     # the strand's cell, z * n^2 + y * n + x
+    flat = np.arange(n ** 3).reshape(n, n, n)
+    home = np.arange(n)
     for off in np.ndindex(3, 3, 3):
-        o = np.array(off) - 1
-        ci = home + o
-        wrapped = ci % n                                    # periodic: the tile repeats
-        cen = centre[wrapped[..., 2], wrapped[..., 1], wrapped[..., 0]] + (ci - wrapped)
-        prof = 1.0 - np.linalg.norm(pos - cen, axis=-1) / R_MAX
+        ci = [home + (o - 1) for o in off]                  # neighbour cell per axis x, y, z
+        wrapped = [i % n for i in ci]                       # periodic: the tile repeats
+        sel = np.ix_(wrapped[2], wrapped[1], wrapped[0])
+        cen = centre[sel]                                   # per home cell (z, y, x)
+        dx = px - (cen[..., 0] + (ci[0] - wrapped[0])[None, None, :])[:, None, :, None, :, None]
+        dy = py - (cen[..., 1] + (ci[1] - wrapped[1])[None, :, None])[:, None, :, None, :, None]
+        dz = pz - (cen[..., 2] + (ci[2] - wrapped[2])[:, None, None])[:, None, :, None, :, None]
+        prof = 1.0 - np.sqrt(dx * dx + dy * dy + dz * dz) / R_MAX
         better = prof > best
         best = np.where(better, prof, best)
-        owner[better] = wrapped[better]
-    bb = b[owner[..., 2], owner[..., 1], owner[..., 0]]
+        owner = np.where(better, flat[sel][:, None, :, None, :, None], owner)
+    best = best.reshape(size, size, size)
+    bb = b.reshape(-1, 3)[owner.reshape(size, size, size)]
     out = np.empty((size, size, size, 4), np.uint8)
     out[..., 0] = _to_u8(best)
     out[..., 1] = _to_u8(_strand_ids(bb))
