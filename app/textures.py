@@ -43,7 +43,8 @@ def read_image(path: Path) -> np.ndarray:
 def read_data(path: Path) -> np.ndarray:
     """An image file's texels at their own precision, (H, W, C), bottom row first.
 
-    8-bit images come as uint8 RGBA; 16-bit greyscale PNGs (``I;16``: Pillow would clip them to
+    8-bit images come as uint8 RGBA, greyscale ones (``L``, ``1``) as uint8 with one channel (a
+    quarter of the bytes to convert, filter into mip levels and upload); 16-bit greyscale PNGs (``I;16``: Pillow would clip them to
     8 bits if converted) as uint16 with one channel; 32-bit float TIFFs (``F``) as float32 with
     one channel; ``.npy`` files as stored ((H, W) or (H, W, C), uint8/uint16/float16/float32),
     rows taken as bottom first, as a texture stores them.
@@ -89,6 +90,8 @@ def read_data(path: Path) -> np.ndarray:
                 a = np.clip(np.asarray(im, dtype=np.int64), 0, 65535).astype(np.uint16)[..., None]
             elif im.mode == "F":
                 a = np.asarray(im, dtype=np.float32)[..., None]
+            elif im.mode in ("L", "1"):
+                a = np.asarray(im.convert("L"), dtype=np.uint8)[..., None]
             else:
                 a = np.asarray(im.convert("RGBA"), dtype=np.uint8)
     except (OSError, ValueError, SyntaxError, MemoryError) as e:

@@ -69,7 +69,7 @@ def test_npy_header_claiming_too_much(tmp_path):
 def test_just_under_the_limit_is_read(tmp_path):
     p = tmp_path / "ok.png"
     Image.new("L", (MAX_TEXELS // 4096, 4096)).save(p)
-    assert read_data(p).shape == (4096, MAX_TEXELS // 4096, 4)
+    assert read_data(p).shape == (4096, MAX_TEXELS // 4096, 1)  # greyscale: one channel
 
 
 def test_wider_than_the_driver_takes(tmp_path):
