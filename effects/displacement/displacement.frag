@@ -95,72 +95,105 @@ void main() {
     int steps = clamp(u_steps, 1, MAX_STEPS);
     int used = 0;
     mat3 J_inv = mat3(1.0);
-    vec3 wall = vec3(0.0);     // prism-space gradient of the wall the ray entered under the surface
+    vec3 dc = vec3(0.0);         // the ray in prism coordinates (none in a flat prism)
+    bool through_bottom = false;
+    int n = 1;
+    float ds = 0.0;
     if (H > 0.0) {
         J_inv = inverse(J);
         vec3 d = normalize(prism_position(c0) - u_eye_obj);
-        vec3 dc = J_inv * d;
-        bool through_bottom;
+        dc = J_inv * d;
         float s_exit = exit_distance(c0, dc, through_bottom);
         // the step count spans the height range (relief mapping): a prism the ray crosses
         // from top to bottom gets all of them, one it clips at a corner only its share
-        int n = clamp(int(ceil(s_exit * abs(dc.z) * float(steps))), 1, steps);
-        float ds = s_exit / float(n);
-        float below = -1.0, above = 0.0;
-        float h0 = height_at(c0.xy);
-        if (c0.z <= h0) {
-            below = 0.0;                   // entered under the surface: through a wall
-            // (or the bottom): the solid's side is what shows, lit with that face's normal
-            // (an entry through the top at h = 1 is the surface itself: its gradient normal)
-            float g[5] = float[5](c0.x, c0.y, 1.0 - c0.x - c0.y, c0.z, 1.0 - c0.z);
-            vec3 grad[5] = vec3[5](vec3(1, 0, 0), vec3(0, 1, 0), vec3(-1, -1, 0), vec3(0, 0, 1),
-                                   vec3(0.0));
-            int k = 0;
-            for (int j = 1; j < 5; ++j) if (g[j] < g[k]) k = j;
-            // (just under the surface the wall meets the neighbour's top at the same depth:
-            // keep the surface normal there, or the shared edges would show as lines)
-            if (c0.z < h0 - 0.02) wall = grad[k];
-        } else {
-            for (int i = 1; i <= MAX_STEPS; ++i) {
-                if (i > n) break;
-                used = i;
-                float s = float(i) * ds;
-                vec3 ci = c0 + s * dc;
-                // at the bottom up to rounding: a ray reaching it (h = 0 there) must not slip
-                // through as a miss
-                if (i == n && through_bottom) ci.z = 0.0;
-                if (ci.z <= height_at(ci.xy)) { below = s; break; }
-                above = s;
-            }
-        }
-        if (below < 0.0) discard;
-        if (below > 0.0) {
-            for (int r = 0; r < MAX_REFINE; ++r) {
-                if (r >= u_refine) break;
-                float mid = 0.5 * (above + below);
-                vec3 cm = c0 + mid * dc;
-                if (cm.z <= height_at(cm.xy)) below = mid; else above = mid;
-            }
-            below = 0.5 * (above + below);
-        }
-        c = c0 + below * dc;
+        n = clamp(int(ceil(s_exit * abs(dc.z) * float(steps))), 1, steps);
+        ds = s_exit / float(n);
     }
+    // llvmpipe's JIT compiles each call of height_at as a full inline copy of the field, and
+    // runs a loop's iteration slower than the same code inline. A field costly to compile
+    // (HEIGHT_FIELD_SHARED_SAMPLES: noise's fBm) takes the entry point's sample and the hit's
+    // in the loops' call sites; a cheap one keeps them inline.
+    // The linear search: i = 0 is the entry point c0 (at or under the surface there: entered
+    // through a wall or the bottom; or a flat prism), 1..n the steps to the first sample under
+    // the surface (t <= h).
+    float below = -1.0, above = 0.0;
+    float h0 = 0.0, h = 0.0;     // h at the entry, and at the hit
+    int first = 0;
+#if !HEIGHT_FIELD_SHARED_SAMPLES
+    h0 = height_at(c0.xy);
+    if (c0.z <= h0 || H <= 0.0) below = 0.0;
+    first = below == 0.0 ? MAX_STEPS + 1 : 1;
+#endif
+    for (int i = first; i <= MAX_STEPS; ++i) {
+        if (i > n) break;
+        used = i;
+        float s = float(i) * ds;
+        vec3 ci = c0 + s * dc;
+        // at the bottom up to rounding: a ray reaching it (h = 0 there) must not slip
+        // through as a miss
+        if (i == n && through_bottom) ci.z = 0.0;
+        float hs = height_at(ci.xy);
+        if (i == 0) h0 = hs;
+        if (ci.z <= hs || H <= 0.0) { below = s; h = hs; break; }
+        above = s;
+    }
+    if (below < 0.0) discard;
+    vec3 wall = vec3(0.0);     // prism-space gradient of the wall the ray entered under the surface
+    if (H > 0.0 && c0.z <= h0) {
+        // the solid's side is what shows, lit with that face's normal (an entry through the
+        // top at h = 1 is the surface itself: its gradient normal); just under the surface
+        // the wall meets the neighbour's top at the same depth: keep the surface normal
+        // there, or the shared edges would show as lines. (The nearest wall by comparisons:
+        // an array indexed per pixel is slow in llvmpipe, to compile and to run.)
+        float g = c0.x;
+        vec3 grad = vec3(1.0, 0.0, 0.0);
+        if (c0.y < g) { g = c0.y; grad = vec3(0.0, 1.0, 0.0); }
+        if (1.0 - c0.x - c0.y < g) { g = 1.0 - c0.x - c0.y; grad = vec3(-1.0, -1.0, 0.0); }
+        if (c0.z < g) { g = c0.z; grad = vec3(0.0, 0.0, 1.0); }
+        if (1.0 - c0.z < g) grad = vec3(0.0);
+        if (c0.z < h0 - 0.02) wall = grad;
+    }
+    if (below > 0.0) {
+        // bisect the bracketing step; its middle is the hit (shared: the loop's last sample;
+        // a hit at s = 0 is the linear search's last sample)
+        int refine = clamp(u_refine, 0, MAX_REFINE);
+        for (int r = 0; r <= MAX_REFINE; ++r) {
+            float mid = 0.5 * (above + below);
+#if !HEIGHT_FIELD_SHARED_SAMPLES
+            if (r == refine) { below = mid; break; }
+#endif
+            vec3 cm = c0 + mid * dc;
+            float hm = height_at(cm.xy);
+            if (r == refine) { below = mid; h = hm; break; }
+            if (cm.z <= hm) below = mid; else above = mid;
+        }
+    }
+    if (H > 0.0) c = c0 + below * dc;
+#if !HEIGHT_FIELD_SHARED_SAMPLES
+    h = height_at(c.xy);
+#endif
     vec3 q = prism_position(c);
     vec4 clip = u_mvp * vec4(q, 1.0);
     gl_FragDepth = 0.5 + 0.5 * clip.z / clip.w;
 
     // shading normal: the smooth base normal tilted by the height gradient over the triangle
-    float h = height_at(c.xy);
+    // (central differences; a loop of a constant count, which the compiler unrolls where the
+    // field is small and keeps as one call site where it is not)
     const float EPS = 0.01;
-    float h1 = (height_at(c.xy + vec2(EPS, 0.0)) - height_at(c.xy - vec2(EPS, 0.0))) / (2.0 * EPS);
-    float h2 = (height_at(c.xy + vec2(0.0, EPS)) - height_at(c.xy - vec2(0.0, EPS))) / (2.0 * EPS);
+    vec4 diffs;                  // h at c.xy + (EPS, 0), - (EPS, 0), + (0, EPS), - (0, EPS)
+    for (int j = 0; j < 4; ++j) {
+        float e = (j & 1) == 0 ? EPS : -EPS;
+        diffs[j] = height_at(c.xy + (j < 2 ? vec2(e, 0.0) : vec2(0.0, e)));
+    }
+    float h1 = (diffs.x - diffs.y) / (2.0 * EPS);
+    float h2 = (diffs.z - diffs.w) / (2.0 * EPS);
     vec3 nb = normalize(g_n0 + c.x * g_dn1 + c.y * g_dn2);
     vec3 t1 = g_e1 - dot(g_e1, nb) * nb + H * h1 * nb;
     vec3 t2 = g_e2 - dot(g_e2, nb) * nb + H * h2 * nb;
     vec3 n_obj = normalize(cross(t1, t2));
     if (dot(n_obj, nb) < 0.0) n_obj = -n_obj;   // triangles wound against their normals
     if (wall != vec3(0.0)) n_obj = -normalize(transpose(J_inv) * wall);   // outward
-    vec3 n = normalize(u_normal_matrix * n_obj);
+    vec3 nrm = normalize(u_normal_matrix * n_obj);
     vec3 world = (u_model * vec4(q, 1.0)).xyz;
 
     if (u_display == 2) {
@@ -192,7 +225,7 @@ void main() {
 #endif
     vec3 albedo = mix(u_low_color, u_high_color, h);
     vec3 v = normalize(u_eye_world - world);
-    vec3 col = albedo * u_light_color * (u_ambient + lit * (1.0 - u_ambient) * max(dot(n, l), 0.0))
-             + lit * u_specular * phong_specular(n, l, v, u_shininess) * u_light_color;
+    vec3 col = albedo * u_light_color * (u_ambient + lit * (1.0 - u_ambient) * max(dot(nrm, l), 0.0))
+             + lit * u_specular * phong_specular(nrm, l, v, u_shininess) * u_light_color;
     f_color = vec4(col, 1.0);
 }

@@ -20,6 +20,15 @@ uniform sampler2D t_height_map;  // linear data
 
 const float TAU = 6.28318530718;
 
+// HEIGHT_FIELD_SHARED_SAMPLES: the field is costly to compile (llvmpipe's JIT compiles each
+// call site as a full inline copy: ~30 ms for the fBm), so callers should let samples share
+// call sites through loops; the other fields are cheap, and run faster inline.
+#if HEIGHT_FIELD == 2
+#define HEIGHT_FIELD_SHARED_SAMPLES 1
+#else
+#define HEIGHT_FIELD_SHARED_SAMPLES 0
+#endif
+
 float height_field(vec2 uv, vec3 p) {
 #if HEIGHT_FIELD == 0
     return 0.5 + 0.5 * sin(TAU * u_tiling.x * uv.x) * sin(TAU * u_tiling.y * uv.y);
