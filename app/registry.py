@@ -10,6 +10,7 @@ named; a plugin that fails to import is recorded with its reason and every other
 
 from __future__ import annotations
 
+import importlib.machinery
 import importlib.util
 import os
 import sys
@@ -154,6 +155,32 @@ def _add_entry_point(reg: Registry, ep: Any) -> None:
 PLUGIN_PACKAGE = "shaderplay_plugins"
 
 
+class _FreshSourceLoader(importlib.machinery.SourceFileLoader):
+    """A plugin module's code, always compiled from its source file, never from a cached .pyc:
+    Python takes a .pyc as current when the source's size and mtime in whole seconds match, so
+    an edit within the same second that keeps the file's size (``(1, 0, 0)`` -> ``(0, 0, 1)``)
+    would silently reload the old code."""
+
+    def get_code(self, fullname: str) -> Any:
+        path = self.get_filename(fullname)
+        return self.source_to_code(self.get_data(path), path)
+
+
+def _fresh_imports(folder: Path) -> None:
+    """Modules imported from ``folder`` (a plugin's helpers) load through _FreshSourceLoader:
+    the path finder asks ``sys.path_importer_cache`` first (a new finder: a fresh listing)."""
+    from importlib.machinery import (
+        EXTENSION_SUFFIXES,
+        SOURCE_SUFFIXES,
+        ExtensionFileLoader,
+        FileFinder,
+    )
+
+    sys.path_importer_cache[str(folder)] = FileFinder(
+        str(folder), (_FreshSourceLoader, SOURCE_SUFFIXES),
+        (ExtensionFileLoader, EXTENSION_SUFFIXES))
+
+
 def _plugin_package(name: str, folder: Path) -> str:
     """Make ``folder`` an importable package ``shaderplay_plugins.<name>`` (fresh: its modules
     are dropped first), so ``effect.py`` can ``from .helpers import f``."""
@@ -171,6 +198,7 @@ def _plugin_package(name: str, folder: Path) -> str:
     pkg.__package__ = pkg_name
     pkg.__file__ = None
     sys.modules[pkg_name] = pkg
+    _fresh_imports(folder)
     return pkg_name
 
 
@@ -181,7 +209,8 @@ def load_effect_class(name: str, folder: Path, class_name: str | None = None) ->
     pkg_name = _plugin_package(name, folder)
     mod_name = pkg_name + ".effect"
     try:
-        spec = importlib.util.spec_from_file_location(mod_name, path)
+        spec = importlib.util.spec_from_file_location(
+            mod_name, path, loader=_FreshSourceLoader(mod_name, str(path)))
         module = importlib.util.module_from_spec(spec)
         sys.modules[mod_name] = module
         spec.loader.exec_module(module)

@@ -244,3 +244,37 @@ def test_editing_a_helper_module_reloads_the_plugin(tmp_path, session):
     finally:
         snap.release()
         live.close()
+
+
+def test_a_same_size_edit_within_the_same_second_is_not_hidden_by_a_cached_pyc(tmp_path):
+    """Python takes a .pyc as current when the source's size and whole-second mtime match: an
+    edit that keeps both (a colour (1, 0, 0) -> (0, 0, 1), saved within the second) must still
+    reload the new code, of effect.py and of a helper module alike."""
+    import sys
+
+    from shaderplay.registry import load_effect_class
+
+    d = tmp_path / "fx" / "samesize"
+    d.mkdir(parents=True)
+    helper, eff = d / "tint.py", d / "effect.py"
+    body = ("from shaderplay import Effect, Program\n\nfrom .tint import TINT\n\n\n"
+            "class Samesize(Effect):\n    programs = {{'main': Program('fullscreen.vert', "
+            "'present.frag')}}\n    LOCAL = {local}\n    TINT = TINT\n\n"
+            "    def render(self, frame):\n        pass\n")
+    helper.write_text("TINT = (1.0, 0.0, 0.0)\n")
+    eff.write_text(body.format(local="(1, 0, 0)"))
+    old = sys.dont_write_bytecode
+    sys.dont_write_bytecode = False  # as for a user without PYTHONDONTWRITEBYTECODE
+    try:
+        cls = load_effect_class("samesize", d)
+        assert cls.TINT == (1.0, 0.0, 0.0) and cls.LOCAL == (1, 0, 0)
+        stat = {p: p.stat() for p in (helper, eff)}
+        helper.write_text("TINT = (0.0, 0.0, 1.0)\n")
+        eff.write_text(body.format(local="(0, 0, 1)"))
+        for p, st in stat.items():  # the same size, and the same mtime: one second at most
+            assert p.stat().st_size == st.st_size
+            os.utime(p, ns=(st.st_atime_ns, st.st_mtime_ns))
+        cls = load_effect_class("samesize", d)
+        assert cls.TINT == (0.0, 0.0, 1.0) and cls.LOCAL == (0, 0, 1)
+    finally:
+        sys.dont_write_bytecode = old
