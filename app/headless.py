@@ -122,10 +122,7 @@ class Session:
         """Render and read back: uint8 (H, W, 3) sRGB, or float32 linear with ``linear``.
 
         ``msaa``: samples per pixel of the output (0/1 off; None: the default, 4x)."""
-        from shaderplay.renderer import DEFAULT_MSAA
-
-        make_current(self.renderer.ctx)
-        self.renderer.msaa = DEFAULT_MSAA if msaa is None else msaa
+        self._use(msaa)
         srgb, lin = self._render_array(effect, values, mesh, scene, size, time,
                                        srgb=not linear, linear=linear)
         return lin if linear else srgb
@@ -136,12 +133,16 @@ class Session:
                     msaa: int | None = None) -> tuple[Any, Any]:
         """One frame read back both ways: (sRGB uint8, linear float32), as ``render_array``
         returns them without and with ``linear`` -- half the rendering of two calls."""
+        self._use(msaa)
+        return self._render_array(effect, values, mesh, scene, size, time, srgb=True,
+                                  linear=True)
+
+    def _use(self, msaa: int | None) -> None:
+        """This session's context current, its output at ``msaa`` (None: the default, 4x)."""
         from shaderplay.renderer import DEFAULT_MSAA
 
         make_current(self.renderer.ctx)
         self.renderer.msaa = DEFAULT_MSAA if msaa is None else msaa
-        return self._render_array(effect, values, mesh, scene, size, time, srgb=True,
-                                  linear=True)
 
     def _render_array(self, effect: str, values: dict[str, Any] | None, mesh: str | None,
                       scene: Scene | None, size: tuple[int, int], time: float,

@@ -771,7 +771,6 @@ class Renderer:
         self._output: RenderTarget | None = None
         #: kept output targets by (size, samples): (output, its resolved copy or None)
         self._outputs: dict[tuple, tuple[RenderTarget, RenderTarget | None]] = {}
-        self._resolved: RenderTarget | None = None
         self._warned_samples = False
         #: where composed effects (:meth:`Frame.draw_effect`) come from; discovered when unset
         self.registry: Any = None
@@ -782,9 +781,9 @@ class Renderer:
         #: draw calls issued in the current frame (reset by :meth:`render`)
         self.draw_count = 0
         self.render_serial = 0
-        #: the host's own passes, each built when first needed: resolve (a multisampled output
-        #: read as one sample), present (single-sample output -> sRGB), present_ms (resolve +
-        #: present in one pass, every multisampled frame)
+        #: the host's own passes, each built when first needed: copy_ms (a multisampled output
+        #: copied or read as one sample), present (single-sample output -> sRGB), present_ms
+        #: (the samples' mean -> sRGB in one pass, every multisampled frame)
         self._programs: dict[str, Any] = {}
         #: (texture name, samples asked for) -> the samples per pixel it really has
         self._true_samples: dict[tuple[int, int], int] = {}
@@ -856,15 +855,15 @@ class Renderer:
             for rt in old:
                 if rt is not None:
                     rt.release()
-        self._output, self._resolved = kept
+        self._output = kept[0]
         return self._output
 
     def _make_output(self, size: tuple[int, int], samples: int) -> tuple:
         if samples <= 1:
             return make_target(self.ctx, self.OUTPUT, size), None
-        # a multisample texture (not a renderbuffer): the resolve pass reads its samples
+        # multisample textures (not renderbuffers): copy_ms.frag and present_ms.frag read
+        # their samples
         color = self.ctx.texture(size, 4, samples=samples, dtype="f2")
-        # a texture too (not a renderbuffer): frame.copy's pass reads its samples
         depth = self.ctx.depth_texture(size, samples=samples)
         fbo = self.ctx.framebuffer(color_attachments=[color], depth_attachment=depth)
         return (RenderTarget(self.OUTPUT, size, [color], depth, fbo),
@@ -875,34 +874,16 @@ class Renderer:
         resolved = next((r for o, r in self._outputs.values() if o is rt), None)
         if resolved is None:
             return rt
-        self._resolve(rt, resolved)
+        if not self.copy_resolving(resolved, rt):  # (always taken: the same size, 1 colour)
+            self.ctx.copy_framebuffer(resolved.fbo, rt.fbo)
         return resolved
-
-    def _resolve(self, ms: RenderTarget, dest: RenderTarget) -> None:
-        """The mean of each pixel's samples into ``dest`` (see glsl/resolve.frag)."""
-        import moderngl
-
-        prog = self.host_program("resolve")
-        # put back what the blit it replaces left alone: a plugin reading the output mid-frame
-        # (Frame.read) and then drawing with its own moderngl calls draws into the output
-        prev, prev_viewport = self.ctx.fbo, self.ctx.viewport
-        dest.fbo.use()
-        self.ctx.viewport = (0, 0, *dest.size)
-        self.ctx.enable_only(0)
-        ms.color.use(0)
-        prog["t_samples"].value = 0
-        prog["u_samples"].value = self._samples_of(ms.color)
-        self.empty_vao(prog).render(moderngl.TRIANGLES, vertices=3)
-        try:
-            drawstate.restore(self.ctx, prev)
-            self.ctx.viewport = prev_viewport
-        except AttributeError:  # it was released since it was bound: nothing to go back to
-            pass
 
     def copy_resolving(self, dst: RenderTarget, src: RenderTarget) -> bool:
         """Copy a multisampled ``src`` (the output) into a single-sample ``dst`` of its size
         with the host's own pass (glsl/copy_ms.frag) instead of glBlitFramebuffer; False (and
-        nothing done) for any other pair: the caller blits."""
+        nothing done) for any other pair: the caller blits. The state is put back as the blit
+        leaves it: a plugin reading the output mid-frame (Frame.read) and then drawing with its
+        own moderngl calls draws into what was bound."""
         import moderngl
 
         color, depth = src.color, src.depth

@@ -78,8 +78,6 @@ def run_effect(name: str, src: Path, base: Path, helper: bool, edits: int, think
                 worst = max(worst, frame())
             t_shown = time.perf_counter()
             ev = app.live.last_event
-            if os.environ.get("SP_DEBUG"):
-                print("  ", name, helper, round((t_shown - t_save) * 1e3), app.live.last_warm, flush=True)
             if ev is before or not ev.ok:
                 raise RuntimeError(f"{name}: no reload ({ev and [str(e) for e in ev.errors]})")
             for _ in range(3):

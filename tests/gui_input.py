@@ -63,3 +63,34 @@ def escape_gui(app: Any) -> None:
     because Esc with nothing to cancel quits the app."""
     if app.gui.io.want_capture_keyboard or app.gui.io.want_text_input:
         tap(app, app.gui.events.keys.ESCAPE)
+
+
+def headless_app(effects_dir: Any, size: tuple[int, int], **options: Any) -> tuple[Any, Any]:
+    """(app, window): the real app on moderngl-window's headless EGL window, effects from
+    ``effects_dir``, at time 0 with a fixed frame step (skips where there is no EGL at all)."""
+    import pytest
+    from moderngl_window.context.headless import Window
+    from shaderplay.window import AppOptions, ShaderplayApp
+
+    try:
+        wnd = Window(size=size, backend="egl", gl_version=(4, 1))
+    except Exception as exc:  # pragma: no cover - no EGL at all
+        pytest.skip(f"no headless EGL context: {exc}")
+    a = ShaderplayApp(ctx=wnd.ctx, wnd=wnd, options=AppOptions(
+        effects_dirs=[effects_dir], fixed_dt=1 / 60, backend="headless", **options))
+    a.t = 0.0
+    return a, wnd
+
+
+def run_on_display(script: str, display: str) -> Any:
+    """``script`` in a new Python process on X display ``display`` (the Xvfb fixture's), run
+    from the repository root; the CompletedProcess, output as text."""
+    import os
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    env = {**os.environ, "DISPLAY": display}
+    env.pop("WAYLAND_DISPLAY", None)
+    return subprocess.run([sys.executable, "-c", script], env=env, capture_output=True, text=True,
+                          timeout=120, cwd=Path(__file__).resolve().parents[1])

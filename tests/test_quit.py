@@ -10,7 +10,7 @@ from pathlib import Path
 import pytest
 from shaderplay.window import AppOptions, ShaderplayApp
 
-from tests.gui_input import center, click, frames, mods, tap
+from tests.gui_input import center, click, frames, mods, run_on_display, tap
 
 FIXTURE = Path(__file__).resolve().parent / "reload_fixture" / "brickcopy"
 SIZE = (1100, 720)
@@ -134,14 +134,7 @@ print("closed", bool(wnd.is_closing))
 
 
 def test_window_close_button_asks_too(xvfb):
-    import os
-    import subprocess
-    import sys
-
-    env = {**os.environ, "DISPLAY": xvfb}
-    env.pop("WAYLAND_DISPLAY", None)
-    r = subprocess.run([sys.executable, "-c", CLOSE_SCRIPT], env=env, capture_output=True,
-                       text=True, timeout=120, cwd=Path(__file__).resolve().parents[1])
+    r = run_on_display(CLOSE_SCRIPT, xvfb)
     assert r.returncode == 0, r.stderr
     assert "asked True closing False should_close False" in r.stdout, r.stdout + r.stderr
     assert "closed True" in r.stdout, r.stdout + r.stderr
@@ -194,14 +187,7 @@ print("closed", bool(wnd.is_closing))
 def test_pyglet_close_button_asks_too(xvfb):
     """The same with the pyglet backend, through a real WM_DELETE_WINDOW client message: the
     window stays open and asks while a value is unsaved, and closes once nothing is."""
-    import os
-    import subprocess
-    import sys
-
-    env = {**os.environ, "DISPLAY": xvfb}
-    env.pop("WAYLAND_DISPLAY", None)
-    r = subprocess.run([sys.executable, "-c", PYGLET_CLOSE_SCRIPT], env=env, capture_output=True,
-                       text=True, timeout=120, cwd=Path(__file__).resolve().parents[1])
+    r = run_on_display(PYGLET_CLOSE_SCRIPT, xvfb)
     assert r.returncode == 0, r.stderr
     assert "asked True closing False has_exit False" in r.stdout, r.stdout + r.stderr
     assert "closed True" in r.stdout, r.stdout + r.stderr

@@ -16,9 +16,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from shaderplay.window import AppOptions, ShaderplayApp
 
-from tests.gui_input import frames
+from tests.gui_input import frames, headless_app
 
 FIXTURE = Path(__file__).resolve().parent / "reload_fixture" / "brickcopy"
 SIZE = (640, 480)
@@ -27,17 +26,9 @@ MAGENTA = np.array([255, 0, 255])
 
 def _make_app(tmp_path, helper=True, effect="brickcopy", values=None):
     """The app on ``effect`` from ``tmp_path`` (which gets a copy of the brick fixture too)."""
-    from moderngl_window.context.headless import Window
-
     shutil.copytree(FIXTURE, tmp_path / "brickcopy")
-    try:
-        wnd = Window(size=SIZE, backend="egl", gl_version=(4, 1))
-    except Exception as exc:  # pragma: no cover - no EGL at all
-        pytest.skip(f"no headless EGL context: {exc}")
-    a = ShaderplayApp(ctx=wnd.ctx, wnd=wnd, options=AppOptions(
-        effect=effect, effects_dirs=[tmp_path], watch=True, fixed_dt=1 / 60,
-        backend="headless", reload_helper=helper, msaa=0, values=values or {}))
-    a.t = 0.0
+    a, wnd = headless_app(tmp_path, SIZE, effect=effect, watch=True, reload_helper=helper,
+                          msaa=0, values=values or {})
     frames(a, 2)
     return a, wnd
 

@@ -7,7 +7,7 @@ import time
 
 import numpy as np
 
-from tests.gui_input import frames
+from tests.gui_input import frames, run_on_display
 from tests.test_reload_helper import (
     MAGENTA,
     app,  # noqa: F401 - the fixture
@@ -106,15 +106,7 @@ print("waited_ms", round((time.perf_counter() - t0) * 1e3))
 def test_pyglet_input_ends_an_idle_wait_at_once(xvfb):
     """glfw's wait wakes on input; pyglet's wait slept the whole idle period (100 ms) with the
     mouse moving, its events dispatched only at the next swap."""
-    import os
-    import subprocess
-    import sys
-    from pathlib import Path
-
-    env = {**os.environ, "DISPLAY": xvfb}
-    env.pop("WAYLAND_DISPLAY", None)
-    r = subprocess.run([sys.executable, "-c", PYGLET_IDLE_SCRIPT], env=env, capture_output=True,
-                       text=True, timeout=120, cwd=Path(__file__).resolve().parents[1])
+    r = run_on_display(PYGLET_IDLE_SCRIPT, xvfb)
     assert r.returncode == 0, r.stderr
     assert "period 0.1" in r.stdout, r.stdout + r.stderr
     waited = int(r.stdout.split("waited_ms")[1])

@@ -12,26 +12,16 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from shaderplay.window import AppOptions, ShaderplayApp
 
-from tests.gui_input import frames
+from tests.gui_input import frames, headless_app
 
 FIXTURE = Path(__file__).resolve().parent / "reload_fixture" / "brickcopy"
 
 
 def _app(tmp_path, effect="brickcopy", watch=False, **kw):
-    from moderngl_window.context.headless import Window
-
     if effect == "brickcopy":
         shutil.copytree(FIXTURE, tmp_path / "brickcopy")
-    try:
-        wnd = Window(size=(1100, 720), backend="egl", gl_version=(4, 1))
-    except Exception as exc:  # pragma: no cover - no EGL at all
-        pytest.skip(f"no headless EGL context: {exc}")
-    a = ShaderplayApp(ctx=wnd.ctx, wnd=wnd, options=AppOptions(
-        effect=effect, effects_dirs=[tmp_path], watch=watch, fixed_dt=1 / 60,
-        backend="headless", **kw))
-    a.t = 0.0
+    a, wnd = headless_app(tmp_path, (1100, 720), effect=effect, watch=watch, **kw)
     a.panels.show_hud = False  # its frame-time text changes every frame, over the viewport
     frames(a, 2)
     return a, wnd
