@@ -515,14 +515,19 @@ class Frame:
 
     def texture_from_array(self, key: str, data: np.ndarray | Callable[[], np.ndarray], *,
                            kind: str = "2d", sampler: Sampler | None = None,
-                           version: Hashable = None, per_mesh: bool = False) -> TextureLike:
+                           version: Hashable = None, per_mesh: bool = False,
+                           cache: bool = False) -> TextureLike:
         """A host-owned texture made from ``data`` (an array, or a callable returning one, called
         only when the texture is (re)built). ``kind``: ``2d`` (H, W[, C]), ``2d_array`` and ``3d``
         (L, H, W[, C]), ``cube`` (6, S, S[, C], faces +X -X +Y -Y +Z -Z). uint8 and uint16 are
         normalised, float16/float32 kept. Built once per ``key``; rebuilt when ``version``
-        changes; ``per_mesh`` ties it to the current mesh (released when the mesh changes)."""
+        changes; ``per_mesh`` ties it to the current mesh (released when the mesh changes).
+        ``cache``: a callable's array is also kept on disk for the next process, keyed by the
+        plugin's Python sources, ``key``, ``version`` and the mesh (see shaderplay.texcache: the
+        callable must depend on nothing else)."""
         mk = self.mesh_data.key if per_mesh else None
-        return self.runtime.resources.texture(key, data, kind, sampler or Sampler(), version, mk)
+        return self.runtime.resources.texture(key, data, kind, sampler or Sampler(), version, mk,
+                                              cache=cache)
 
     def buffer(self, key: str, data: np.ndarray | Callable[[], np.ndarray], *,
                version: Hashable = None, per_mesh: bool = False) -> moderngl.Buffer:

@@ -210,10 +210,19 @@ class ResourceCache:
         return obj
 
     def texture(self, key: str, data: ArrayData, kind: str, sampler: Sampler,
-                version: Hashable, mesh_key: str | None) -> Any:
+                version: Hashable, mesh_key: str | None, cache: bool = False) -> Any:
         what = f"effect '{self.owner}': texture_from_array({key!r})"
+
+        def array() -> np.ndarray:
+            if cache and callable(data):  # kept on disk between processes (shaderplay.texcache)
+                from shaderplay import texcache
+
+                return texcache.cached_array(self.owner, key, kind, version, mesh_key, data,
+                                             lambda: _array(data, what))
+            return _array(data, what)
+
         return self._get(f"tex:{kind}:{sampler!r}", key, version, mesh_key,
-                         lambda: upload_texture(self.ctx, _array(data, what), kind, sampler, what))
+                         lambda: upload_texture(self.ctx, array(), kind, sampler, what))
 
     def buffer(self, key: str, data: ArrayData, version: Hashable, mesh_key: str | None) -> Any:
         what = f"effect '{self.owner}': buffer({key!r})"

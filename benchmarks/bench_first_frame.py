@@ -7,9 +7,9 @@ glGenerateMipmap, glBlitFramebuffer).
     python benchmarks/bench_first_frame.py [--size 512x512] [--runs 3] [--effects fur,gloss]
                                            [--baseline-python VENV/bin/python]
 
-Each effect: one unmeasured process fills a private, shared Mesa shader cache (so compiles are
-cache hits, the normal case after the first start), then ``--runs`` fresh processes each render
-the default frame twice (4x MSAA, glFinish); the table gives the medians of the first frame, the
+Each effect: one unmeasured process fills a private, shared Mesa shader cache and shaderplay's
+own caches (XDG_CACHE_HOME: bakes, generated textures), so compiles are cache hits (the normal
+case after the first start); then ``--runs`` fresh processes each render the default frame twice (4x MSAA, glFinish); the table gives the medians of the first frame, the
 second, and their difference. Wall clock, and the process CPU time of the same spans. With
 ``--baseline-python`` (the interpreter of a venv holding another checkout, installed editable),
 that checkout's ``extra`` is measured in the same run, interleaved, with its own shader cache.

@@ -94,18 +94,19 @@ class Fur(Effect):
     }
 
     def textures(self, frame) -> dict:
-        """The three textures of the slide plus the fin strands (made once, host-owned)."""
+        """The three textures of the slide plus the fin strands (made once, host-owned; the
+        generated arrays are cached on disk for the next process: ~0.3 s of numpy each time)."""
         repeat = Sampler(wrap="repeat", mipmaps=True)
         field = Sampler(wrap="clamp")
         return {
             "t_strands": frame.texture_from_array("fur.strands", strand_texture, kind="3d",
-                                                  sampler=repeat),
+                                                  sampler=repeat, cache=True),
             "t_fin": frame.texture_from_array("fur.fin", fin_texture, kind="2d",
                                               sampler=Sampler(wrap=("repeat", "clamp"))),
             "t_hair_color": frame.texture_from_array("fur.color", color_texture, kind="3d",
-                                                     sampler=field),
+                                                     sampler=field, cache=True),
             "t_comb": frame.texture_from_array("fur.comb", comb_texture, kind="3d",
-                                               sampler=field),
+                                               sampler=field, cache=True),
         }
 
     def uniforms(self, frame) -> dict:
