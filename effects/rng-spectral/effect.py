@@ -65,8 +65,10 @@ class RngSpectral(Effect):
               help="The unit square / cube outline (sRGB)."),
     ]
     programs = {
+        # the points and (u_is_frame 1) the outline: one program and one draw state, so an
+        # edit of points.frag compiles once (llvmpipe compiles a fragment variant per program
+        # and blend state: two programs took 360 ms to reload, 99 ms the driver's floor)
         "points": Program("points.vert", "points.frag"),
-        "frame": Program("frame.vert", "points.frag"),
         "capture": Program("capture.vert", varyings=("v_seq",)),
     }
 
@@ -91,8 +93,9 @@ class RngSpectral(Effect):
         frame.clear()
         mvp = gl_bytes(self.cloud_mvp(frame))
         edges = 4 if frame.values["view"] == "2d" else 12
-        frame.draw_points("frame", edges * 400, uniforms={"u_cloud_mvp": mvp, "u_is_frame": 1},
-                          depth_test=False)
+        # blended too: its alpha is 1, so blending writes exactly its colour
+        frame.draw_points("points", edges * 400, uniforms={"u_cloud_mvp": mvp, "u_is_frame": 1},
+                          blend=True, depth_test=False)
         frame.draw_points("points", int(frame.values["points"]),
                           uniforms={"u_cloud_mvp": mvp, "u_is_frame": 0}, blend=True,
                           depth_test=False)

@@ -15,11 +15,13 @@
 
 const uint SP_MASK31 = 0x7FFFFFFFu;
 
+// The square-and-multiply loops run while bits of n are left (at most 32 passes, as n halves
+// each pass), not for a constant count: llvmpipe's compiler unrolls a loop of constant trip
+// count, 32 copies of its body for every call, and that was most of this effect's JIT time.
 uint randu_nth(uint n, uint x0) {
     uint x = x0 & SP_MASK31;
     uint a = 65539u;
-    for (int k = 0; k < 32; ++k) {
-        if (n == 0u) break;
+    while (n != 0u) {
         if ((n & 1u) != 0u) x = (x * a) & SP_MASK31;
         a = (a * a) & SP_MASK31;
         n >>= 1u;
@@ -30,8 +32,7 @@ uint randu_nth(uint n, uint x0) {
 uint lcg_nth(uint n, uint x0) {
     uint a = 1103515245u, c = 12345u;   // the map f^(2^k): x -> a x + c
     uint ra = 1u, rc = 0u;              // the accumulated map
-    for (int k = 0; k < 32; ++k) {
-        if (n == 0u) break;
+    while (n != 0u) {
         if ((n & 1u) != 0u) {
             ra = a * ra;
             rc = a * rc + c;
@@ -47,11 +48,16 @@ float sin_fract(uint n, uint seed) {
     return fract(sin(12.9898 * float(n) + 78.233 * float(seed)) * 43758.5453);
 }
 
+// the generators without a recurrence (sin-fract, PCG): element n alone, cheap to inline
+uint hashed_value(int generator, uint n, uint seed) {
+    if (generator == 2) return floatBitsToUint(sin_fract(n, seed));
+    return pcg3d(uvec3(n, seed, 0u)).x;
+}
+
 uint sequence_value(int generator, uint n, uint seed) {
     if (generator == 0) return randu_nth(n, 2u * seed + 1u);
     if (generator == 1) return lcg_nth(n, seed);
-    if (generator == 2) return floatBitsToUint(sin_fract(n, seed));
-    return pcg3d(uvec3(n, seed, 0u)).x;
+    return hashed_value(generator, n, seed);
 }
 
 float sequence_unit(int generator, uint value) {
