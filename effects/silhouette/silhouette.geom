@@ -47,6 +47,19 @@ uniform int u_mesh_contours;   // 0: no silhouettes here (outline=image draws th
 vec3 s_color;
 void sp_line_outputs() { g_color = s_color; }
 
+// The face's segments (at most 3 mesh edges and 1 smooth contour) are collected first and
+// emitted by one loop at the end, in the same order: llvmpipe then compiles one copy of the
+// quad emission (sp_emit_line's clipping and four EmitVertex) instead of one per call site.
+vec3 seg_a[4], seg_b[4], seg_c[4];
+int nseg = 0;
+
+void add_segment(vec3 a, vec3 b, vec3 color) {
+    seg_a[nseg] = a;
+    seg_b[nseg] = b;
+    seg_c[nseg] = color;
+    ++nseg;
+}
+
 void emit_segment(vec3 a, vec3 b) {
     a = sp_toward_eye(a, u_eye_obj, u_depth_offset);
     b = sp_toward_eye(b, u_eye_obj, u_depth_offset);
@@ -89,30 +102,32 @@ void main() {
         // smooth contours replace the mesh-edge silhouettes, except on sharp edges
         if (smooth_contour && kind == SP_EDGE_SILHOUETTE
             && dot(n, sp_neighbour_normal(p, k)) >= sharp_cos) continue;
-        s_color = kind == SP_EDGE_SILHOUETTE ? u_line_color
-                : kind == SP_EDGE_CREASE ? u_crease_color : u_boundary_color;
-        emit_segment(p[i0], p[i1]);
+        add_segment(p[i0], p[i1], kind == SP_EDGE_SILHOUETTE ? u_line_color
+                                  : kind == SP_EDGE_CREASE ? u_crease_color : u_boundary_color);
 #endif
     }
 #ifndef SP_CAPTURE
-    if (!smooth_contour || u_mesh_contours == 0) return;
-    // the zero crossings of g on the face's edges (0 or 2 of them: g > 0 against g <= 0)
-    float g[3] = float[3](smooth_facing(0), smooth_facing(2), smooth_facing(4));
-    vec3 c[3] = vec3[3](p[0], p[2], p[4]);
-    vec3 x[2];
-    int found = 0;
-    for (int k = 0; k < 3; ++k) {
-        int j = (k + 1) % 3;
-        if ((g[k] > 0.0) == (g[j] > 0.0)) continue;
-        // the same arithmetic on both faces of the edge: ends in position order
-        bool fwd = sp_pos_less(c[k], c[j]);
-        vec3 a = fwd ? c[k] : c[j], b = fwd ? c[j] : c[k];
-        float ga = fwd ? g[k] : g[j], gb = fwd ? g[j] : g[k];
-        if (found < 2) x[found] = mix(a, b, ga / (ga - gb));
-        ++found;
+    if (smooth_contour && u_mesh_contours != 0) {
+        // the zero crossings of g on the face's edges (0 or 2 of them: g > 0 against g <= 0)
+        float g[3] = float[3](smooth_facing(0), smooth_facing(2), smooth_facing(4));
+        vec3 c[3] = vec3[3](p[0], p[2], p[4]);
+        vec3 x[2];
+        int found = 0;
+        for (int k = 0; k < 3; ++k) {
+            int j = (k + 1) % 3;
+            if ((g[k] > 0.0) == (g[j] > 0.0)) continue;
+            // the same arithmetic on both faces of the edge: ends in position order
+            bool fwd = sp_pos_less(c[k], c[j]);
+            vec3 a = fwd ? c[k] : c[j], b = fwd ? c[j] : c[k];
+            float ga = fwd ? g[k] : g[j], gb = fwd ? g[j] : g[k];
+            if (found < 2) x[found] = mix(a, b, ga / (ga - gb));
+            ++found;
+        }
+        if (found == 2) add_segment(x[0], x[1], u_line_color);
     }
-    if (found != 2) return;
-    s_color = u_line_color;
-    emit_segment(x[0], x[1]);
+    for (int i = 0; i < nseg; ++i) {
+        s_color = seg_c[i];
+        emit_segment(seg_a[i], seg_b[i]);
+    }
 #endif
 }
