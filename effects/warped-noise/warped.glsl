@@ -87,9 +87,16 @@ Fillet make_fillet(vec2 a, vec2 v, vec2 b, float rho0) {
     return f;
 }
 
+// tanh of x in [-9, 9] (every caller clamps) with one exp: Mesa's built-in takes two
+// ((e^x - e^-x) / (e^x + e^-x)), and llvmpipe inlines each exp as a polynomial at each of the
+// contraction's tanh call sites (the same value to float rounding; JIT ~-10 ms, frames ~-3%)
+float tanh9(float x) {
+    return 1.0 - 2.0 / (exp(2.0 * x) + 1.0);
+}
+
 // soft step 0.5 (1 + tanh(x)): a segment's window is sstep((u - u0) / h0) - sstep((u - u1) / h1)
 float sstep(float x) {
-    return 0.5 + 0.5 * tanh(clamp(x, -9.0, 9.0));
+    return 0.5 + 0.5 * tanh9(clamp(x, -9.0, 9.0));
 }
 
 // how far a window edge at a fillet's tangent point moves towards the vertex at signed distance
@@ -100,18 +107,21 @@ float fillet_shift(Fillet f, float v) {
     return sstep((f.side * v - 0.5 * f.rho) / (0.4 * f.rho));
 }
 
+// the length of segment ab as segment_push uses it
+float segment_length(vec2 a, vec2 b) {
+    return max(length(b - a), 1e-6);
+}
+
 // the profile of the push across the curve
 float push_profile(float v, float s, float w, float R) {
-    return s * w * tanh(clamp(v / w, -9.0, 9.0)) * exp(-(v * v) / (R * R));
+    return s * w * tanh9(clamp(v / w, -9.0, 9.0)) * exp(-(v * v) / (R * R));
 }
 
 // one straight piece's share of the contraction (see the top): win(u, v) m(v) n, the window from
-// u0 to u1 along segment ab (f0, f1: the fillets at a and b, unused at a free end)
-vec2 segment_push(vec2 p, vec2 a, vec2 b, float s, float w, float R, float hj, float he,
-                  bool first, bool last, Fillet f0, Fillet f1) {
-    vec2 ab = b - a;
-    float len = max(length(ab), 1e-6);
-    vec2 t = ab / len;
+// u0 to u1 along the segment from a, of direction t and length len (f0, f1: the fillets at its
+// start and end, unused at a free end)
+vec2 segment_push(vec2 p, vec2 a, vec2 t, float len, float s, float w, float R, float hj,
+                  float he, bool first, bool last, Fillet f0, Fillet f1) {
     vec2 n = vec2(-t.y, t.x);
     float u = dot(p - a, t);
     float v = dot(p - a, n);
@@ -147,14 +157,16 @@ vec2 fillet_push(vec2 p, Fillet f, float s, float w, float R, float hj) {
     float vi = f.rho - r;
     float m = push_profile(vi, s, w, R);
     float G = 0.3 * f.rho;
-    if (vi > 0.0) m = G * tanh(clamp(m / G, -9.0, 9.0));
+    if (vi > 0.0) m = G * tanh9(clamp(m / G, -9.0, 9.0));
     float x = r / (0.7 * f.rho);
     float x2 = x * x;
     float k = x2 * x2 < 1e-3 ? x2 * x2 * (1.0 - 0.5 * x2 * x2) : 1.0 - exp(-x2 * x2);
     return -(win * m * k / max(r, 1e-12)) * d;
 }
 
-// the two fillets of the polyline p0-p1-p2-p3
+// the two fillets of the polyline p0-p1-p2-p3 (uniform values only; computed outside the loops
+// below: inside them llvmpipe evaluated them per pixel lane, frames +10%. Computed on the CPU
+// and passed as uniforms instead, the program took ~25 ms longer to JIT, not less)
 void polyline_fillets(out Fillet f1, out Fillet f2) {
     float s = u_curve_strength;
     float w = max(u_falloff, 1e-4);
@@ -163,21 +175,48 @@ void polyline_fillets(out Fillet f1, out Fillet f2) {
     f2 = make_fillet(u_p1, u_p2, u_p3, rho0);
 }
 
+// the polyline's pieces are summed in loops with a uniform bound, not five inline calls:
+// llvmpipe JIT-compiles every inlined copy, and Mesa unrolls a loop of a constant count with a
+// body this small. The uniform is never set: its initializer is the polyline's 3 segments.
+// The trade, measured against the same loops unrolled (a constant bound): JIT ~-20 ms, steady
+// frames with the curve on ~10-15% slower (still faster than the five inline calls were, with
+// the fbm loop below).
+uniform int u_segments = 3;
+
+// point i of the polyline p0-p1-p2-p3 (a chain of selects: an array indexed by a loop counter
+// makes Mesa unroll the loop)
+vec2 polyline_point(int i) {
+    return i == 0 ? u_p0 : (i == 1 ? u_p1 : (i == 2 ? u_p2 : u_p3));
+}
+
 // contraction towards the rounded polyline (object units, x/y only): the sum of the pieces' pushes
+// (in the order the five inline calls were summed: segments 0, 1, 2, then fillets 1, 2)
 vec3 contract(vec3 p) {
+    // before the early return, so the overlay's polyline_fillets (plane.frag) is the same
+    // computation in a dominating block and the compiler keeps one copy (JIT -30 ms)
+    Fillet f1, f2;
+    polyline_fillets(f1, f2);
     if (u_curve_strength <= 0.0) return p;
     float s = u_curve_strength;
     float w = max(u_falloff, 1e-4);
     float R = 3.0 * (1.0 + s) * w;
     float hj = w * sqrt(1.0 + s);
     float he = s * w;
-    Fillet f1, f2;
-    polyline_fillets(f1, f2);
-    vec2 d = segment_push(p.xy, u_p0, u_p1, s, w, R, hj, he, true, false, f1, f1)
-           + segment_push(p.xy, u_p1, u_p2, s, w, R, hj, he, false, false, f1, f2)
-           + segment_push(p.xy, u_p2, u_p3, s, w, R, hj, he, false, true, f2, f2)
-           + fillet_push(p.xy, f1, s, w, R, hj)
-           + fillet_push(p.xy, f2, s, w, R, hj);
+    // the segments' lengths and directions, outside the loop (as the fillets)
+    vec3 l = vec3(segment_length(u_p0, u_p1), segment_length(u_p1, u_p2),
+                  segment_length(u_p2, u_p3));
+    vec2 t0 = (u_p1 - u_p0) / l.x, t1 = (u_p2 - u_p1) / l.y, t2 = (u_p3 - u_p2) / l.z;
+    vec2 d = vec2(0.0);
+    for (int i = 0; i < u_segments; ++i) {
+        // the fillets at the segment's ends (the one not read at a free end: either)
+        Fillet fa = i == 2 ? f2 : f1;
+        Fillet fb = i == 0 ? f1 : f2;
+        d += segment_push(p.xy, polyline_point(i), i == 0 ? t0 : (i == 1 ? t1 : t2),
+                          i == 0 ? l.x : (i == 1 ? l.y : l.z), s, w, R, hj, he,
+                          i == 0, i == u_segments - 1, fa, fb);
+    }
+    for (int i = 0; i < u_segments - 1; ++i)
+        d += fillet_push(p.xy, i == 0 ? f1 : f2, s, w, R, hj);
     return vec3(p.xy + d, p.z);
 }
 
@@ -199,19 +238,24 @@ float rounded_polyline_distance(vec2 p) {
 // the noise value in [-1, 1] at object-space point p (time offsets the third coordinate)
 float warped_noise(vec3 p) {
     vec3 q = contract(p) * u_frequency + vec3(0.0, 0.0, u_speed * u_time);
-    for (int i = 0; i < 4; ++i) {
-        if (i >= u_warp_iterations || u_warp_strength == 0.0) break;
-        // the three fbm offsets in a loop, not three calls: llvmpipe then compiles fbm (and
-        // every noise type behind it) once here instead of three times (JIT time ~1/2)
-        vec3 o;
-        for (int j = 0; j < 3; ++j) {
-            vec3 offset = j == 0 ? vec3(1.7, 9.2, 3.1) : (j == 1 ? vec3(8.3, 2.8, 5.9)
-                                                                 : vec3(4.4, 6.6, 0.7));
-            o[j] = fbm(q + offset, u_noise_type, u_octaves);
-        }
-        q += u_warp_strength * o;
+    // every fbm in one loop, one call site: the three offsets' fbm of each warp step, then the
+    // final fbm of q (k = 3 n), the same values in the same order. llvmpipe compiles fbm (and
+    // every noise type behind it) once per call site: the three offsets in a loop halved the JIT
+    // time; folding the final fbm in saves ~25 ms more, and frames are ~5-10% faster
+    int n = u_warp_strength == 0.0 ? 0 : clamp(u_warp_iterations, 0, 4);
+    vec3 o;
+    float v = 0.0;
+    for (int k = 0; k <= 12; ++k) {
+        int j = k - 3 * (k / 3);
+        bool done = k == 3 * n;
+        vec3 offset = j == 0 ? vec3(1.7, 9.2, 3.1) : (j == 1 ? vec3(8.3, 2.8, 5.9)
+                                                             : vec3(4.4, 6.6, 0.7));
+        v = fbm(done ? q : q + offset, u_noise_type, u_octaves);
+        if (done) break;
+        o[j] = v;
+        if (j == 2) q += u_warp_strength * o;
     }
-    return fbm(q, u_noise_type, u_octaves);
+    return v;
 }
 
 uniform vec3 u_color_low;    // linear
