@@ -86,6 +86,9 @@ class AppState:
         self.wire_color: tuple[float, float, float] = (0.95, 0.95, 0.95)
         #: multisampling of the render, samples per pixel (0/1: off; ``--msaa``)
         self.msaa = 4
+        #: the viewport's render scale: 1..4 (drawn at 1/N of its pixels per axis) or "auto"
+        #: (``--render-scale``, shaderplay.render_scale)
+        self.render_scale: int | str = 1
         self.clock = Clock()
         self.accurate_timing = False
         self.capture_dir = Path.cwd()

@@ -83,6 +83,10 @@ def build_parser() -> argparse.ArgumentParser:
                    help="window size WxH (default: as the window was left, else 1280x800)")
     p.add_argument("--frames", type=int, default=0, help="render N frames, then exit")
     p.add_argument("--screenshot", type=Path, help="with --frames: save the window to this PNG")
+    p.add_argument("--render-scale", default="1", metavar="S",
+                   help="draw the effect at a share of the viewport's pixels per axis: 1 "
+                        "(default), 1/2, 1/3, 1/4, or auto (coarser while frames take over "
+                        "40 ms, sharp again when they are fast or the image is still)")
     p.add_argument("--sync-reload", action="store_true",
                    help="compile a saved shader on the window's thread (it freezes meanwhile) "
                         "instead of in a helper process first")

@@ -20,7 +20,7 @@ from pathlib import Path
 from typing import Any
 
 from imgui_bundle import imgui, implot
-from shaderplay import theme
+from shaderplay import render_scale, theme
 from shaderplay.editor import EditorPanel, load_mono_font
 from shaderplay.params import Param
 from shaderplay.theme import ACCENT, DIM, ERROR, ICONS, OK, icon  # noqa: F401
@@ -864,6 +864,30 @@ class Panels:
             imgui.set_tooltip("Multisampling of the render (--msaa N): smooth mesh and line "
                               "edges. A renderer offering fewer samples uses its most.")
         self.rects["msaa.combo"] = _rect()
+        self._render_scale_combo()
+
+    def _render_scale_combo(self) -> None:
+        st = self.host.state
+        names = {d: ("full" if d == 1 else f"1/{d}") for d in render_scale.DIVISORS}
+        cur = st.render_scale
+        shown = (f"auto ({render_scale.label(self.host.render_divisor())})"
+                 if cur == render_scale.AUTO else names.get(cur, str(cur)))
+        imgui.set_next_item_width(imgui.calc_text_size("auto (1/4)").x
+                                  + imgui.get_frame_height() + 4 * imgui.get_style().frame_padding.x)
+        if imgui.begin_combo("Render scale##render_scale", shown):
+            for choice in (*render_scale.DIVISORS, render_scale.AUTO):
+                text = "auto" if choice == render_scale.AUTO else names[choice]
+                if imgui.selectable(text, choice == cur)[0]:
+                    st.render_scale = choice
+                    self.host.auto_scale.reset()
+            imgui.end_combo()
+        if imgui.is_item_hovered():
+            imgui.set_tooltip("Draw the effect at a share of the viewport's pixels per axis, each "
+                              "shown as a block (--render-scale): for heavy shaders on a slow "
+                              "GPU. auto: coarser while frames take over 40 ms, finer when "
+                              "they would stay under 30 ms, and sharp once the image is still. "
+                              "Captures and shaderplay render always draw every pixel.")
+        self.rects["render_scale.combo"] = _rect()
 
     def _camera_section(self) -> None:
         st = self.host.state
@@ -1040,7 +1064,12 @@ class Panels:
                            + ("  still" if idle else ""))
                 imgui.text_colored(DIM, f"t = {st.clock.time:7.3f} s"
                                         f"{'' if st.clock.playing else '  (paused)'}")
-                imgui.text_colored(DIM, f"{st.mesh_name}  {h.viewport_px[2]}x{h.viewport_px[3]}")
+                vw, vh = h.viewport_px[2], h.viewport_px[3]
+                d = getattr(h, "drawn_divisor", 1)
+                scale = (f"  drawn at {render_scale.label(d)}: "
+                         f"{'x'.join(map(str, render_scale.scaled_size((vw, vh), d)))}"
+                         if d > 1 else "")
+                imgui.text_colored(DIM, f"{st.mesh_name}  {vw}x{vh}{scale}")
                 live = getattr(h, "live", None)  # an effect's own HUD lines (timings...)
                 for line in getattr(getattr(live, "effect", None), "hud_lines", None) or ():
                     imgui.text_colored(DIM, str(line))

@@ -832,12 +832,14 @@ class LiveEffect:
             self._fallback = None
 
     def render(self, dest_fbo: Any, mesh: Any, scene: Any, size: tuple[int, int],
-               time_s: float = 0.0, viewport: tuple[int, int, int, int] | None = None) -> bool:
-        """Draw a frame through the renderer; False (and an error) if the effect's render raised."""
+               time_s: float = 0.0, viewport: tuple[int, int, int, int] | None = None,
+               divisor: int = 1) -> bool:
+        """Draw a frame through the renderer; False (and an error) if the effect's render raised.
+        ``divisor``: ``size`` is 1/divisor of ``viewport`` (the window's render scale)."""
         before = interrupt_count()
         try:
             self.renderer.render(self.runtime, self.values, mesh, scene, size, time_s, dest_fbo,
-                                 viewport)
+                                 viewport, divisor)
         except BaseException as e:  # noqa: BLE001 - a plugin's SystemExit too
             if is_user_interrupt(e, before):
                 raise
@@ -854,7 +856,7 @@ class LiveEffect:
                 self.values.update(old_values)
                 err.message += " (effect.py not swapped in)"
                 self._plugin_error = err
-                return self.render(dest_fbo, mesh, scene, size, time_s, viewport)
+                return self.render(dest_fbo, mesh, scene, size, time_s, viewport, divisor)
             if self._render_error is None or self._render_error.traceback != err.traceback:
                 self._render_error = err
                 log.warning("effect '%s': %s", self.name, err.headline())

@@ -947,8 +947,10 @@ class Renderer:
 
     def render(self, runtime: EffectRuntime, values: dict[str, Any], mesh: Mesh, scene: Scene,
                size: tuple[int, int], time: float, dest_fbo: Any,
-               dest_viewport: tuple[int, int, int, int] | None = None) -> Frame:
-        """Run the effect into the linear output, then encode to sRGB into ``dest_fbo``."""
+               dest_viewport: tuple[int, int, int, int] | None = None,
+               divisor: int = 1) -> Frame:
+        """Run the effect into the linear output, then encode to sRGB into ``dest_fbo``
+        (``divisor``: the output is 1/divisor of the viewport's size, see :meth:`present_to`)."""
         out = self.output_target(size)
         self.draw_count = 0
         #: counts renders into the output: a window re-presenting its last image checks that
@@ -960,28 +962,33 @@ class Renderer:
         frame = Frame(self, runtime, values, self.gpu_mesh(mesh), scene, tuple(size), time, out)
         runtime.bakes.bind_attributes(frame)
         runtime.effect.render(frame)
-        self.present_to(dest_fbo, dest_viewport or (0, 0, *size))
+        self.present_to(dest_fbo, dest_viewport or (0, 0, *size), divisor)
         return frame
 
-    def present_to(self, fbo: Any, viewport: tuple[int, int, int, int]) -> None:
+    def present_to(self, fbo: Any, viewport: tuple[int, int, int, int],
+                   divisor: int = 1) -> None:
         """Linear float output -> sRGB-encoded 8-bit destination (once, the same everywhere).
 
         A multisampled output is resolved and encoded in one pass (glsl/present_ms.frag); its
-        single-sample copy is made only when something reads it (:meth:`output_texture`)."""
+        single-sample copy is made only when something reads it (:meth:`output_texture`).
+        ``divisor`` > 1: the output was rendered at 1/divisor of the viewport (the window's
+        render scale) and each of its pixels fills a divisor x divisor block, exactly."""
         image = self._output.color
         self._presented = (image, self.render_serial)
-        self._present_image(image, fbo, viewport)
+        self._present_image(image, fbo, viewport, divisor)
 
-    def present_again(self, fbo: Any, viewport: tuple[int, int, int, int]) -> None:
+    def present_again(self, fbo: Any, viewport: tuple[int, int, int, int],
+                      divisor: int = 1) -> None:
         """The last presented output again, without resolving it again (the window's frames
         while nothing changed); a render since then presents afresh."""
         last = getattr(self, "_presented", None)
         if last is None or last[1] != self.render_serial:
-            self.present_to(fbo, viewport)
+            self.present_to(fbo, viewport, divisor)
             return
-        self._present_image(last[0], fbo, viewport)
+        self._present_image(last[0], fbo, viewport, divisor)
 
-    def _present_image(self, image: Any, fbo: Any, viewport: tuple[int, int, int, int]) -> None:
+    def _present_image(self, image: Any, fbo: Any, viewport: tuple[int, int, int, int],
+                       divisor: int = 1) -> None:
         import moderngl
 
         fbo.use()
@@ -996,4 +1003,5 @@ class Renderer:
             prog = self.present
             prog["t_image"].value = 0
         prog["u_origin"].value = (int(viewport[0]), int(viewport[1]))
+        prog["u_divisor"].value = max(1, int(divisor))
         self.empty_vao(prog).render(moderngl.TRIANGLES, vertices=3)

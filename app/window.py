@@ -28,6 +28,7 @@ from shaderplay.app_state import AppState
 from shaderplay.captures import Capturer, SequenceJob, start_sequence
 from shaderplay.errors import EffectError, UserError
 from shaderplay.options import check_name_length
+from shaderplay.render_scale import AUTO, AutoScale, scaled_size
 from shaderplay.renderer import Renderer
 from shaderplay.scene import gl_bytes
 from shaderplay.shaders import GLSL_DIR, build_program
@@ -53,6 +54,8 @@ class AppOptions:
     size: tuple[int, int] = (1280, 800)
     #: samples per pixel of the render (0/1: off); the Scene panel changes it live
     msaa: int = 4
+    #: the viewport's render scale, 1..4 (1/N of its pixels per axis) or "auto"; live too
+    render_scale: int | str = 1
     backend: str = "glfw"
     watch: bool = True
     #: compile a changed effect in a helper process first, so the window never freezes on a
@@ -246,6 +249,13 @@ class ShaderplayApp(mglw.WindowConfig):
         self._registry_full = False
         self.state = AppState()
         self.state.msaa = self.opts.msaa
+        self.state.render_scale = self.opts.render_scale
+        self.auto_scale = AutoScale()
+        #: the divisor of the image the viewport shows, and whether its frame time counts for
+        #: the auto render scale (a frame that reloaded, refined a still image or was paced
+        #: slower does not)
+        self.drawn_divisor = 1
+        self._cost_counts = False
         self.live: Any = None
         self.watching = bool(self.opts.watch)
         self.capturer = Capturer(ctx)
@@ -563,6 +573,11 @@ class ShaderplayApp(mglw.WindowConfig):
         py = max(0, bh - int(round(y * sy)) - ph)
         return px, py, pw, ph
 
+    def render_divisor(self) -> int:
+        """The viewport's render scale now: 1/N of its pixels per axis (see render_scale)."""
+        rs = self.state.render_scale
+        return self.auto_scale.divisor if rs == AUTO else max(1, int(rs))
+
     def _draw_effect(self, fbo: Any, vp: tuple[int, int, int, int]) -> bool:
         """The effect through the shared Renderer (via LiveEffect), then the wireframe overlay."""
         st = self.state
@@ -570,8 +585,16 @@ class ShaderplayApp(mglw.WindowConfig):
         key = self._still_key(vp)
         now = time.perf_counter()
         unchanged = self.renderer.render_serial == self._still[1]  # nothing else drew since
+        divisor = self.render_divisor()
+        refine = False
         if key is not None:  # a still effect: again while nothing it depends on changed
             reuse = unchanged and key == self._still[0]
+            if reuse and self.drawn_divisor > 1 and st.render_scale == AUTO and \
+                    now - max(self._last_input, self._last_draw) > IDLE_AFTER:
+                reuse, refine, divisor = False, True, 1  # auto: a still image ends up sharp
+            elif not reuse and st.render_scale == AUTO and divisor > 1 and \
+                    now - self._last_input > IDLE_AFTER:
+                divisor = 1  # a change that is not interaction (a reload): drawn sharp
         else:
             # while a reload's helper compiles, an animated effect is drawn at most ~12 times a
             # second and at most half the time (the GUI keeps its rate), and one whose frame
@@ -580,17 +603,22 @@ class ShaderplayApp(mglw.WindowConfig):
                      and (self._draw_cost > WARMING_HOLD or
                           now - self._last_draw < max(WARMING_PERIOD, 2 * self._draw_cost)))
         if reuse:
-            self.renderer.present_again(fbo, vp)  # nothing changed: the same image again
+            # nothing changed: the same image again
+            self.renderer.present_again(fbo, vp, self.drawn_divisor)
             self.effect_redrawn = False
             return True
         self.effect_redrawn = True
+        self._cost_counts = not refine and not self.live.warming and \
+            divisor == self.render_divisor()
         self._last_draw = now
-        ok = self.live.render(fbo, st.mesh, st.scene, (vp[2], vp[3]), st.clock.time, vp)
+        size = scaled_size((vp[2], vp[3]), divisor)
+        ok = self.live.render(fbo, st.mesh, st.scene, size, st.clock.time, vp, divisor)
         if ok and st.wireframe:
-            self.wire.draw(self.renderer, st.mesh, st.scene, (vp[2], vp[3]), st.wire_color)
-            self.renderer.present_to(fbo, vp)
+            self.wire.draw(self.renderer, st.mesh, st.scene, size, st.wire_color)
+            self.renderer.present_to(fbo, vp, divisor)
         if not ok:
             fbo.use()
+        self.drawn_divisor = divisor
         self._still = (key if ok else None, self.renderer.render_serial)
         return ok
 
@@ -679,7 +707,8 @@ class ShaderplayApp(mglw.WindowConfig):
         return (id(rt), rt.build_count, live.reload_count, len(live.errors),
                 tuple((id(crt), crt.build_count) for crt in rt.composed_runtimes()),
                 tuple(sorted((k, repr(v)) for k, v in live.values.items())),
-                id(st.mesh), vp, st.msaa, st.clock.time, st.wireframe, tuple(st.wire_color),
+                id(st.mesh), vp, st.msaa, self.render_divisor(), st.clock.time, st.wireframe,
+                tuple(st.wire_color),
                 (c.yaw, c.pitch, c.distance, tuple(c.target), c.fov, c.near, c.far),
                 (tuple(li.direction), tuple(li.color), li.ambient),
                 sc.model.tobytes(), tuple(sc.background), sc.headlight, bakes,
@@ -690,6 +719,8 @@ class ShaderplayApp(mglw.WindowConfig):
         t0 = time.perf_counter()
         if self.effect_redrawn and self._frame_t0:  # the last frame drew the effect: its cost,
             self._draw_cost = t0 - self._frame_t0   # start to start (swap and waits included)
+            if self.state.render_scale == AUTO and self._cost_counts:
+                self.auto_scale.update(self._draw_cost)
         self._frame_t0 = t0
         st, ctx = self.state, self.ctx
         dt = self.opts.fixed_dt if self.opts.fixed_dt is not None else frame_time
@@ -923,6 +954,7 @@ def resolve_options(args: Any) -> AppOptions:
     from shaderplay.meshes import get_mesh
     from shaderplay.options import DEFAULT_EFFECT, parse_msaa, parse_size, resolve_values
     from shaderplay.registry import discover
+    from shaderplay.render_scale import parse_render_scale
 
     effect = args.effect or DEFAULT_EFFECT
     dirs = list(getattr(args, "effects_dir", []) or [])
@@ -961,6 +993,7 @@ def resolve_options(args: Any) -> AppOptions:
                       mesh=mesh, effects_dirs=dirs, frames=frames, screenshot=shot,
                       size=size, persist=persist, position=layout.saved_position(saved),
                       msaa=parse_msaa(getattr(args, "msaa", 4)),
+                      render_scale=parse_render_scale(getattr(args, "render_scale", 1)),
                       backend=backend, watch=frames == 0,
                       reload_helper=not getattr(args, "sync_reload", False),
                       fixed_dt=1 / 60 if frames else None, registry=reg)

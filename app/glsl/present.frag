@@ -6,9 +6,10 @@
 
 uniform sampler2D t_image;
 uniform ivec2 u_origin;   // the viewport's lower-left corner in the destination framebuffer
+uniform int u_divisor;    // render scale 1/u_divisor: each texel fills u_divisor^2 pixels
 out vec4 f_color;
 
 void main() {
-    vec4 c = texelFetch(t_image, ivec2(gl_FragCoord.xy) - u_origin, 0);
+    vec4 c = texelFetch(t_image, (ivec2(gl_FragCoord.xy) - u_origin) / u_divisor, 0);
     f_color = vec4(linear_to_srgb(clamp(c.rgb, 0.0, 1.0)), 1.0);
 }

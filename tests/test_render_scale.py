@@ -1,0 +1,137 @@
+"""The window's render scale (shaderplay.render_scale): the effect drawn at 1/N of the viewport's
+pixels per axis, each pixel shown as an N x N block; ``auto`` picks N from the frame time.
+
+Asserted on the real app (headless window): the viewport's pixels are exactly the effect's
+render at the smaller size, each repeated N x N times; auto coarsens on slow frames, refines on
+fast ones and draws a still image sharp once the window is idle; bad --render-scale values get
+one clear line."""
+
+from __future__ import annotations
+
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+from shaderplay import render_scale as rs
+from shaderplay.errors import UserError
+
+from tests.gui_input import frames, headless_app
+
+FIXTURE = Path(__file__).resolve().parent / "reload_fixture" / "brickcopy"
+
+
+@pytest.fixture
+def app(tmp_path):
+    shutil.copytree(FIXTURE, tmp_path / "brickcopy")
+    a, wnd = headless_app(tmp_path, (700, 460), effect="brickcopy", watch=False)
+    a.panels.show_hud = False  # its text changes every frame, over the viewport
+    frames(a, 2)
+    yield a
+    a.shutdown()
+    wnd.destroy()
+
+
+def viewport(app) -> np.ndarray:
+    x, y, w, h = app.viewport_px
+    data = app.wnd.fbo.read(viewport=(x, y, w, h), components=3)
+    return np.frombuffer(data, np.uint8).reshape(h, w, 3)
+
+
+def render_at(app, size) -> np.ndarray:
+    """The effect through the app's own renderer at ``size``, presented 1:1 (row 0 bottom)."""
+    ctx = app.ctx
+    fbo = ctx.simple_framebuffer(size, components=4)
+    try:
+        st = app.state
+        assert app.live.render(fbo, st.mesh, st.scene, size, st.clock.time)
+        data = fbo.read(components=3)
+    finally:
+        fbo.release()
+    return np.frombuffer(data, np.uint8).reshape(size[1], size[0], 3)
+
+
+@pytest.mark.parametrize("n", [2, 3, 4])
+def test_each_pixel_of_the_smaller_render_fills_an_n_by_n_block(app, n):
+    full = viewport(app)
+    app.state.render_scale = n
+    frames(app, 2)
+    assert app.drawn_divisor == n
+    shown = viewport(app)
+    h, w = shown.shape[:2]
+    small = render_at(app, rs.scaled_size((w, h), n))
+    assert small.shape[:2] == (-(-h // n), -(-w // n))
+    blocks = small.repeat(n, axis=0).repeat(n, axis=1)[:h, :w]
+    assert np.array_equal(shown, blocks)
+    assert not np.array_equal(shown, full)  # coarser, visibly: the brick edges are blocky
+    app.state.render_scale = 1
+    frames(app, 2)
+    assert np.array_equal(viewport(app), full)
+
+
+def test_parse_render_scale():
+    for text, want in [("1", 1), ("1/2", 2), ("1/3", 3), ("1/4", 4), ("2", 2), ("0.5", 2),
+                       ("0.25", 4), (" AUTO ", "auto")]:
+        assert rs.parse_render_scale(text) == want
+    for bad in ("5", "1/5", "0", "-2", "0.3", "x", "", "1/0", "nan", "inf"):
+        with pytest.raises(UserError, match="--render-scale .* must be auto, 1, 1/2, 1/3 or 1/4"):
+            rs.parse_render_scale(bad)
+
+
+def test_a_bad_render_scale_is_one_line_and_exit_2():
+    r = subprocess.run([sys.executable, "-m", "shaderplay.cli", "run", "brick", "--window",
+                        "headless", "--frames", "1", "--render-scale", "1/8"],
+                       capture_output=True, text=True)
+    assert r.returncode == 2
+    assert "Traceback" not in r.stderr
+    assert "--render-scale '1/8' must be auto, 1, 1/2, 1/3 or 1/4" in r.stderr
+
+
+def test_auto_coarsens_after_slow_frames_and_refines_after_fast_ones():
+    a = rs.AutoScale()
+    assert a.update(0.2) == 1 and a.update(0.2) == 1  # one or two slow frames: a compile
+    assert a.update(0.2) == 2                          # three in a row: coarser
+    for _ in range(3 * 3):
+        a.update(0.2)
+    assert a.divisor == 4                              # never beyond 1/4
+    # 25 ms at 1/4 would be (4/3)^2 * 25 = 44 ms at 1/3: too slow to refine, fast enough to stay
+    for _ in range(100):
+        assert a.update(0.025) == 4
+    # 15 ms would be 27 ms at 1/3: refines after FAST_FRAMES, then 27 -> 48 at 1/2: stays
+    for _ in range(rs.FAST_FRAMES - 1):
+        assert a.update(0.015) == 4
+    assert a.update(0.015) == 3
+    for _ in range(100):
+        a.update(0.027)
+    assert a.divisor == 3
+    # alternating slow and fast frames never moves it (the counts need frames in a row)
+    for _ in range(50):
+        a.update(0.2)
+        a.update(0.001)
+    assert a.divisor == 3
+    a.reset()
+    assert a.divisor == 1
+
+
+def test_auto_in_the_window(app, monkeypatch):
+    """Slow frames coarsen the viewport; the still image is drawn sharp once the window idles."""
+    import shaderplay.window as window
+
+    app.state.render_scale = rs.AUTO
+    frames(app, 1)
+    assert app.drawn_divisor == 1
+    app.state.clock.playing = True
+    monkeypatch.setattr(type(app.live.effect), "animated", True, raising=False)
+    for _ in range(rs.SLOW_FRAMES):  # as if the frames took 0.2 s each
+        app._frame_t0 -= 0.2
+        frames(app, 1)
+    frames(app, 1)
+    assert app.render_divisor() == 2 and app.drawn_divisor == 2
+    monkeypatch.setattr(type(app.live.effect), "animated", False, raising=False)
+    app._last_input = app._last_draw = -1e9  # idle for long
+    monkeypatch.setattr(window, "IDLE_AFTER", 0.0)
+    frames(app, 2)
+    assert app.drawn_divisor == 1  # sharp ...
+    assert app.render_divisor() == 2  # ... and interaction would draw at 1/2 again
