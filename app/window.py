@@ -589,12 +589,11 @@ class ShaderplayApp(mglw.WindowConfig):
         refine = False
         if key is not None:  # a still effect: again while nothing it depends on changed
             reuse = unchanged and key == self._still[0]
+            # auto: a change shows at once at the coarser scale; the still image then ends up
+            # sharp, once nothing has changed or been touched for a moment
             if reuse and self.drawn_divisor > 1 and st.render_scale == AUTO and \
                     now - max(self._last_input, self._last_draw) > IDLE_AFTER:
-                reuse, refine, divisor = False, True, 1  # auto: a still image ends up sharp
-            elif not reuse and st.render_scale == AUTO and divisor > 1 and \
-                    now - self._last_input > IDLE_AFTER:
-                divisor = 1  # a change that is not interaction (a reload): drawn sharp
+                reuse, refine, divisor = False, True, 1
         else:
             # while a reload's helper compiles, an animated effect is drawn at most ~12 times a
             # second and at most half the time (the GUI keeps its rate), and one whose frame

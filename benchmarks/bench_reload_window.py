@@ -12,6 +12,9 @@ of frames between saves (a user typing). Two modes in the same run, interleaved 
   first (shaderplay.prewarm) while the last good version keeps drawing;
 * **sync**: ``shaderplay run --sync-reload``: the window's thread compiles (it freezes).
 
+``--render-scale auto`` (or 1/2 ...) runs both modes with the window's render scale (default 1:
+every pixel).
+
 Per edit: **latency** = file replaced -> the end of the first frame showing the new program;
 **longest** = the longest frame from the save to 3 frames after the new program shows (what a
 user sees as a freeze); **idle** = the median frame while nothing changes (a still effect is
@@ -39,7 +42,8 @@ sys.path.insert(0, str(ROOT / "benchmarks"))
 import bench_reload as br  # noqa: E402  (pick_file, edited, save_atomic)
 
 
-def run_effect(name: str, src: Path, base: Path, helper: bool, edits: int, think: float) -> dict:
+def run_effect(name: str, src: Path, base: Path, helper: bool, edits: int, think: float,
+               render_scale: int | str = 1) -> dict:
     from moderngl_window.context.headless import Window
     from shaderplay.window import AppOptions, ShaderplayApp
 
@@ -49,7 +53,8 @@ def run_effect(name: str, src: Path, base: Path, helper: bool, edits: int, think
     shutil.copytree(src, fx / fname)
     wnd = Window(size=(1280, 800), backend="egl", gl_version=(4, 1))
     app = ShaderplayApp(ctx=wnd.ctx, wnd=wnd, options=AppOptions(
-        effect=fname, effects_dirs=[fx], watch=True, backend="headless", reload_helper=helper))
+        effect=fname, effects_dirs=[fx], watch=True, backend="headless", reload_helper=helper,
+        render_scale=render_scale))
     t_start = time.perf_counter()
     last = [time.perf_counter()]
 
@@ -103,7 +108,11 @@ def main() -> int:
     ap.add_argument("--edits", type=int, default=4)
     ap.add_argument("--think", type=float, default=1.5)
     ap.add_argument("--effects", default="", help="comma-separated (default: every built-in)")
+    ap.add_argument("--render-scale", default="1", help="the window's render scale (default 1)")
     a = ap.parse_args()
+    from shaderplay.render_scale import parse_render_scale
+
+    scale = parse_render_scale(a.render_scale)
     from shaderplay.headless import get_context
     from shaderplay.registry import discover
 
@@ -112,7 +121,8 @@ def main() -> int:
         else a.effects.split(",")
     base = Path(tempfile.mkdtemp(prefix="shaderplay-bench-window-"))
     print(f"renderer: {get_context().info['GL_RENDERER']}; {os.cpu_count()} CPUs; load "
-          f"{os.getloadavg()[0]:.1f}; window 1280x800, default layout; {a.edits} cold edits per "
+          f"{os.getloadavg()[0]:.1f}; window 1280x800, default layout, render scale "
+          f"{a.render_scale}; {a.edits} cold edits per "
           f"effect and mode, {a.think:.1f} s between saves; medians in ms\n")
     head = (f"{'effect':<13} {'anim':>4} {'draw':>5}   {'helper: latency':>15} {'longest':>8} "
             f"{'-draw':>6} {'idle':>5}   {'sync: latency':>13} {'longest':>8} {'-draw':>6}")
@@ -122,8 +132,8 @@ def main() -> int:
     for name in names:
         folder = reg.entry(name).folder
         try:
-            h = run_effect(name, folder, base, True, a.edits, a.think)
-            s = run_effect(name, folder, base, False, a.edits, a.think)
+            h = run_effect(name, folder, base, True, a.edits, a.think, scale)
+            s = run_effect(name, folder, base, False, a.edits, a.think, scale)
         except Exception as e:  # one effect's problem must not hide the others' rows
             print(f"{name:<13} failed: {e}")
             continue

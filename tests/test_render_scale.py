@@ -129,9 +129,18 @@ def test_auto_in_the_window(app, monkeypatch):
         frames(app, 1)
     frames(app, 1)
     assert app.render_divisor() == 2 and app.drawn_divisor == 2
+    # from here on no real frame counts as slow or fast, however busy the machine
+    monkeypatch.setattr(rs, "SLOW_S", 1e9)
+    monkeypatch.setattr(rs, "FAST_S", 0.0)
     monkeypatch.setattr(type(app.live.effect), "animated", False, raising=False)
-    app._last_input = app._last_draw = -1e9  # idle for long
+    frames(app, 1)
+    app.state.scene.camera.yaw += 10.0  # a change of a still image shows at once, coarse ...
+    frames(app, 1)
+    assert app.drawn_divisor == 2
+    coarse = viewport(app)
     monkeypatch.setattr(window, "IDLE_AFTER", 0.0)
+    app._last_input = app._last_draw = -1e9  # ... and once the window is idle
     frames(app, 2)
     assert app.drawn_divisor == 1  # sharp ...
-    assert app.render_divisor() == 2  # ... and interaction would draw at 1/2 again
+    assert not np.array_equal(viewport(app), coarse)
+    assert app.render_divisor() == 2  # ... while interaction would draw at 1/2 again
