@@ -20,7 +20,7 @@ from .fur_textures import (
 
 #: strand cells per tile of the strand texture (the shader's FUR_TILE_CELLS)
 TILE_CELLS = STRAND_SIZE // CELL
-DEFINES = {"FUR_TILE_CELLS": TILE_CELLS, "FUR_FIN_STRANDS": FIN_STRANDS}
+DEFINES = {"FUR_TILE_CELLS": TILE_CELLS, "FUR_STRAND_SIZE": STRAND_SIZE, "FUR_FIN_STRANDS": FIN_STRANDS}
 #: what to draw over the base mesh (the lecture's "8 shells" vs "8 shells + fins" figure)
 SHOW = ("fur", "shells", "fins")
 GRAVITY_WORLD = np.array([0.0, -1.0, 0.0])

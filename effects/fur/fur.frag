@@ -9,13 +9,17 @@ in vec3 v_root;
 in vec3 v_world;
 in vec3 v_normal;
 in vec3 v_dir;
-in float v_h;
 #ifdef FUR_FIN
+in float v_h;
 in float v_u;
 in float v_fade;
 uniform sampler2D t_fin;   // (_, id, length, tint) per strand along u, profile in r
 uniform float u_fin_strength;
 #else
+// per shell (the skin is h = 0): the height, its self-shadowing and root-to-tip colour
+flat in float v_h;
+flat in float v_occlusion;
+flat in vec3 v_h_color;
 uniform sampler3D t_strands;
 #endif
 
@@ -29,8 +33,8 @@ void main() {
     vec3 l = normalize(u_light_dir);
 #ifdef FUR_BASE
     if (!gl_FrontFacing) n = -n;  // open meshes (the bunny): the inside is skin too
-    vec3 c = fur_albedo(v_root, 0.0, 0.5) * u_light_color * lambert(n, l, u_ambient);
-    frag_color = vec4(c * fur_occlusion(0.0), 1.0);
+    vec3 c = fur_albedo(v_root, v_h_color, 0.5) * u_light_color * lambert(n, l, u_ambient);
+    frag_color = vec4(c * v_occlusion, 1.0);
 #else
 #ifdef FUR_FIN
     float profile = texture(t_fin, vec2(v_u, 0.5)).r;
@@ -39,7 +43,7 @@ void main() {
     float a = fur_coverage(profile, cell, v_h) * v_fade * u_fin_strength;
 #else
     vec3 uvw = v_root * (u_strands / float(FUR_TILE_CELLS));
-    ivec3 size = textureSize(t_strands, 0);
+    const ivec3 size = ivec3(FUR_STRAND_SIZE);
     // mip level from the *shorter* footprint axis: the usual longer one blurs the strands away
     // on shells seen at grazing angles (near the silhouette), where a ray crosses many shells
     vec3 dx = dFdx(uvw) * vec3(size), dy = dFdy(uvw) * vec3(size);
@@ -51,7 +55,13 @@ void main() {
     a *= u_opacity;
     if (a <= 0.0) discard;
     vec3 v = normalize(u_eye_world - v_world);
-    vec3 c = fur_shade(fur_albedo(v_root, v_h, cell.a), n, normalize(v_dir), l, v, v_h);
+#ifdef FUR_FIN
+    vec3 c = fur_shade(fur_albedo(v_root, fur_h_color(v_h), cell.a), n, normalize(v_dir), l, v,
+                       fur_occlusion(v_h));
+#else
+    vec3 c = fur_shade(fur_albedo(v_root, v_h_color, cell.a), n, normalize(v_dir), l, v,
+                       v_occlusion);
+#endif
     frag_color = vec4(c, a);
 #endif
 }

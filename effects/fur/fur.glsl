@@ -1,8 +1,9 @@
 #ifndef FUR_GLSL
 #define FUR_GLSL
 // Shells-and-fins fur, shared by the base, shell and fin programs: where a strand goes (combing,
-// gravity, wind). Positions are object space; h runs from 0 at the root to 1 at the tip of the
-// longest strand. Fragment side (coverage, lighting): fur_shade.glsl.
+// gravity, wind) and what depends on the height alone (colour, self-shadowing), which the shells'
+// vertex shader evaluates once per shell. Positions are object space; h runs from 0 at the root
+// to 1 at the tip of the longest strand. Fragment side (coverage, lighting): fur_shade.glsl.
 
 // --- where the strand goes -----------------------------------------------------------------
 uniform sampler3D t_comb;    // rgb: combing direction (object space), a: length map; on [-1,1]^3
@@ -32,14 +33,37 @@ vec3 fur_bend(vec3 root, vec3 n, vec4 comb) {
     return b - n * (0.85 * min(dot(b, n), 0.0));
 }
 
-// Offset from the root of the strand point at height h (n: unit surface normal) and the strand's
-// direction there: the strand keeps its length while the bend grows towards the tip.
-vec3 fur_strand(vec3 root, vec3 n, float h, out vec3 dir) {
+// A strand as far as its height does not matter: unit surface normal, bend, length.
+struct FurStrand {
+    vec3 n;
+    vec3 b;
+    float len;
+};
+
+FurStrand fur_strand_at(vec3 root, vec3 n) {
     vec4 comb = fur_comb(root);
-    vec3 b = fur_bend(root, n, comb);
-    float len = u_length * mix(1.0, comb.a, u_length_variation);
-    dir = normalize(n + 2.0 * h * b);
-    return len * h * normalize(n + h * b);
+    return FurStrand(n, fur_bend(root, n, comb), u_length * mix(1.0, comb.a, u_length_variation));
 }
+
+// Offset from the root of the strand point at height h and the strand's direction there: the
+// strand keeps its length while the bend grows towards the tip.
+vec3 fur_strand_point(FurStrand s, float h, out vec3 dir) {
+    dir = normalize(s.n + 2.0 * h * s.b);
+    return s.len * h * normalize(s.n + h * s.b);
+}
+
+vec3 fur_strand(vec3 root, vec3 n, float h, out vec3 dir) {
+    return fur_strand_point(fur_strand_at(root, n), h, dir);
+}
+
+// --- what depends on the height alone (per shell: computed by the vertex shader) ------------
+uniform vec3 u_root_color;
+uniform vec3 u_tip_color;
+uniform float u_shadow;
+
+vec3 fur_h_color(float h) { return mix(u_root_color, u_tip_color, h); }
+
+// Self-shadowing approximation: light reaches the roots through the fur above them less.
+float fur_occlusion(float h) { return 1.0 - u_shadow * pow(1.0 - h, 1.5); }
 
 #endif

@@ -35,23 +35,26 @@ uniform vec3 u_eye_obj;
 
 #ifndef SP_CAPTURE
 void emit_fin(vec3 a, vec3 b, vec3 na, vec3 nb, float u0, float du, float fade) {
-    for (int s = 0; s <= FUR_FIN_SEGMENTS; ++s) {
-        float h = float(s) / float(FUR_FIN_SEGMENTS);
-        for (int e = 0; e < 2; ++e) {
-            vec3 root = e == 0 ? a : b;
-            vec3 n = e == 0 ? na : nb;
-            vec3 dir;
-            vec3 p = root + fur_strand(root, n, h, dir);
-            v_root = root;
-            v_h = h;
-            v_u = u0 + (e == 0 ? 0.0 : du);
-            v_fade = fade;
-            v_world = (u_model * vec4(p, 1.0)).xyz;
-            v_normal = u_normal_matrix * n;
-            v_dir = mat3(u_model) * dir;
-            gl_Position = u_mvp * vec4(p, 1.0);
-            EmitVertex();
-        }
+    // the comb, bend and length of each end's strand: once, not per row
+    FurStrand sa = fur_strand_at(a, na), sb = fur_strand_at(b, nb);
+    // rows from the root up, each row's vertex at a then at b (one EmitVertex: llvmpipe's JIT
+    // compiles every call site in full)
+    for (int i = 0; i < 2 * (FUR_FIN_SEGMENTS + 1); ++i) {
+        float h = float(i / 2) / float(FUR_FIN_SEGMENTS);
+        bool at_a = (i & 1) == 0;
+        vec3 root = at_a ? a : b;
+        vec3 n = at_a ? na : nb;
+        vec3 dir;
+        vec3 p = root + fur_strand_point(at_a ? sa : sb, h, dir);
+        v_root = root;
+        v_h = h;
+        v_u = u0 + (at_a ? 0.0 : du);
+        v_fade = fade;
+        v_world = (u_model * vec4(p, 1.0)).xyz;
+        v_normal = u_normal_matrix * n;
+        v_dir = mat3(u_model) * dir;
+        gl_Position = u_mvp * vec4(p, 1.0);
+        EmitVertex();
     }
     EndPrimitive();
 }

@@ -1,7 +1,8 @@
 #ifndef FUR_SHADE_GLSL
 #define FUR_SHADE_GLSL
 // Fragment side of the fur: whether a strand covers a point at height h, and how strands are lit.
-// Defines from effect.py: FUR_TILE_CELLS (strand cells per tile of t_strands), FUR_FIN_STRANDS.
+// Defines from effect.py: FUR_TILE_CELLS (strand cells per tile of t_strands), FUR_STRAND_SIZE
+// (its texels per axis), FUR_FIN_STRANDS.
 #include "fur.glsl"
 
 // --- whether a strand covers the point -------------------------------------------------------
@@ -23,35 +24,28 @@ float fur_coverage(float profile, vec4 cell, float h) {
 
 // --- lighting ----------------------------------------------------------------------------------
 uniform sampler3D t_hair_color;  // colour pattern on [-1,1]^3 (linear)
-uniform vec3 u_root_color;
-uniform vec3 u_tip_color;
 uniform float u_color_variation;
-uniform float u_shadow;
 uniform float u_highlight;
 uniform float u_shininess;
 uniform vec3 u_light_dir;
 uniform vec3 u_light_color;
 uniform float u_ambient;
 
-vec3 fur_albedo(vec3 root, float h, float tint) {
+vec3 fur_albedo(vec3 root, vec3 h_color, float tint) {
     vec3 pattern = textureLod(t_hair_color, fur_field_uvw(root), 0.0).rgb;
-    vec3 c = mix(u_root_color, u_tip_color, h) * mix(vec3(1.0), pattern, u_color_variation);
+    vec3 c = h_color * mix(vec3(1.0), pattern, u_color_variation);
     return c * (1.0 + 0.4 * u_color_variation * (tint - 0.5));
 }
-
-// Self-shadowing approximation: light reaches the roots through the fur above them less.
-float fur_occlusion(float h) { return 1.0 - u_shadow * pow(1.0 - h, 1.5); }
 
 // Kajiya-Kay: a strand (unit tangent t) reflects diffusely by sin(t, l) and specularly into the
 // cone around t mirroring l (cos of the angle to that cone: sin_tl sin_tv - cos_tl cos_tv);
 // `facing` keeps the side of the body turned away from the light dark.
-vec3 fur_shade(vec3 albedo, vec3 n, vec3 t, vec3 l, vec3 v, float h) {
+vec3 fur_shade(vec3 albedo, vec3 n, vec3 t, vec3 l, vec3 v, float occlusion) {
     float tl = dot(t, l);
     float tv = dot(t, v);
     float sin_tl = sqrt(max(1.0 - tl * tl, 0.0));
     float sin_tv = sqrt(max(1.0 - tv * tv, 0.0));
     float nl = dot(n, l);
-    float occlusion = fur_occlusion(h);
     float diffuse = sin_tl * smoothstep(-0.3, 0.5, nl);
     // direct light reaches deep strands even less than diffuse light: the highlight is shadowed
     // twice (otherwise the roots on the silhouette, lit edge-on, glow)

@@ -1,7 +1,8 @@
 #version 410 core
 // The base mesh (FUR_BASE) and the shells: one instanced draw, gl_InstanceID is the shell index
 // (u_shell_first shifts it for tests that draw one shell). Shell i of N sits at height
-// h = (i + 0.5) / N of the strands, moved out along the normal and bent like them.
+// h = (i + 0.5) / N of the strands, moved out along the normal and bent like them; what depends
+// on h alone (colour, self-shadowing) goes to the fragment shader flat, computed once a vertex.
 #include "fur.glsl"
 
 in vec3 in_position;
@@ -17,7 +18,9 @@ out vec3 v_root;
 out vec3 v_world;
 out vec3 v_normal;
 out vec3 v_dir;
-out float v_h;
+flat out float v_h;
+flat out float v_occlusion;
+flat out vec3 v_h_color;
 
 void main() {
     vec3 n = normalize(in_normal);
@@ -30,6 +33,8 @@ void main() {
     vec3 p = in_position + fur_strand(in_position, n, h, dir);
     v_root = in_position;
     v_h = h;
+    v_occlusion = fur_occlusion(h);
+    v_h_color = fur_h_color(h);
     v_world = (u_model * vec4(p, 1.0)).xyz;
     v_normal = u_normal_matrix * n;
     v_dir = mat3(u_model) * dir;
