@@ -1,10 +1,11 @@
 """Hot-reload latency of every shipped effect, beside the driver's floor for the same sources.
 
     python benchmarks/bench_reload.py [--edits 5] [--size 256x256] [--effects brick,noise]
-                                      [--no-watch]
+                                      [--no-watch] [--program shells]
 
 For each built-in effect (a temporary copy of its folder), the file edited is the effect's own
-shader of a program its default frame draws (the fragment shader, else the geometry shader).
+shader of a program its default frame draws (the fragment shader, else the geometry shader):
+the first such program by name, or ``--program``'s (with one effect in --effects).
 Every edit is a new constant in the code (the output scaled by 1 - k*1e-6), so every compile is
 cold: the process has a private Mesa shader cache and no source repeats. The first reload of
 each effect is not counted (one-time costs). Per edit:
@@ -91,10 +92,13 @@ def edited(text: str, suffix: str, k: int) -> str:
     return text[:end] + f"    gl_Position.xy *= {factor}; {_MARK}\n" + text[end:]
 
 
-def pick_file(runtime, folder: Path) -> tuple[str, Path]:
-    """(program, file): the effect's own shader of a program its default frame drew."""
+def pick_file(runtime, folder: Path, program: str | None = None) -> tuple[str, Path]:
+    """(program, file): the effect's own shader of a program its default frame drew (of
+    ``program`` if given)."""
     for stage in ("fragment", "geometry", "vertex"):
         for pname in sorted(runtime.drawn):
+            if program is not None and pname != program:
+                continue
             f = runtime.effect.programs[pname].stages().get(stage)
             if f and (folder / f).is_file():
                 return pname, folder / f
@@ -160,7 +164,7 @@ class Floor:
 
 # --- in process ------------------------------------------------------------------------------
 def in_process(name: str, src_folder: Path, base: Path, edits: int, size: tuple[int, int],
-               fps: float = 60.0) -> dict:
+               fps: float = 60.0, program: str | None = None) -> dict:
     from shaderplay.headless import get_renderer
     from shaderplay.meshes import get_mesh
     from shaderplay.reload import LiveEffect
@@ -179,7 +183,7 @@ def in_process(name: str, src_folder: Path, base: Path, edits: int, size: tuple[
         live.render(fbo, mesh, scene, size)
         live.update()
     ctx.finish()
-    pname, path = pick_file(live.runtime, d)
+    pname, path = pick_file(live.runtime, d, program)
     floor = Floor(ctx, renderer.gpu_mesh(mesh), size, renderer.samples())
     good = path.read_text()
     period = 1.0 / fps
@@ -300,6 +304,8 @@ def main() -> int:
     ap.add_argument("--size", default="256x256")
     ap.add_argument("--effects", default="", help="comma-separated (default: every built-in)")
     ap.add_argument("--no-watch", action="store_true", help="skip the shaderplay watch column")
+    ap.add_argument("--program", default=None,
+                    help="edit this drawn program's own shader (default: the first by name)")
     a = ap.parse_args()
     size = tuple(int(x) for x in a.size.split("x"))
     from shaderplay.headless import get_context
@@ -321,7 +327,7 @@ def main() -> int:
     for name in names:
         folder = reg.entry(name).folder
         try:
-            r = in_process(name, folder, base, a.edits, size)
+            r = in_process(name, folder, base, a.edits, size, program=a.program)
         except Exception as e:  # one effect's problem must not hide the others' rows
             print(f"{name:<13} failed: {e}")
             continue

@@ -79,15 +79,16 @@ class Fur(Effect):
               help="Sharpness of the highlight."),
     ]
     programs = {
-        # The skin keeps its own program, though an edit of a shared file then builds three.
-        # Drawn with the shells' program (a u_base uniform, tried 2026-12-18) the images were
-        # identical but llvmpipe was slower: it JIT-compiles a fragment variant per blend/depth
-        # state, so the opaque skin still costs a compile, now of the whole shell shader (reload
-        # CPU ~730 -> ~930 ms), and the skin runs the shells' path too (frame +7%).
-        "base": Program("fur_shell.vert", "fur.frag", defines={**DEFINES, "FUR_BASE": 1}),
+        # The skin keeps its own program. Drawn with the shells' program (a u_base uniform, tried
+        # 2026-12-18) the images were identical but llvmpipe was slower: it JIT-compiles a
+        # fragment variant per blend/depth state, so the opaque skin still costs a compile, now
+        # of the whole shell shader (reload CPU ~730 -> ~930 ms), and the skin runs the shells'
+        # path too (frame +7%). Each program has a fragment shader file of its own: llvmpipe
+        # compiles every program whose source text changed (even where only another program's
+        # #ifdef branch did), so an edit of fur.frag builds the shells alone.
+        "base": Program("fur_shell.vert", "fur_skin.frag", defines={**DEFINES, "FUR_BASE": 1}),
         "shells": Program("fur_shell.vert", "fur.frag", defines=DEFINES),
-        "fins": Program("gs_mesh.vert", "fur.frag", "fur_fins.geom",
-                        defines={**DEFINES, "FUR_FIN": 1}),
+        "fins": Program("gs_mesh.vert", "fur_fin.frag", "fur_fins.geom", defines=DEFINES),
         # the same silhouette test, one record per fin, for transform feedback (tests)
         "fin_capture": Program("gs_mesh.vert", None, "fur_fins.geom",
                                defines={**DEFINES, "SP_CAPTURE": 1}, varyings=("cap_edge",)),
