@@ -460,21 +460,27 @@ class Frame:
             err = self.runtime.errors.get(name)
             raise ShaderError(str(err) if err else
                               f"effect {self.effect.name!r} has no program {name!r}") from None
+        # prog.get, not `name in prog`: moderngl's Program has no __contains__, so `in` walks
+        # every member for each of the ~30 names a draw offers (~500 steps a frame)
+        member = prog.get
         unit = 0
         for p in self.runtime.schema:
-            if p.type == "texture" and p.uniform in prog:
-                self.runtime.texture(self.values[p.id]).use(unit)
-                prog[p.uniform].value = unit
-                unit += 1
+            if p.type == "texture":
+                m = member(p.uniform, None)
+                if m is not None:
+                    self.runtime.texture(self.values[p.id]).use(unit)
+                    m.value = unit
+                    unit += 1
         for uname, tex in (textures or {}).items():
-            if uname in prog:
+            m = member(uname, None)
+            if m is not None:
                 tex.use(unit)
-                prog[uname].value = unit
+                m.value = unit
                 unit += 1
         for binding, (bname, buf) in enumerate((buffers or {}).items()):
-            if bname not in prog:
+            block = member(bname, None)
+            if block is None:
                 continue
-            block = prog[bname]
             if type(block).__name__ == "StorageBlock":
                 buf.bind_to_storage_buffer(binding)
             else:
@@ -482,8 +488,9 @@ class Frame:
             block.binding = binding
         for src in (self._std, self._param_uniforms, uniforms or {}):
             for uname, value in src.items():
-                if uname in prog:
-                    _set_uniform(prog[uname], value)
+                m = member(uname, None)
+                if m is not None:
+                    _set_uniform(m, value)
         return prog
 
     def target(self, name: str) -> RenderTarget:
