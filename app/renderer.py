@@ -26,7 +26,14 @@ from shaderplay.meshes import Mesh
 from shaderplay.params import Schema
 from shaderplay.resources import ResourceCache, Sampler
 from shaderplay.scene import Scene, gl_bytes
-from shaderplay.shaders import GLSL_DIR, ProgramBuild, ShaderError, build_program, preprocess
+from shaderplay.shaders import (
+    GLSL_DIR,
+    ProgramBuild,
+    ShaderError,
+    build_program,
+    format_defines,
+    preprocess,
+)
 from shaderplay.targets import RenderTarget, make_target  # noqa: F401  (part of this API)
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -137,6 +144,16 @@ class _Programs(dict):
         raise KeyError(name)
 
 
+def _stages_key(spec: Any) -> tuple | None:
+    """What a program's included files depend on: its stage files (None when its defines do not
+    format: preprocessing it fails, so its list is its own)."""
+    try:
+        format_defines(dict(spec.defines))
+    except (ValueError, TypeError):
+        return None
+    return tuple(sorted(spec.stages().items()))
+
+
 class EffectRuntime:
     """GL side of one effect instance: programs (last good kept), textures, targets.
 
@@ -237,6 +254,16 @@ class EffectRuntime:
         if hit is not None:
             return hit
         spec = self.effect.programs[pname]
+        # which files a stage includes does not depend on the defines (every #include is
+        # resolved, whatever #if is around it): a compile-time variant shares the list of one
+        # read already (displacement's variants were each preprocessed again on every reload,
+        # ~3 ms apiece, before its new frame)
+        key = _stages_key(spec)
+        if key is not None:
+            for other, files in self._sources.items():
+                if _stages_key(self.effect.programs[other]) == key:
+                    self._sources[pname] = files
+                    return files
         files: list[Path] = []
         for stage in spec.stages().values():
             try:

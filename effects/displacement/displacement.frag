@@ -13,11 +13,16 @@
 #include "prism.glsl"
 #include "phong.glsl"
 
+// DISPLAY_VIEW (effect.py's VIEWS): 0 shaded (the wireframe view too: its lines are drawn over
+// it), 2 heat map, 3 depth: white at the nearest a point can be, black a radius behind
+#ifndef DISPLAY_VIEW
+#define DISPLAY_VIEW 0
+#endif
 #define MAX_STEPS 256
 #define MAX_REFINE 16
 
 in vec3 g_coord;
-flat in int g_face;
+flat in vec4 g_prism[PRISM_TEXELS];
 
 uniform mat4 u_mvp;
 uniform mat4 u_model;
@@ -32,8 +37,6 @@ uniform float u_mesh_radius;
 uniform float u_height_scale;
 uniform int u_steps;
 uniform int u_refine;
-uniform int u_display;           // 0 shaded, 1 wireframe (shaded here), 2 heat map, 3 depth:
-                                 // white at the nearest a point can be, black a radius behind
 uniform vec3 u_low_color;        // albedo at h = 0 and h = 1 (linear)
 uniform vec3 u_high_color;
 uniform float u_specular;
@@ -86,7 +89,7 @@ vec3 heat(float x) {  // blue -> cyan -> green -> yellow -> red
 }
 
 void main() {
-    prism_load(g_face);
+    prism_load(g_prism);
     float H = u_height_scale;
     vec3 c0 = g_coord;
     vec3 c = vec3(c0.xy, 0.0);
@@ -196,17 +199,14 @@ void main() {
     vec3 nrm = normalize(u_normal_matrix * n_obj);
     vec3 world = (u_model * vec4(q, 1.0)).xyz;
 
-    if (u_display == 2) {
-        f_color = vec4(heat(float(used) / float(steps)), 1.0);
-        return;
-    }
-    if (u_display == 3) {
-        float r = u_mesh_radius + H;
-        float near = length(u_eye_obj) - r;
-        float x = 1.0 - clamp((length(q - u_eye_obj) - near) / r, 0.0, 1.0);
-        f_color = vec4(vec3(pow(x, 2.2)), 1.0);   // grey steps even after the sRGB encoding
-        return;
-    }
+#if DISPLAY_VIEW == 2
+    f_color = vec4(heat(float(used) / float(steps)), 1.0);
+#elif DISPLAY_VIEW == 3
+    float r = u_mesh_radius + H;
+    float near = length(u_eye_obj) - r;
+    float x = 1.0 - clamp((length(q - u_eye_obj) - near) / r, 0.0, 1.0);
+    f_color = vec4(vec3(pow(x, 2.2)), 1.0);   // grey steps even after the sRGB encoding
+#else
     vec3 l = normalize(u_light_dir);
     float lit = 1.0;
 #if SELF_SHADOW
@@ -228,4 +228,5 @@ void main() {
     vec3 col = albedo * u_light_color * (u_ambient + lit * (1.0 - u_ambient) * max(dot(nrm, l), 0.0))
              + lit * u_specular * phong_specular(nrm, l, v, u_shininess) * u_light_color;
     f_color = vec4(col, 1.0);
+#endif
 }

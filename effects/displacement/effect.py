@@ -12,15 +12,26 @@ FIELDS = ("sine", "bricks", "noise", "pyramids", "image", "shell")
 MAPS = ("displacement/rings-16bit.png",)
 
 
+#: the views that are not lit, each a compile-time variant of its own (displacement.frag's
+#: DISPLAY_VIEW; shaded and wireframe share the lit one)
+VIEWS = {"heat": 2, "depth": 3}
+
+
 def _programs() -> dict[str, Program]:
-    """One ray-casting program per height field and self-shadow setting (compile-time variants:
-    llvmpipe evaluates both sides of a branch on a uniform, at every step of the march)."""
+    """One ray-casting program per height field and self-shadow setting, and per field for each
+    unlit view (compile-time variants: llvmpipe evaluates both sides of a branch on a uniform, at
+    every step of the march; the lit program carries no heat or depth view, ~20 ms less to
+    compile on every reload). Programs are built when first drawn."""
     out = {}
     for i, name in enumerate(FIELDS):
         for shadow in (0, 1):
             out[name + ("_shadow" if shadow else "")] = Program(
                 "displacement.vert", "displacement.frag", "prism.geom",
-                defines={"HEIGHT_FIELD": i, "SELF_SHADOW": shadow})
+                defines={"HEIGHT_FIELD": i, "SELF_SHADOW": shadow, "DISPLAY_VIEW": 0})
+        for view, k in VIEWS.items():
+            out[f"{name}_{view}"] = Program(
+                "displacement.vert", "displacement.frag", "prism.geom",
+                defines={"HEIGHT_FIELD": i, "SELF_SHADOW": 0, "DISPLAY_VIEW": k})
     out["lines"] = Program("displacement.vert", "prism_lines.frag", "prism_lines.geom")
     out["plain"] = Program("mesh.vert", "plain.frag")
     return out
@@ -64,6 +75,7 @@ class Displacement(Effect):
              help="March from each hit towards the light (steps / 2 samples): bumps shadow "
                   "each other."),
         Enum("display", "shaded", ("shaded", "wireframe", "heat", "depth"), group="View",
+             extra={"host_only": True},
              help="shaded; wireframe: shaded with the prisms' edges; heat: linear steps used "
                   "per pixel / steps (blue few, red all); depth: distance from the eye, grey."),
         Color("low_color", (0.55, 0.52, 0.48), label="Low colour", group="Surface",
@@ -87,7 +99,9 @@ class Displacement(Effect):
     def draw(self, frame) -> None:
         """The displaced mesh (and the prism edges) over what the frame's output holds."""
         v = frame.values
-        name = v["height_field"] + ("_shadow" if v["self_shadow"] else "")
+        view = v["display"]
+        name = v["height_field"] + (f"_{view}" if view in VIEWS
+                                    else "_shadow" if v["self_shadow"] else "")
         # the walls face out: culling back faces skips the far half of every prism
         faces = frame.texture_from_array("prism_faces", lambda: face_table(frame.mesh_data),
                                          sampler=Sampler(filter="nearest", wrap="clamp"),

@@ -9,8 +9,13 @@
 //   3 pyramids  a checker of raised pyramids and sunken pits around 0.5
 //   4 image     the red channel of t_height_map (16-bit maps keep their precision)
 //   5 shell     1 everywhere: the prisms' tops (a raised copy of the mesh)
+// (each field's library only: the noise library alone is ~25 KB of source for the GLSL front end
+// to compile into every variant)
+#if HEIGHT_FIELD == 1
 #include "brick.glsl"
+#elif HEIGHT_FIELD == 2
 #include "fbm.glsl"
+#endif
 
 uniform vec2 u_tiling;           // k: pattern repeats per UV unit in u and v (noise: k.u / 2 cells per object unit)
 uniform vec2 u_brick_pct;        // brick share of a cell (x, y), as in the brick effect

@@ -2,9 +2,11 @@
 // Displacement mapping, geometry stage: the prism over each triangle -- its bottom (the
 // triangle), its top (the corners moved along their vertex normals by the height scale) and
 // three side walls -- carrying the prism coordinates c = (b1, b2, t) of each corner (the
-// fragment stage gets them interpolated at the ray's entry) and the face's index into the
-// face table (prism.glsl). Faces turned away from the eye are not emitted; the walls face
-// outwards and the bottom faces into the mesh. 18 vertices x 8 components.
+// fragment stage gets them interpolated at the ray's entry) and the triangle's row of the
+// face table (prism.glsl), read here once per triangle and passed on flat, instead of by every
+// fragment (six texel fetches each, a per-pixel gather in llvmpipe). Faces turned away from the
+// eye are not emitted; the walls face outwards and the bottom faces into the mesh. 18 vertices
+// x 31 components.
 layout(triangles) in;
 layout(triangle_strip, max_vertices = 18) out;
 
@@ -15,8 +17,11 @@ uniform mat4 u_mvp;
 uniform vec3 u_eye_obj;
 uniform float u_height_scale;   // H, object units
 
+#include "prism.glsl"
+
 out vec3 g_coord;               // (b1, b2, t) of this point of the prism
-flat out int g_face;
+flat out vec4 g_prism[6];   // the face table's PRISM_TEXELS texels of this triangle (a literal
+                            // count: the output-budget test reads it)
 
 const vec2 CORNER_B[3] = vec2[3](vec2(0.0, 0.0), vec2(1.0, 0.0), vec2(0.0, 1.0));
 
@@ -59,6 +64,8 @@ void main() {
     // every vertex through one EmitVertex (llvmpipe compiles each call site as a copy of its
     // own: 30 of them were ~130 ms of the first draw): slots 0..2 the top, 3..5 the bottom,
     // 6 + 4 w .. 9 + 4 w wall w's strip, in the order they were always emitted
+    vec4 table[PRISM_TEXELS];
+    prism_fetch(gl_PrimitiveIDIn, table);
     for (int k = 0; k < 18; ++k) {
         int f = k < 3 ? 0 : k < 6 ? 1 : 2 + (k - 6) / 4;   // the face
         int v = k < 6 ? k % 3 : (k - 6) % 4;               // its vertex
@@ -72,7 +79,7 @@ void main() {
         else if (lower[w]) { corner = v < 2 ? j : i; t = (v & 1) == 1 ? 1.0 : 0.0; }
         else { corner = (v & 1) == 0 ? i : j; t = v < 2 ? 0.0 : 1.0; }
         g_coord = vec3(CORNER_B[corner], t);
-        g_face = gl_PrimitiveIDIn;
+        g_prism = table;
         gl_Position = u_mvp * vec4(corner_p[corner + (t > 0.5 ? 3 : 0)], 1.0);
         EmitVertex();
         if (v == (f < 2 ? 2 : 3)) EndPrimitive();

@@ -1,6 +1,8 @@
-"""CPU side of the prisms: the per-triangle table the fragment stage reads by gl_PrimitiveID
-(corners, normals and UVs of every face; ~100 bytes a face instead of 24 flat varyings per
-emitted vertex, which made llvmpipe's geometry stage and interpolation the cost of a frame)."""
+"""CPU side of the prisms: the per-triangle table (corners, normals and UVs of every face, ~100
+bytes a face) that the geometry stage reads by gl_PrimitiveID, once per triangle, and passes to
+the fragment stage as six flat varyings. (The fragment stage reading it itself cost six texel
+fetches per fragment, gathers in llvmpipe: 10-13% of a frame; computing the same values from
+vertex attributes in an older geometry shader of 30 EmitVertex call sites was slower still.)"""
 
 from __future__ import annotations
 
