@@ -10,7 +10,12 @@ A plugin imports everything it needs from here::
 
 from __future__ import annotations
 
+import time as _time
 from typing import TYPE_CHECKING, Any
+
+#: when this process imported shaderplay (shaderplay.texcache trusts the package's sources on
+#: disk only if none changed since)
+IMPORTED_AT = _time.time()
 
 __all__ = ["Effect", "Program", "Target", "Bake", "Sampler", "DrawState", "Frame", "MeshData",
            "Param", "Float", "Int", "Bool", "Enum", "Color", "Vec", "Texture",

@@ -21,12 +21,13 @@ _BUILTIN = ("in_position", "in_normal", "in_uv")
 
 
 def mesh_key(mesh: Mesh) -> str:
-    """A content hash of the mesh's positions, normals and faces, cached on the mesh: the same
-    mesh gives the same key every run (per-mesh resources, bake cache keys)."""
+    """A content hash of the mesh's positions, normals, faces and UVs, cached on the mesh: the
+    same mesh gives the same key every run (per-mesh resources, bake and texture cache keys)."""
     k = mesh._cache.get("key")
     if k is None:
         h = hashlib.sha256()
-        for a in (mesh.positions, mesh.normals, mesh.faces):
+        uvs = () if mesh.uvs is None else (mesh.uvs,)
+        for a in (mesh.positions, mesh.normals, mesh.faces, *uvs):
             a = np.ascontiguousarray(a)
             h.update(str((a.dtype.str, a.shape)).encode())
             h.update(a.tobytes())

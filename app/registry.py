@@ -10,6 +10,7 @@ named; a plugin that fails to import is recorded with its reason and every other
 
 from __future__ import annotations
 
+import hashlib
 import importlib.machinery
 import importlib.util
 import os
@@ -163,7 +164,15 @@ class _FreshSourceLoader(importlib.machinery.SourceFileLoader):
 
     def get_code(self, fullname: str) -> Any:
         path = self.get_filename(fullname)
-        return self.source_to_code(self.get_data(path), path)
+        data = self.get_data(path)
+        # the source this process runs, for shaderplay.texcache's keys (the file may change on
+        # disk afterwards; a key must describe the code that made the array)
+        LOADED_SOURCES[str(Path(path).resolve())] = hashlib.sha256(data).hexdigest()
+        return self.source_to_code(data, path)
+
+
+#: resolved path -> sha256 of the source each plugin module was last compiled from
+LOADED_SOURCES: dict[str, str] = {}
 
 
 def _fresh_imports(folder: Path) -> None:

@@ -208,3 +208,62 @@ def test_the_folder_keeps_within_its_limit_oldest_use_first_out(cache, tmp_path,
     _cached(f, key="d")
     assert sorted(p.name.split(".")[1] for p in cache.glob("*.npy")) == ["a", "c", "d"]
     assert sum(p.stat().st_size for p in cache.glob("*.npy")) <= 2**20
+
+
+def test_an_array_made_by_code_older_than_the_file_is_not_filed_under_the_new_source(
+        cache, plugin, tmp_path, monkeypatch):
+    """A long-lived session keeps the code it imported; the user edits the generator; the
+    session's next build (old code) must not become what a new process reads for the new code."""
+    effects, folder = plugin
+    log = tmp_path / "calls.log"
+    monkeypatch.setenv("GENTEX_LOG", str(log))
+    from shaderplay.headless import Session
+    from shaderplay.registry import discover
+
+    s = Session(registry=discover([effects], entry_points=False))
+    s.render_array("gentex", {"version": 0}, size=(8, 8), linear=True, msaa=0)
+    gen = folder / "gen.py"
+    gen.write_text(gen.read_text().replace("LEVEL = 200", "LEVEL = 40"))
+    old = s.render_array("gentex", {"version": 1}, size=(8, 8), linear=True, msaa=0)
+    np.testing.assert_allclose(old[::-1], expected(version=1), atol=1e-3)  # the old code's red
+    fresh = render(effects, log, tmp_path / "new.png", "--param", "version=1")
+    np.testing.assert_allclose(fresh, expected(version=1, level=40), atol=1.5 / 255)
+
+
+def test_captured_values_are_part_of_the_key_and_unplain_ones_are_not_cached(cache, tmp_path):
+    folder = tmp_path / "plug"
+    folder.mkdir()
+    (folder / "gen.py").write_text(
+        "import numpy as np\n"
+        "def maker(n):\n"
+        "    return lambda: np.full(2, n, np.uint8)\n"
+        "def arr_maker(a):\n"
+        "    return lambda: a.astype(np.uint8)\n"
+        "class Holder:\n"
+        "    def __init__(self, n):\n"
+        "        self.n = n\n"
+        "    def make(self):\n"
+        "        return np.full(2, self.n, np.uint8)\n")
+    mod = _load_generator(folder)
+    a, made = _cached(mod.maker(1))
+    b, made2 = _cached(mod.maker(7))  # same code, same key and version: the captured n differs
+    assert a.tolist() == [1, 1] and b.tolist() == [7, 7] and made == made2 == [1]
+    for fn in (mod.arr_maker(np.array([3, 4])), mod.Holder(5).make):
+        _, m1 = _cached(fn)
+        _, m2 = _cached(fn)
+        assert m1 == m2 == [1]  # made each time: nothing in the key could tell them apart
+    _, m1 = _cached(mod.maker(2), version=np.arange(3))  # an array version: abridged repr
+    _, m2 = _cached(mod.maker(2), version=np.arange(3))
+    assert m1 == m2 == [1]
+    assert len(list(cache.glob("*.npy"))) == 2
+
+
+def test_an_editor_lock_link_in_the_plugin_folder_does_not_break_the_render(cache, tmp_path):
+    folder = tmp_path / "plug"
+    folder.mkdir()
+    (folder / "gen.py").write_text("import numpy as np\ndef f():\n    return np.ones(2, np.uint8)\n")
+    (folder / ".#gen.py").symlink_to("user@host.1234:1700000000")  # Emacs: dangling
+    (folder / "broken.py").symlink_to(folder / "missing.py")
+    f = _load_generator(folder).f
+    arr, made = _cached(f)
+    assert arr.tolist() == [1, 1] and made == [1]
