@@ -256,6 +256,9 @@ class ShaderplayApp(mglw.WindowConfig):
         #: slower does not)
         self.drawn_divisor = 1
         self._cost_counts = False
+        self._pace_wait = 0.0
+        self._gui_s = 0.0
+        self._sig_after: tuple[int, int, int, int] | None = None
         self.live: Any = None
         self.watching = bool(self.opts.watch)
         self.capturer = Capturer(ctx)
@@ -336,9 +339,18 @@ class ShaderplayApp(mglw.WindowConfig):
             self._forget_thumbnails()
             old.close()
         self.state.bind(live, preset)
+        if hasattr(self, "auto_scale"):
+            self.auto_scale.reset()  # another effect: its cost is unknown
         if old is not None:
             self.state.info(f"opened effect '{name}'")
         return True
+
+    def _frame_signature(self) -> tuple[int, int, int, int]:
+        """(runtime, its builds, reloads, renders into the output) now, to tell a frame that
+        only drew the effect from one that also reloaded, compiled or rendered something else."""
+        live = self.live
+        return (id(live.runtime), live.runtime.build_count, live.reload_count,
+                self.renderer.render_serial)
 
     @property
     def prewarmer(self) -> Any:
@@ -478,6 +490,7 @@ class ShaderplayApp(mglw.WindowConfig):
             return False
         if old is not None and old is not self.state.mesh:
             self.renderer.drop_mesh(old)
+        self.auto_scale.reset()  # a new mesh: its cost is unknown
         return True
 
     # --- captures ------------------------------------------------------------------------------
@@ -641,6 +654,13 @@ class ShaderplayApp(mglw.WindowConfig):
         end the wait at once. Returns the time now."""
         live = self.live
         period = self.frame_period()
+        t_call = time.perf_counter()
+        try:
+            return self._pace(t_prev, live, period)
+        finally:  # the auto render scale counts a frame's work, not this wait
+            self._pace_wait = time.perf_counter() - t_call
+
+    def _pace(self, t_prev: float, live: Any, period: float) -> float:
         # input ends a slowed-down wait (idle, or while the helper compiles) at once; at the
         # normal 60 Hz it waits its turn (a stream of mouse events must not spin the loop)
         slowed = period > 1.0 / 60 + 1e-9
@@ -718,8 +738,16 @@ class ShaderplayApp(mglw.WindowConfig):
         t0 = time.perf_counter()
         if self.effect_redrawn and self._frame_t0:  # the last frame drew the effect: its cost,
             self._draw_cost = t0 - self._frame_t0   # start to start (swap and waits included)
-            if self.state.render_scale == AUTO and self._cost_counts:
-                self.auto_scale.update(self._draw_cost)
+            # (not if anything happened between the frames: a key's capture or reload)
+            if self.state.render_scale == AUTO and self._cost_counts and \
+                    self._frame_signature() == self._sig_after:
+                # the frame's work, without the pacing wait; the GUI's part does not scale
+                busy = max(self._draw_cost - self._pace_wait, 0.0)
+                self.auto_scale.update(busy, fixed_s=min(self._gui_s, busy))
+        self._pace_wait = 0.0
+        # what this frame does besides drawing the effect once (a reload, a capture, a
+        # thumbnail): such a frame's time says nothing about the render scale
+        frame_sig = self._frame_signature()
         self._frame_t0 = t0
         st, ctx = self.state, self.ctx
         dt = self.opts.fixed_dt if self.opts.fixed_dt is not None else frame_time
@@ -779,6 +807,13 @@ class ShaderplayApp(mglw.WindowConfig):
             path = self._window_capture if isinstance(self._window_capture, Path) else None
             self._window_capture = None
             self.capturer.save_window(st, fbo, path)
+            self._cost_counts = False
+        self._gui_s = t_gui_cpu - t_gui
+        end_sig = self._frame_signature()
+        if end_sig[:3] != frame_sig[:3] or end_sig[3] - frame_sig[3] > 1 or \
+                self.sequence is not None:
+            self._cost_counts = False
+        self._sig_after = end_sig
         cpu = (t_end - t0) - (t_eff_done - t_eff_cpu) - (t_end - t_gui_cpu)
         effect_cpu = t_eff_cpu - t_eff
         self.stats.push(frame=(frame_time if self.opts.fixed_dt is None else

@@ -89,28 +89,51 @@ def test_a_bad_render_scale_is_one_line_and_exit_2():
     assert "--render-scale '1/8' must be auto, 1, 1/2, 1/3 or 1/4" in r.stderr
 
 
-def test_auto_coarsens_after_slow_frames_and_refines_after_fast_ones():
+def test_auto_coarsens_after_slow_frames_and_tries_finer_after_fast_ones():
     a = rs.AutoScale()
     assert a.update(0.2) == 1 and a.update(0.2) == 1  # one or two slow frames: a compile
     assert a.update(0.2) == 2                          # three in a row: coarser
     for _ in range(3 * 3):
         a.update(0.2)
     assert a.divisor == 4                              # never beyond 1/4
-    # 25 ms at 1/4 would be (4/3)^2 * 25 = 44 ms at 1/3: too slow to refine, fast enough to stay
+    # between FAST_S and SLOW_S: stays
     for _ in range(100):
-        assert a.update(0.025) == 4
-    # 15 ms would be 27 ms at 1/3: refines after FAST_FRAMES, then 27 -> 48 at 1/2: stays
+        assert a.update(0.035) == 4
+    # fast, but the finer step would clearly be too slow (GUI 1 ms, 29 ms of it scaling:
+    # 1 + 29 * (4/3)^2 = 52.6 ms is not hopeless; 29.9 ms at 1/2 with no GUI: 120 ms is)
     for _ in range(rs.FAST_FRAMES - 1):
-        assert a.update(0.015) == 4
-    assert a.update(0.015) == 3
+        assert a.update(0.029, fixed_s=0.001) == 4
+    assert a.update(0.029, fixed_s=0.001) == 3
+    a.divisor = 2
     for _ in range(100):
-        a.update(0.027)
-    assert a.divisor == 3
-    # alternating slow and fast frames never moves it (the counts need frames in a row)
-    for _ in range(50):
+        assert a.update(0.0299) == 2
+
+
+def test_auto_backs_off_when_the_finer_step_is_too_slow_and_resets_once_it_holds():
+    a = rs.AutoScale()
+    a.divisor = 2
+
+    def fast_until_refined() -> int:
+        n = 0
+        while a.divisor == 2:
+            a.update(0.010)
+            n += 1
+        return n
+
+    waits = []
+    for _ in range(4):  # each try at full size is slow at once: the wait doubles
+        waits.append(fast_until_refined())
+        for _ in range(rs.SLOW_FRAMES):
+            a.update(0.2)
+        assert a.divisor == 2
+    assert waits == [rs.FAST_FRAMES, 2 * rs.FAST_FRAMES, 4 * rs.FAST_FRAMES, 8 * rs.FAST_FRAMES]
+    fast_until_refined()
+    for _ in range(rs.FAST_FRAMES):  # this time full size holds: the wait is reset
+        a.update(0.010)
+    for _ in range(rs.SLOW_FRAMES):  # a hiccup much later: coarser again ...
         a.update(0.2)
-        a.update(0.001)
-    assert a.divisor == 3
+    assert a.divisor == 2
+    assert fast_until_refined() == rs.FAST_FRAMES  # ... and back after the short wait
     a.reset()
     assert a.divisor == 1
 
@@ -144,3 +167,24 @@ def test_auto_in_the_window(app, monkeypatch):
     assert app.drawn_divisor == 1  # sharp ...
     assert not np.array_equal(viewport(app), coarse)
     assert app.render_divisor() == 2  # ... while interaction would draw at 1/2 again
+
+
+def test_auto_counts_a_frames_work_not_the_wait_and_skips_frames_that_do_more(app, monkeypatch):
+    app.state.render_scale = rs.AUTO
+    monkeypatch.setattr(type(app.live.effect), "animated", True, raising=False)
+    app.state.clock.playing = True
+    frames(app, 3)
+    seen: list[tuple[float, float]] = []
+    monkeypatch.setattr(app.auto_scale, "update",
+                        lambda frame_s, fixed_s=0.0: seen.append((frame_s, fixed_s)) or 1)
+    frames(app, 1)
+    # as if the main loop had waited 0.3 s for the next frame (pace): not the frame's work
+    app._frame_t0 -= 0.3
+    app._pace_wait = 0.3
+    frames(app, 1)
+    assert len(seen) == 2 and seen[-1][0] < 0.3
+    assert 0.0 <= seen[-1][1] <= seen[-1][0]
+    # a frame that also renders something else (a render capture): its time does not count
+    app.capture_render(app.state.capture_dir / "x.png")
+    frames(app, 2)
+    assert len(seen) == 3  # the capture's frame skipped, the next one counted

@@ -67,7 +67,10 @@ class WarpedNoise(Effect):
         """The 2D view is a full-screen pass, the mesh view a solid texture."""
         frame.clear()
         kind = frame.values["noise_type"]
+        # the polyline's segments: the loops' bound is a uniform so that the compiler keeps one
+        # copy of each loop body (warped.glsl); set here, not left to its initializer
+        uniforms = {"u_segments": 3}
         if frame.values["view"] == "mesh":
-            frame.draw_mesh(f"solid_{kind}")
+            frame.draw_mesh(f"solid_{kind}", uniforms=uniforms)
         else:
-            frame.draw_fullscreen(f"plane_{kind}")
+            frame.draw_fullscreen(f"plane_{kind}", uniforms=uniforms)

@@ -177,7 +177,8 @@ void polyline_fillets(out Fillet f1, out Fillet f2) {
 
 // the polyline's pieces are summed in loops with a uniform bound, not five inline calls:
 // llvmpipe JIT-compiles every inlined copy, and Mesa unrolls a loop of a constant count with a
-// body this small. The uniform is never set: its initializer is the polyline's 3 segments.
+// body this small. effect.py sets it to the polyline's 3 segments (the initializer is for the
+// tests' GLSL harness).
 // The trade, measured against the same loops unrolled (a constant bound): JIT ~-20 ms, steady
 // frames with the curve on ~10-15% slower (still faster than the five inline calls were, with
 // the fbm loop below).
