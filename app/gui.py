@@ -868,15 +868,14 @@ class Panels:
 
     def _render_scale_combo(self) -> None:
         st = self.host.state
-        names = {d: ("full" if d == 1 else f"1/{d}") for d in render_scale.DIVISORS}
         cur = st.render_scale
         shown = (f"auto ({render_scale.label(self.host.render_divisor())})"
-                 if cur == render_scale.AUTO else names.get(cur, str(cur)))
+                 if cur == render_scale.AUTO else render_scale.label(cur))
         imgui.set_next_item_width(imgui.calc_text_size("auto (1/4)").x
                                   + imgui.get_frame_height() + 4 * imgui.get_style().frame_padding.x)
         if imgui.begin_combo("Render scale##render_scale", shown):
             for choice in (*render_scale.DIVISORS, render_scale.AUTO):
-                text = "auto" if choice == render_scale.AUTO else names[choice]
+                text = "auto" if choice == render_scale.AUTO else render_scale.label(choice)
                 if imgui.selectable(text, choice == cur)[0]:
                     st.render_scale = choice
                     self.host.auto_scale.reset()

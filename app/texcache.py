@@ -91,10 +91,12 @@ def _py_files(folder: Path) -> list[Path]:
     return sorted(out)
 
 
-def _digest_files(h: Any, folder: Path, loaded: dict[str, str] | None = None) -> None:
+def _digest_files(h: Any, folder: Path, loaded: dict[str, str] | None = None,
+                  files: list[Path] | None = None) -> None:
     """Each file's path and source into ``h``: for a module this process compiled, the digest of
-    the source it ran (``loaded``), else the file's bytes now."""
-    for p in _py_files(folder):
+    the source it ran (``loaded``), else the file's bytes now. ``files``: the folder's, if
+    listed already."""
+    for p in _py_files(folder) if files is None else files:
         h.update(str(p.relative_to(folder)).encode() + b"\0")
         digest = (loaded or {}).get(str(p.resolve()))
         h.update(digest.encode() if digest is not None else p.read_bytes())
@@ -112,11 +114,11 @@ def host_digest() -> str | None:
         root = Path(__file__).resolve().parent
         h = hashlib.sha256(f"format {FORMAT} numpy {np.__version__}".encode())
         try:
-            for p in _py_files(root):
-                if p.stat().st_mtime > shaderplay.IMPORTED_AT:
-                    _host_digest = ""
-                    return None
-            _digest_files(h, root)
+            files = _py_files(root)
+            if any(p.stat().st_mtime > shaderplay.IMPORTED_AT for p in files):
+                _host_digest = ""
+                return None
+            _digest_files(h, root, files=files)
         except (OSError, _Unkeyable):
             _host_digest = ""
             return None

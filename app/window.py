@@ -251,9 +251,9 @@ class ShaderplayApp(mglw.WindowConfig):
         self.state.msaa = self.opts.msaa
         self.state.render_scale = self.opts.render_scale
         self.auto_scale = AutoScale()
-        #: the divisor of the image the viewport shows, and whether its frame time counts for
-        #: the auto render scale (a frame that reloaded, refined a still image or was paced
-        #: slower does not)
+        #: the divisor of the image the viewport shows, and whether its frame's work counts for
+        #: the auto render scale (not a frame that reloaded, compiled, captured, rendered
+        #: something else or refined a still image)
         self.drawn_divisor = 1
         self._cost_counts = False
         self._pace_wait = 0.0
@@ -736,18 +736,19 @@ class ShaderplayApp(mglw.WindowConfig):
     def on_render(self, time_s: float, frame_time: float) -> None:
         """One frame: reload check, effect into the viewport, overlay, GUI, captures, timing."""
         t0 = time.perf_counter()
+        # what this frame does besides drawing the effect once (a reload, a capture, a
+        # thumbnail) is told by this signature changing: such a frame's time says nothing
+        # about the render scale
+        frame_sig = self._frame_signature()
         if self.effect_redrawn and self._frame_t0:  # the last frame drew the effect: its cost,
             self._draw_cost = t0 - self._frame_t0   # start to start (swap and waits included)
             # (not if anything happened between the frames: a key's capture or reload)
             if self.state.render_scale == AUTO and self._cost_counts and \
-                    self._frame_signature() == self._sig_after:
+                    frame_sig == self._sig_after:
                 # the frame's work, without the pacing wait; the GUI's part does not scale
                 busy = max(self._draw_cost - self._pace_wait, 0.0)
                 self.auto_scale.update(busy, fixed_s=min(self._gui_s, busy))
         self._pace_wait = 0.0
-        # what this frame does besides drawing the effect once (a reload, a capture, a
-        # thumbnail): such a frame's time says nothing about the render scale
-        frame_sig = self._frame_signature()
         self._frame_t0 = t0
         st, ctx = self.state, self.ctx
         dt = self.opts.fixed_dt if self.opts.fixed_dt is not None else frame_time
