@@ -1,7 +1,7 @@
 """GLSL preprocessing (#include, #line, defines) and compile errors mapped back to file:line.
 
 ``#include "name"`` is resolved relative to the including file, then in ``app/glsl/`` (and any
-extra include dirs); each file is included once; a cycle, a missing file, nesting deeper than
+extra include dirs); each file's text is compiled once (see below); a cycle, a missing file, nesting deeper than
 :data:`MAX_INCLUDE_DEPTH` or a name the OS refuses is reported at file:line with the chain of
 includes. Each file gets a ``#line`` directive so the driver's line numbers map back.
 
@@ -12,6 +12,12 @@ The text is read the way the driver reads it: lines end at ``\n``, ``\r\n``, ``\
 ``#include`` mentioned in a comment is neither resolved nor passed on, and a comment after a
 directive is allowed. What reaches the driver is that blanked text: line and column numbers are
 unchanged, and no ``#include`` is left for moderngl's own resolver to trip over.
+
+Include-once without evaluating ``#if``: an included file is wrapped in an include guard of its
+own (``#ifndef SHADERPLAY_ONCE_<n>``), so the driver's preprocessor keeps the first copy that is
+*active* and skips the rest. A file already included outside every ``#if`` is not inlined again;
+one included only inside ``#if``/``#ifdef`` blocks so far is inlined again where it is next
+included (an inactive block's copy must not be the only one).
 
 Mesa reports the source-string number of ``#line N S`` only for syntax errors (semantic errors
 say ``0:``), so we also encode the file in the line number itself: line ``S*LINE_BASE + n``.
@@ -48,6 +54,10 @@ _INCLUDE_RE = re.compile(rf'^{_HSPACE}*#{_HSPACE}*include{_HSPACE}*(?:"([^"]*)"|
 _INCLUDE_START_RE = re.compile(rf"^{_HSPACE}*#{_HSPACE}*include\b")
 _ANY_INCLUDE_RE = re.compile(r"#\s*include\b")
 _VERSION_RE = re.compile(rf"^{_HSPACE}*#{_HSPACE}*version\b")
+#: the conditional directives that open (if, ifdef, ifndef) or close (endif) a block
+_COND_RE = re.compile(rf"^{_HSPACE}*#{_HSPACE}*(if|ifdef|ifndef|endif)\b")
+#: the include guard's macro around an included file (``n``: its number in ``files``)
+ONCE_MACRO = "SHADERPLAY_ONCE_{}"
 _DEFINE_NAME_RE = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
 # driver log formats -> (source, line, message)
 _LOG_FORMATS = [
@@ -239,10 +249,17 @@ def preprocess(path: Path, defines: dict[str, Any] | None = None,
     # [file, its blanked lines, next line index, chain of includers]: an explicit stack, so the
     # nesting depth is ours to bound (not Python's recursion limit)
     stack: list[list[Any]] = []
+    cond = 0  # how many #if blocks the current line is inside (every open file's counted)
+    unconditional: set[Path] = set()  # included outside every #if: compiled, never inlined again
 
     def open_file(p: Path, chain: list[Path], first: bool) -> None:
-        index[p] = len(files)
-        files.append(p)
+        if p not in index:
+            index[p] = len(files)
+            files.append(p)
+        if not first:
+            guard = ONCE_MACRO.format(index[p])
+            out.append(f"#ifndef {guard}")
+            out.append(f"#define {guard}")
         lines = _blanked_lines(p)
         start = 0
         if first:
@@ -265,6 +282,7 @@ def preprocess(path: Path, defines: dict[str, Any] | None = None,
         if i >= len(lines):
             stack.pop()
             if stack:  # back in the including file, at the line after the #include
+                out.append("#endif")  # the include guard
                 q, _, j, _ = stack[-1]
                 out.append(f"#line {index[q] * LINE_BASE + j + 1} {index[q]}")
             continue
@@ -274,7 +292,10 @@ def preprocess(path: Path, defines: dict[str, Any] | None = None,
             out.append(ln)
             continue
         if not _INCLUDE_START_RE.match(ln):
-            if _VERSION_RE.match(ln):
+            c = _COND_RE.match(ln)
+            if c:
+                cond = cond - 1 if c.group(1) == "endif" else cond + 1
+            elif _VERSION_RE.match(ln):
                 raise ShaderError(f"{display_path(p)}:{n}: #version must be the first line of "
                                   "the main shader file, not inside an included file.")
             if "include" in ln and _ANY_INCLUDE_RE.search(ln):
@@ -291,8 +312,10 @@ def preprocess(path: Path, defines: dict[str, Any] | None = None,
         if target in chain or target == p:
             cycle = " -> ".join(display_path(c) for c in [*chain, p, target])
             raise ShaderError(f"{display_path(p)}:{n}: include cycle: {cycle}.")
-        if target in index:  # each file once
+        if target in unconditional:  # compiled already, whatever the #if blocks around
             continue
+        if cond <= 0:
+            unconditional.add(target)
         if len(chain) + 1 >= MAX_INCLUDE_DEPTH:
             raise ShaderError(f"{display_path(p)}:{n}: #include \"{name}\" nests includes "
                               f"deeper than {MAX_INCLUDE_DEPTH} files (the chain starts at "

@@ -41,6 +41,74 @@ def test_includes_resolve_once_and_keep_version_first(tmp_path):
     assert [p.name for p in pp.files] == ["m.frag", "a.glsl", "b.glsl"]
 
 
+FULLSCREEN_VERT = """#version 410 core
+void main() { gl_Position = vec4(vec2((gl_VertexID << 1) & 2, gl_VertexID & 2) * 2.0 - 1.0, 0.0, 1.0); }
+"""
+
+
+def _draw_value(frag: Path, defines: dict | None = None) -> int:
+    """The red byte a full-screen draw of ``frag`` writes (after the real preprocessor)."""
+    ctx = _ctx()
+    v = frag.parent / "fullscreen.vert"
+    v.write_text(FULLSCREEN_VERT)
+    build = build_program(ctx, {"vertex": v, "fragment": frag}, defines)
+    fbo = ctx.simple_framebuffer((4, 4))
+    try:
+        fbo.use()
+        fbo.clear()
+        vao = ctx.vertex_array(build.program, [])
+        vao.render(vertices=3)
+        value = fbo.read(components=1)[5]
+        vao.release()
+        return value
+    finally:
+        build.program.release()
+        fbo.release()
+
+
+LIB = "float lib_value() { return 0.25; }\n"  # no include guard of its own
+
+
+@pytest.mark.parametrize("before", [
+    "#if 0\n#include \"lib.glsl\"\n#endif\n",             # an inactive copy first
+    "#ifdef NEVER_DEFINED\n#include \"lib.glsl\"\n#endif\n",
+    "#if 1\n#include \"lib.glsl\"\n#endif\n",             # an active one: no redefinition
+    "#ifdef USE_LIB\n#include \"lib.glsl\"\n#else\n#endif\n",  # active through a define
+])
+def test_an_include_inside_an_if_block_neither_hides_nor_doubles_a_later_one(tmp_path, before):
+    """Before: the copy inside the (inactive) block counted as "included", so the later
+    unconditional #include was dropped and lib_value() was undefined."""
+    write(tmp_path, "lib.glsl", LIB)
+    main = write(tmp_path, "m.frag", "#version 410 core\n" + before + '#include "lib.glsl"\n'
+                 "out vec4 f;\nvoid main() { f = vec4(lib_value()); }\n")
+    assert _draw_value(main, {"USE_LIB": 1}) == 64  # 0.25 of 255
+
+
+def test_a_library_included_inside_an_inactive_block_of_another_still_arrives(tmp_path):
+    write(tmp_path, "lib.glsl", LIB)
+    write(tmp_path, "b.glsl", '#ifdef NEVER_DEFINED\n#include "lib.glsl"\n#endif\n'
+          "float b_value() { return 0.5; }\n")
+    main = write(tmp_path, "m.frag", '#version 410 core\n#include "b.glsl"\n#include "lib.glsl"\n'
+                 "out vec4 f;\nvoid main() { f = vec4(lib_value() + b_value()); }\n")
+    assert _draw_value(main) == 191  # 0.75 of 255
+    pp = preprocess(main)
+    assert [p.name for p in pp.files] == ["m.frag", "b.glsl", "lib.glsl"]  # each listed once
+    # unconditional includes are still inlined once
+    twice = write(tmp_path, "t.frag", '#version 410 core\n#include "lib.glsl"\n'
+                  '#include "lib.glsl"\nout vec4 f;\nvoid main() { f = vec4(lib_value()); }\n')
+    assert preprocess(twice).text.count("float lib_value()") == 1
+    assert _draw_value(twice) == 64
+
+
+def test_an_error_in_a_library_included_in_a_block_points_at_the_library(tmp_path):
+    write(tmp_path, "lib.glsl", "float lib_value() {\n    return undefined_thing;\n}\n")
+    main = write(tmp_path, "m.frag", '#version 410 core\n#if 1\n#include "lib.glsl"\n#endif\n'
+                 "out vec4 f;\nvoid main() { f = vec4(lib_value()); }\n")
+    with pytest.raises(ShaderCompileError) as e:
+        _draw_value(main)
+    assert Path(e.value.file).name == "lib.glsl" and e.value.line == 2
+
+
 def test_shared_library_is_on_the_include_path(tmp_path):
     main = write(tmp_path, "m.frag", '#include "color.glsl"\nout vec4 f;\n'
                  "void main() { f = vec4(linear_to_srgb(vec3(0.5)), 1.0); }\n")
