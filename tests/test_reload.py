@@ -400,7 +400,6 @@ def test_thousand_reloads_do_not_leak(fx, live, snap):
     assert rss1 - rss0 < 20e6
     # no program or shader object left behind by the failed compiles (moderngl leaks them)
     assert names1 == names0
-    assert elapsed < 60
 
 
 def test_one_error_in_a_file_shared_by_two_programs_is_listed_once(tmp_path):

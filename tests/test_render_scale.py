@@ -169,7 +169,8 @@ def test_auto_in_the_window(app, monkeypatch):
     assert app.render_divisor() == 2  # ... while interaction would draw at 1/2 again
 
 
-def test_auto_counts_a_frames_work_not_the_wait_and_skips_frames_that_do_more(app, monkeypatch):
+def test_auto_counts_a_frames_work_not_the_wait_and_skips_frames_that_do_more(app, monkeypatch,
+                                                                             tmp_path):
     app.state.render_scale = rs.AUTO
     monkeypatch.setattr(type(app.live.effect), "animated", True, raising=False)
     app.state.clock.playing = True
@@ -185,6 +186,6 @@ def test_auto_counts_a_frames_work_not_the_wait_and_skips_frames_that_do_more(ap
     assert len(seen) == 2 and seen[-1][0] < 0.3
     assert 0.0 <= seen[-1][1] <= seen[-1][0]
     # a frame that also renders something else (a render capture): its time does not count
-    app.capture_render(app.state.capture_dir / "x.png")
+    app.capture_render(tmp_path / "x.png")  # not the capture folder: that is the cwd
     frames(app, 2)
     assert len(seen) == 3  # the capture's frame skipped, the next one counted
