@@ -4,6 +4,7 @@ the shared headless session."""
 
 from __future__ import annotations
 
+import atexit
 import os
 import select
 import shutil
@@ -12,14 +13,27 @@ import tempfile
 import time
 from pathlib import Path
 
+
+def _private_dir(prefix: str) -> str:
+    """A new temporary folder, removed when the process that made it exits."""
+    d = tempfile.mkdtemp(prefix=prefix)
+    atexit.register(shutil.rmtree, d, True)
+    return d
+
+
 # Must happen before any GL context exists in this process (and is inherited by the CLI
 # subprocesses the tests start).
-_CACHE = tempfile.mkdtemp(prefix="shaderplay-mesa-cache-")
+# One shader cache for the whole run: pytest-xdist's workers inherit the controller's
+# environment, so a shader one worker compiled is a cache hit for the other (Mesa's disk cache is
+# safe for concurrent processes: 276 JIT compiles in tests/test_goldens.py instead of 368 with
+# a cache per worker); a new run still starts empty.
+_CACHE = os.environ.get("SHADERPLAY_TEST_MESA_CACHE") or _private_dir("shaderplay-mesa-cache-")
+os.environ["SHADERPLAY_TEST_MESA_CACHE"] = _CACHE
 os.environ["MESA_SHADER_CACHE_DIR"] = _CACHE
 # never read or write the user's real presets
-os.environ["XDG_CONFIG_HOME"] = tempfile.mkdtemp(prefix="shaderplay-config-")
+os.environ["XDG_CONFIG_HOME"] = _private_dir("shaderplay-config-")
 # bakes (shaderplay.bake) cache into a private folder, never the user's ~/.cache
-os.environ["XDG_CACHE_HOME"] = tempfile.mkdtemp(prefix="shaderplay-cache-")
+os.environ["XDG_CACHE_HOME"] = _private_dir("shaderplay-cache-")
 
 import pytest  # noqa: E402
 
