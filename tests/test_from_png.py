@@ -24,10 +24,12 @@ def pixels(path: Path) -> np.ndarray:
 
 
 def test_from_png_renders_the_same_pixels(tmp_path):
+    """Three render processes of brick (a Float, a Vec and an Enum set; silhouette here took
+    6-7 s on a slow 2-core machine, its geometry shader JIT-compiled in each process)."""
     first = tmp_path / "first.png"
-    r = sp("render", "silhouette", "--mesh", "spot", "--param", "thickness=3.3", "--param",
-           "base=toon", "--camera", "40,10,4", "--size", "120x90", "--time", "0.5",
-           "--msaa", "0", "--out", str(first))
+    r = sp("render", "brick", "--mesh", "spot", "--param", "specular=0.7", "--param",
+           "brick_size=0.2,0.1", "--param", "lighting=unlit", "--camera", "40,10,4",
+           "--size", "120x90", "--time", "0.5", "--msaa", "0", "--out", str(first))
     assert r.returncode == 0, r.stderr
     meta = Image.open(first).text
     assert meta["shaderplay:camera"] == "40.0,10.0,4.0"
@@ -40,12 +42,13 @@ def test_from_png_renders_the_same_pixels(tmp_path):
     assert np.array_equal(pixels(first), pixels(again))
     assert Image.open(again).text == meta
     # an option given wins over the PNG's value
-    r = sp("render", "--from", str(first), "--param", "thickness=8", "--out",
-           str(tmp_path / "thick.png"))
+    r = sp("render", "--from", str(first), "--param", "brick_size=0.5,0.25", "--out",
+           str(tmp_path / "big.png"))
     assert r.returncode == 0, r.stderr
-    assert not np.array_equal(pixels(first), pixels(tmp_path / "thick.png"))
-    assert json.loads(Image.open(tmp_path / "thick.png").text["shaderplay:params"])[
-        "thickness"] == "8"
+    assert not np.array_equal(pixels(first), pixels(tmp_path / "big.png"))
+    params = json.loads(Image.open(tmp_path / "big.png").text["shaderplay:params"])
+    assert (params["brick_size"], params["lighting"], params["specular"]) == (
+        "0.5,0.25", "unlit", "0.7")
 
 
 def test_from_png_keeps_a_mesh_file_from_elsewhere(tmp_path):
