@@ -1,4 +1,5 @@
-"""Meshes: built-in shapes made here, any file trimesh reads, normalised to unit size.
+"""Meshes: built-in shapes made here, any file trimesh reads (kept in the mesh cache after its
+first load: shaderplay.meshcache), normalised to unit size.
 
 Every mesh is centred on its bounding box and scaled so the longest side of that box is 2
 (it fits in [-1, 1]^3), gets vertex normals when it has none, and keeps its UVs if it has them.
@@ -12,6 +13,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
+from shaderplay import meshcache
 from shaderplay.errors import MeshError
 from shaderplay.paths import ASSETS_DIR
 
@@ -301,15 +303,32 @@ def load_mesh(path: Path) -> Mesh:
         raise MeshError(f"mesh file {path} does not exist.")
     if path.is_dir():
         raise MeshError(f"mesh path {path} is a directory, not a mesh file.")
+    cacheable = path.suffix.lower() in meshcache.CACHED_SUFFIXES
+    data = None
     try:
         size = path.stat().st_size
-        with open(path, "rb"):
-            pass
+        if cacheable:
+            data = path.read_bytes()
+        else:
+            with open(path, "rb"):
+                pass
     except OSError as e:
         raise MeshError(f"mesh file {path} cannot be read: {e.strerror}.") from None
-    if size == 0:
+    if size == 0 or data == b"":
         raise MeshError(f"mesh file {path} is empty.")
-    import trimesh  # lazy: only when a file is loaded
+    # loaded before (these very bytes): no trimesh import, ~1 s on a 2-core machine
+    key = meshcache.key_for(path, data) if data is not None else None
+    hit = meshcache.load(key) if key is not None else None
+    if hit is not None:
+        return Mesh(path.stem, *hit, source=str(path))
+    mesh = _load_with_trimesh(path)
+    if key is not None:
+        meshcache.save(key, mesh.positions, mesh.normals, mesh.faces, mesh.uvs)
+    return mesh
+
+
+def _load_with_trimesh(path: Path) -> Mesh:
+    import trimesh  # lazy: only when a file is loaded (and not found in the mesh cache)
 
     try:
         loaded = trimesh.load(str(path), process=False, force=None)

@@ -39,12 +39,12 @@ from __future__ import annotations
 import hashlib
 import logging
 import os
-import tempfile
 from collections.abc import Callable, Hashable
 from pathlib import Path
 from typing import Any
 
 import numpy as np
+from shaderplay import diskcache
 
 log = logging.getLogger("shaderplay")
 
@@ -193,10 +193,7 @@ def load(path: Path) -> np.ndarray | None:
         return None
     if not isinstance(arr, np.ndarray):
         return None
-    try:
-        os.utime(path)  # least recently used goes first when the folder is full
-    except OSError:
-        pass
+    diskcache.touch(path)
     return arr
 
 
@@ -204,71 +201,26 @@ def save(path: Path, arr: np.ndarray) -> None:
     """Write atomically; an unwritable cache logs once and is otherwise ignored."""
     global _warned_unwritable
     arr = np.ascontiguousarray(arr)
-    if arr.dtype.kind not in "biuf" or arr.nbytes > limit_bytes():
+    limit = limit_bytes()
+    if arr.dtype.kind not in "biuf" or arr.nbytes > limit:
         return  # not a texture's data (upload reports it), or more than the whole cache
-    tmp: str | None = None
-    try:
-        path.parent.mkdir(parents=True, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-        with os.fdopen(fd, "wb") as f:
-            np.save(f, arr, allow_pickle=False)
-        os.replace(tmp, path)
-        tmp = None
-    except OSError as e:
+    err = diskcache.write_atomic(path, lambda f: np.save(f, arr, allow_pickle=False))
+    if err is not None:
         if not _warned_unwritable:
             _warned_unwritable = True
-            log.warning("texture cache %s not written: %s", path.parent, e.strerror or e)
+            log.warning("texture cache %s not written: %s", path.parent, err.strerror or err)
         return
-    finally:
-        if tmp is not None:
-            try:
-                os.unlink(tmp)
-            except OSError:
-                pass
-    prune()
+    prune(limit)
 
 
 def limit_bytes() -> int:
-    try:
-        mb = float(os.environ.get(LIMIT_ENV, DEFAULT_LIMIT_MB))
-    except ValueError:
-        mb = DEFAULT_LIMIT_MB
-    return int(max(mb, 0.0) * 2**20)
+    return diskcache.limit_bytes(LIMIT_ENV, DEFAULT_LIMIT_MB)
 
 
 def prune(limit: int | None = None) -> None:
     """Drop the least recently used entries until the folder is within ``limit`` bytes (and
     temporary files an interrupted write left over an hour ago)."""
-    import time
-
-    limit = limit_bytes() if limit is None else limit
-    entries = []
-    try:
-        scan = list(os.scandir(cache_dir()))
-    except OSError:
-        return
-    for e in scan:
-        try:
-            st = e.stat()
-        except OSError:  # gone meanwhile (another process pruned it)
-            continue
-        if e.name.endswith(".tmp"):
-            if st.st_mtime < time.time() - 3600:
-                try:
-                    os.unlink(e.path)
-                except OSError:
-                    pass
-        elif e.name.endswith(".npy"):
-            entries.append((st.st_mtime, st.st_size, e.path))
-    total = sum(size for _, size, _ in entries)
-    for _, size, path in sorted(entries):
-        if total <= limit:
-            break
-        try:
-            os.unlink(path)
-        except OSError:
-            pass  # already gone (another process pruning): it no longer counts either
-        total -= size
+    diskcache.prune(cache_dir(), ".npy", limit_bytes() if limit is None else limit)
 
 
 def cached_array(owner: str, key: str, kind: str, version: Hashable, mesh_key: str | None,

@@ -1,0 +1,82 @@
+"""What the on-disk caches (``texcache``: generated textures, ``meshcache``: loaded mesh files)
+share: a size limit from the environment, atomic writes, least-recently-used pruning."""
+
+from __future__ import annotations
+
+import os
+import tempfile
+import time
+from collections.abc import Callable
+from pathlib import Path
+from typing import BinaryIO
+
+
+def limit_bytes(env: str, default_mb: float) -> int:
+    """The limit ``$env`` sets in MiB (``default_mb`` when unset or not a number; 0: off)."""
+    try:
+        mb = float(os.environ.get(env, default_mb))
+    except ValueError:
+        mb = default_mb
+    return int(max(mb, 0.0) * 2**20)
+
+
+def write_atomic(path: Path, write: Callable[[BinaryIO], None]) -> OSError | None:
+    """``write(file)`` into a unique temporary file beside ``path``, then rename it over
+    ``path``; a reader never sees half an entry. Returns the OSError that stopped it, if any."""
+    tmp: str | None = None
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+        with os.fdopen(fd, "wb") as f:
+            write(f)
+        os.replace(tmp, path)
+        tmp = None
+        return None
+    except OSError as e:
+        return e
+    finally:
+        if tmp is not None:
+            try:
+                os.unlink(tmp)
+            except OSError:
+                pass
+
+
+def touch(path: Path) -> None:
+    """Mark an entry as just used (least recently used goes first when the folder is full)."""
+    try:
+        os.utime(path)
+    except OSError:
+        pass
+
+
+def prune(folder: Path, suffix: str, limit: int) -> None:
+    """Drop the least recently used ``*suffix`` entries of ``folder`` until they are within
+    ``limit`` bytes, and temporary files an interrupted write left over an hour ago."""
+    try:
+        scan = list(os.scandir(folder))
+    except OSError:
+        return
+    entries = []
+    for e in scan:
+        try:
+            st = e.stat()
+        except OSError:  # gone meanwhile (another process pruned it)
+            continue
+        if e.name.endswith(".tmp"):
+            if st.st_mtime < time.time() - 3600:
+                try:
+                    os.unlink(e.path)
+                except OSError:
+                    pass
+        elif e.name.endswith(suffix):
+            entries.append((st.st_mtime, st.st_size, e.path))
+    total = sum(size for _, size, _ in entries)
+    for _, size, path in sorted(entries):
+        if total <= limit:
+            break
+        try:
+            os.unlink(path)
+        except OSError:
+            pass  # already gone (another process pruning): it no longer counts either
+        total -= size

@@ -1,0 +1,193 @@
+"""The disk cache of loaded mesh files (shaderplay.meshcache): a process that draws a mesh file
+loaded before reads it back with numpy and does not import trimesh (over a second on a 2-core
+machine).
+
+What a user relies on: the same pixels as a load through trimesh; an edit of the file (even one
+that keeps its size and time stamp) or of an OBJ's material library is seen at once; a broken or
+unwritable cache never breaks a render; a file that fails to load keeps its message."""
+
+from __future__ import annotations
+
+import logging
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+from shaderplay import meshcache, meshes
+from shaderplay.errors import MeshError
+
+ROOT = Path(__file__).resolve().parents[1]
+SPOT = ROOT / "assets" / "meshes" / "spot.obj"
+
+#: a unit quad of two triangles with UVs, and the same without
+QUAD_UV = """v -1 -1 0
+v 1 -1 0
+v 1 1 0
+v -1 1 0
+vt 0 0
+vt 1 0
+vt 1 1
+vt 0 1
+f 1/1 2/2 3/3
+f 1/1 3/3 4/4
+"""
+TETRA = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n"
+
+
+@pytest.fixture
+def cache(tmp_path, monkeypatch):
+    """A private, empty cache folder (XDG_CACHE_HOME) for this test."""
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "xdg"))
+    monkeypatch.delenv(meshcache.LIMIT_ENV, raising=False)
+    return tmp_path / "xdg" / "shaderplay" / "meshes"
+
+
+def _same(a: meshes.Mesh, b: meshes.Mesh) -> bool:
+    return (np.array_equal(a.positions, b.positions) and np.array_equal(a.normals, b.normals)
+            and np.array_equal(a.faces, b.faces) and a.has_uvs == b.has_uvs
+            and (not a.has_uvs or np.array_equal(a.uvs, b.uvs)))
+
+
+def _uncached(path: Path, monkeypatch) -> meshes.Mesh:
+    with monkeypatch.context() as m:
+        m.setenv(meshcache.LIMIT_ENV, "0")
+        return meshes.load_mesh(path)
+
+
+@pytest.mark.parametrize("text", [QUAD_UV, TETRA], ids=["with-uvs", "without-uvs"])
+def test_a_cached_mesh_is_the_mesh_trimesh_loads(cache, tmp_path, monkeypatch, text):
+    path = tmp_path / "m.obj"
+    path.write_text(text)
+    first = meshes.load_mesh(path)
+    assert len(list(cache.glob("*.npz"))) == 1
+    again = meshes.load_mesh(path)
+    assert _same(first, again) and _same(first, _uncached(path, monkeypatch))
+    assert (again.name, again.source, again.has_uvs) == ("m", str(path), text == QUAD_UV)
+
+
+def test_a_second_process_draws_the_same_pixels_without_importing_trimesh(cache, tmp_path):
+    """Two ``shaderplay render --mesh FILE`` processes: the second reads the cache."""
+    mesh = tmp_path / "cow.obj"
+    shutil.copy(SPOT, mesh)
+    outs = []
+    for i in range(2):
+        out = tmp_path / f"{i}.png"
+        r = subprocess.run([sys.executable, "-X", "importtime", "-m", "shaderplay.cli", "render",
+                            "brick", "--mesh", str(mesh), "--size", "48x48", "--msaa", "0",
+                            "--out", str(out)], capture_output=True, text=True,
+                           env={**os.environ, "XDG_CACHE_HOME": str(tmp_path / "xdg")})
+        assert r.returncode == 0, r.stderr
+        imported_trimesh = any(ln.rstrip().endswith("| trimesh") for ln in r.stderr.splitlines())
+        assert imported_trimesh == (i == 0)
+        outs.append(out.read_bytes())
+    from PIL import Image
+    a, b = (np.asarray(Image.open(tmp_path / f"{i}.png")) for i in range(2))
+    assert np.array_equal(a, b) and a.std() > 0
+
+
+def test_an_edit_that_keeps_size_and_time_stamp_is_loaded(cache, tmp_path):
+    path = tmp_path / "m.obj"
+    path.write_text(TETRA)
+    st = path.stat()
+    before = meshes.load_mesh(path)
+    path.write_text(TETRA.replace("v 0 0 1", "v 0 0 2"))  # same length
+    os.utime(path, ns=(st.st_atime_ns, st.st_mtime_ns))
+    assert path.stat().st_size == st.st_size
+    after = meshes.load_mesh(path)
+    assert not np.array_equal(before.positions, after.positions)
+    assert after.positions[:, 2].max() == pytest.approx(1.0)  # normalised: z spans [-1, 1]
+    assert len(list(cache.glob("*.npz"))) == 2
+
+
+def test_an_objs_material_library_is_part_of_the_key(cache, tmp_path):
+    path = tmp_path / "m.obj"
+    data = ("mtllib m.mtl\n" + QUAD_UV).encode()
+    path.write_bytes(data)
+    no_lib = meshcache.key_for(path, data)
+    (tmp_path / "m.mtl").write_text("newmtl a\nKd 1 0 0\n")
+    red = meshcache.key_for(path, data)
+    (tmp_path / "m.mtl").write_text("newmtl a\nKd 0 1 0\n")
+    green = meshcache.key_for(path, data)
+    assert len({no_lib, red, green}) == 3
+    assert meshcache.key_for(path, data) == green  # and stable
+
+
+def test_the_loader_and_the_format_are_part_of_the_key(cache, tmp_path, monkeypatch):
+    path = tmp_path / "m.obj"
+    data = TETRA.encode()
+    key = meshcache.key_for(path, data)
+    monkeypatch.setattr(meshcache, "_loader_digest", "another loader")
+    assert meshcache.key_for(path, data) != key
+    for suffix in (".gltf", ".glb"):  # their buffers/images may be other files: never cached
+        assert meshcache.key_for(tmp_path / f"m{suffix}", data) is None
+
+
+def test_a_corrupt_entry_is_loaded_again_and_rewritten(cache, tmp_path, monkeypatch):
+    path = tmp_path / "m.obj"
+    path.write_text(QUAD_UV)
+    meshes.load_mesh(path)
+    (entry,) = cache.glob("*.npz")
+    good = entry.read_bytes()
+    for bad in (b"", b"not a zip", good[: len(good) // 2]):
+        entry.write_bytes(bad)
+        m = meshes.load_mesh(path)
+        assert _same(m, _uncached(path, monkeypatch))
+        assert entry.read_bytes() == good  # written again
+    # an entry whose arrays do not fit together (faces past the vertices) is not used
+    with np.load(entry) as z:
+        arrays = dict(z)
+    arrays["faces"] = arrays["faces"] + np.uint32(100)
+    np.savez(entry, **arrays)
+    assert _same(meshes.load_mesh(path), _uncached(path, monkeypatch))
+
+
+def test_an_unwritable_cache_only_warns(tmp_path, monkeypatch, caplog):
+    blocker = tmp_path / "xdg"
+    blocker.write_text("a file where the cache folder would go")
+    monkeypatch.setenv("XDG_CACHE_HOME", str(blocker))
+    monkeypatch.setattr(meshcache, "_warned_unwritable", False)
+    path = tmp_path / "m.obj"
+    path.write_text(TETRA)
+    with caplog.at_level(logging.WARNING, logger="shaderplay"):
+        for _ in range(3):
+            assert meshes.load_mesh(path).face_count == 4
+    warnings = [r for r in caplog.records if "mesh cache" in r.getMessage()]
+    assert len(warnings) == 1 and "not written" in warnings[0].getMessage()
+
+
+def test_off_and_the_size_limit(cache, tmp_path, monkeypatch):
+    path = tmp_path / "m.obj"
+    path.write_text(TETRA)
+    monkeypatch.setenv(meshcache.LIMIT_ENV, "0")
+    meshes.load_mesh(path)
+    assert not cache.exists() or not list(cache.glob("*.npz"))
+    # a limit of two and a half entries: the least recently used ones go
+    monkeypatch.delenv(meshcache.LIMIT_ENV)
+    meshes.load_mesh(path)
+    (entry,) = cache.glob("*.npz")
+    limit_mb = 2.5 * entry.stat().st_size / 2**20
+    monkeypatch.setenv(meshcache.LIMIT_ENV, repr(limit_mb))
+    for i in range(4):
+        p = tmp_path / f"t{i}.obj"
+        p.write_text(TETRA.replace("v 1 0 0", f"v {i + 1} 0 0"))
+        meshes.load_mesh(p)
+    left = sorted(cache.glob("*.npz"), key=lambda e: e.stat().st_mtime_ns)
+    assert len(left) == 2 and sum(e.stat().st_size for e in left) <= limit_mb * 2**20
+    newest = meshcache._entry(meshcache.key_for(p, p.read_bytes()))
+    assert newest in left
+
+
+def test_a_file_that_fails_to_load_is_not_cached(cache, tmp_path):
+    path = tmp_path / "broken.obj"
+    path.write_text("v 0 0 0\nv 1 0 0\n")  # points, no faces
+    messages = []
+    for _ in range(2):
+        with pytest.raises(MeshError) as e:
+            meshes.load_mesh(path)
+        messages.append(str(e.value))
+    assert messages[0] == messages[1] and "broken.obj" in messages[0]
+    assert not cache.exists() or not list(cache.glob("*.npz"))
