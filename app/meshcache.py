@@ -83,11 +83,13 @@ def key_for(path: Path, data: bytes) -> str | None:
         h.update(data)
         if path.suffix.lower() == ".obj":
             for m in _MTLLIB_RE.finditer(data):
-                lib = path.parent / m.group(1).decode("utf-8", "replace")
-                try:
-                    h.update(b"mtllib " + lib.read_bytes())
-                except OSError:
-                    h.update(b"mtllib missing")
+                rest = m.group(1).decode("utf-8", "replace")
+                # one name with spaces, or several names: each reading counts
+                for name in dict.fromkeys([rest, *rest.split()]):
+                    try:
+                        h.update(b"mtllib " + (path.parent / name).read_bytes())
+                    except OSError:
+                        h.update(b"mtllib missing")
         return h.hexdigest()
     except (OSError, ValueError):
         return None

@@ -114,6 +114,12 @@ def test_an_objs_material_library_is_part_of_the_key(cache, tmp_path):
     green = meshcache.key_for(path, data)
     assert len({no_lib, red, green}) == 3
     assert meshcache.key_for(path, data) == green  # and stable
+    # several libraries on one line: an edit of the second one counts too
+    data2 = ("mtllib m.mtl other.mtl\n" + QUAD_UV).encode()
+    (tmp_path / "other.mtl").write_text("newmtl b\nKd 0 0 1\n")
+    blue = meshcache.key_for(path, data2)
+    (tmp_path / "other.mtl").write_text("newmtl b\nKd 1 1 0\n")
+    assert meshcache.key_for(path, data2) != blue
 
 
 def test_the_loader_and_the_format_are_part_of_the_key(cache, tmp_path, monkeypatch):
