@@ -7,8 +7,12 @@ Cold: each run uses a fresh, empty Mesa shader cache (MESA_SHADER_CACHE_DIR), so
 cold; warm: a shader cache filled by earlier runs (the normal case after the first start).
 Python bytecode is cached in both (a private PYTHONPYCACHEPREFIX filled by unmeasured runs, as
 for an installed app after its first start; PYTHONDONTWRITEBYTECODE in the environment would
-otherwise make every run compile shaderplay's sources, ~0.2 s). Then where the time of one
-warm ``render brick`` goes: ``-X importtime`` per top-level import, and the rest.
+otherwise make every run compile shaderplay's sources, ~0.2 s), and so is shaderplay's own
+disk cache (a private XDG_CACHE_HOME, filled the same way: the mesh cache and the texture cache).
+The rows with ``--mesh spot`` draw the shipped mesh file, once read back from the mesh cache and
+once with the cache off (``SHADERPLAY_MESH_CACHE_MB=0``: trimesh loads the file, as before the
+cache). Then where the time of one warm ``render brick`` goes: ``-X importtime`` per top-level
+import, and the rest.
 """
 
 from __future__ import annotations
@@ -28,12 +32,18 @@ HERE = Path(__file__).resolve().parent
 PYC = tempfile.mkdtemp(prefix="shaderplay-bench-pyc-")
 ENV = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
 ENV["PYTHONPYCACHEPREFIX"] = PYC
+ENV["XDG_CACHE_HOME"] = tempfile.mkdtemp(prefix="shaderplay-bench-xdg-")
 
 
 def timed(cmd: list[str], cache: str | None = None) -> float:
-    """Wall time of one process; a fresh empty shader cache unless ``cache`` is given."""
+    """Wall time of one process; a fresh empty shader cache unless ``cache`` is given. A leading
+    ``NAME=VALUE`` item of ``cmd`` is set in its environment."""
+    extra = {}
+    while cmd and "=" in cmd[0] and not cmd[0].startswith(("/", "-")):
+        name, value = cmd[0].split("=", 1)
+        extra[name], cmd = value, cmd[1:]
     with tempfile.TemporaryDirectory() as fresh:
-        env = {**ENV, "MESA_SHADER_CACHE_DIR": cache or fresh}
+        env = {**ENV, "MESA_SHADER_CACHE_DIR": cache or fresh, **extra}
         t0 = time.perf_counter()
         subprocess.run(cmd, check=True, env=env, stdout=subprocess.DEVNULL)
         return time.perf_counter() - t0
@@ -50,6 +60,11 @@ def main() -> None:
                                               "--out", str(out)],
         "shaderplay render gloss (512x512)": [sys.executable, "-m", "shaderplay.cli", "render", "gloss",
                                               "--out", str(out)],
+        "render brick --mesh spot (mesh cache)": [sys.executable, "-m", "shaderplay.cli", "render",
+                                                  "brick", "--mesh", "spot", "--out", str(out)],
+        "render brick --mesh spot (mesh cache off)": [
+            "SHADERPLAY_MESH_CACHE_MB=0", sys.executable, "-m", "shaderplay.cli", "render", "brick",
+            "--mesh", "spot", "--out", str(out)],
     }
     for cmd in cases.values():  # warm the OS file cache, not the shader cache
         timed(cmd)
