@@ -14,7 +14,7 @@ from pathlib import Path
 
 import numpy as np
 from shaderplay import meshcache
-from shaderplay.errors import MeshError
+from shaderplay.errors import MeshError, interrupt_count, reraise_swallowed_interrupt
 from shaderplay.paths import ASSETS_DIR
 
 MESH_SUFFIXES = (".obj", ".ply", ".stl", ".off", ".glb", ".gltf")
@@ -62,10 +62,12 @@ class Mesh:
 
 def _finish(name: str, positions, faces, normals=None, uvs=None, source="built-in",
             normalise=True) -> Mesh:
-    p = np.ascontiguousarray(positions, dtype=np.float32)
     f = np.ascontiguousarray(faces, dtype=np.uint32)
-    if normalise:
-        p = normalise_positions(p)
+    if normalise:  # centred and scaled in float64 first: a model far from the origin (world or
+        # CAD coordinates: float32 steps are 1/16 near 1e6) keeps its detail
+        p = np.ascontiguousarray(normalise_positions(np.asarray(positions, dtype=np.float64)))
+    else:
+        p = np.ascontiguousarray(positions, dtype=np.float32)
     n = (np.ascontiguousarray(normals, dtype=np.float32) if normals is not None
          else vertex_normals(p, f))
     uv = np.ascontiguousarray(uvs, dtype=np.float32) if uvs is not None else None
@@ -328,13 +330,18 @@ def load_mesh(path: Path) -> Mesh:
 
 
 def _load_with_trimesh(path: Path) -> Mesh:
+    before = interrupt_count()
     import trimesh  # lazy: only when a file is loaded (and not found in the mesh cache)
 
     try:
         loaded = trimesh.load(str(path), process=False, force=None)
     except Exception as e:  # trimesh raises many types for corrupt files
+        reraise_swallowed_interrupt(before)
         raise MeshError(f"mesh file {path} could not be read as a mesh: {e}".rstrip(".") + ".") \
             from None
+    # trimesh imports its optional dependencies under `except BaseException`: a Ctrl+C there
+    # is caught and forgotten (the render went on to the end and exited 0)
+    reraise_swallowed_interrupt(before)
     if isinstance(loaded, trimesh.Scene):
         geoms = [g for g in loaded.dump() if isinstance(g, trimesh.Trimesh)] \
             if hasattr(loaded, "dump") else []
@@ -365,4 +372,7 @@ def _load_with_trimesh(path: Path) -> Mesh:
         vn = np.asarray(loaded.vertex_normals, dtype=np.float64)
         if vn.shape == v.shape and np.isfinite(vn).all() and (np.abs(vn).sum(1) > 0).all():
             normals = vn / np.linalg.norm(vn, axis=1, keepdims=True)
-    return _finish(path.stem, v, f, normals=normals, uvs=uvs, source=str(path))
+    try:
+        return _finish(path.stem, v, f, normals=normals, uvs=uvs, source=str(path))
+    except MeshError as e:  # zero size: say which file
+        raise MeshError(f"mesh file {path}: {e}") from None

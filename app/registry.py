@@ -22,7 +22,12 @@ from pathlib import Path
 from typing import Any
 
 from shaderplay.effect import Effect
-from shaderplay.errors import EffectError, UserError
+from shaderplay.errors import (  # noqa: F401  (interrupt_count: re-exported)
+    INTERRUPTS,
+    EffectError,
+    UserError,
+    interrupt_count,
+)
 from shaderplay.paths import EFFECTS_DIR
 
 BUILTIN_DIR = EFFECTS_DIR
@@ -255,9 +260,9 @@ def load_effect_class(name: str, folder: Path, class_name: str | None = None) ->
 
 
 # --- plugin code runs guarded ------------------------------------------------------------------
-#: how many times the user pressed Ctrl+C (counted by the handler install_interrupt_counter
-#: puts in place): a KeyboardInterrupt raised while the count did not move was raised by code
-_INTERRUPTS = [0]
+#: the Ctrl+C count (shaderplay.errors.INTERRUPTS, the same list): a KeyboardInterrupt raised
+#: while the count did not move was raised by code
+_INTERRUPTS = INTERRUPTS
 
 
 def install_interrupt_counter() -> None:
@@ -273,10 +278,6 @@ def install_interrupt_counter() -> None:
             signal.signal(signal.SIGINT, on_sigint)
     except ValueError:  # not the main thread
         pass
-
-
-def interrupt_count() -> int:
-    return _INTERRUPTS[0]
 
 
 def is_user_interrupt(err: BaseException, interrupts_before: int) -> bool:

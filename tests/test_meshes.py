@@ -71,8 +71,61 @@ def test_bad_mesh_files(tmp_path, content, needle):
     p = tmp_path / "bad.obj"
     if content is not None:
         p.write_bytes(content)
-    with pytest.raises(MeshError, match=needle):
+    with pytest.raises(MeshError, match=needle) as e:
         load_mesh(p)
+    assert "bad.obj" in str(e.value)  # every message names the file
+
+
+def _obj(path, positions, faces) -> None:
+    path.write_text("".join(f"v {float(x)!r} {float(y)!r} {float(z)!r}\n" for x, y, z in positions)
+                    + "".join(f"f {a + 1} {b + 1} {c + 1}\n" for a, b, c in faces))
+
+
+@pytest.mark.parametrize("offset", [1e6, -3e7, 1e39])
+def test_a_model_far_from_the_origin_keeps_its_detail(tmp_path, offset):
+    """Centred and scaled in float64 before the cast to float32: a sphere at 1e6 (world or CAD
+    coordinates) was quantised to 1/16 units first and drew as a lumpy ball; at 1e39 (finite in
+    float64) the cast overflowed and the file was called "zero size"."""
+    import warnings
+
+    s = get_mesh("sphere")
+    unit = s.positions.astype(np.float64) * 0.5  # radius 0.5 ...
+    for name, shift in (("near", 0.0), ("far", offset)):
+        scale = abs(offset) / 1e6 if abs(offset) > 1e30 else 1.0
+        _obj(tmp_path / f"{name}.obj", unit * scale + shift, s.faces)
+    near = load_mesh(tmp_path / "near.obj")
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # no numpy overflow warning on the way
+        far = load_mesh(tmp_path / "far.obj")
+    np.testing.assert_allclose(far.positions, near.positions, atol=2e-6)
+    np.testing.assert_allclose(far.normals, near.normals, atol=1e-5)
+
+
+def test_a_ctrl_c_that_trimesh_swallows_still_stops_the_load(tmp_path, monkeypatch):
+    """trimesh imports its optional dependencies under ``except BaseException``: a Ctrl+C
+    pressed then was caught there, and the render went on to the end and exited 0. The press
+    is counted (the CLI's SIGINT handler), so the load raises KeyboardInterrupt after all."""
+    import trimesh
+    from shaderplay import errors, meshcache
+
+    monkeypatch.setenv(meshcache.LIMIT_ENV, "0")  # through trimesh, not the mesh cache
+    real_load = trimesh.load
+
+    def load_and_swallow_a_press(*a, **k):
+        errors.INTERRUPTS[0] += 1  # what the handler does on SIGINT ...
+        try:
+            raise KeyboardInterrupt
+        except BaseException:  # ... and what trimesh's optional imports do with it
+            pass
+        return real_load(*a, **k)
+
+    monkeypatch.setattr(trimesh, "load", load_and_swallow_a_press)
+    p = tmp_path / "t.obj"
+    _obj(p, [(0, 0, 0), (1, 0, 0), (0, 1, 0)], [(0, 1, 2)])
+    with pytest.raises(KeyboardInterrupt):
+        load_mesh(p)
+    monkeypatch.setattr(trimesh, "load", real_load)
+    assert load_mesh(p).face_count == 1  # without a press: loads
 
 
 def test_corrupt_binary_and_unknown_names(tmp_path):
