@@ -126,9 +126,9 @@ def plan(args: Any, registry: Any, size: tuple[int, int]) -> tuple[list[EffectEn
             for preset in e.presets:
                 values = resolve_values(registry, e.name, [], None if preset == DEFAULTS
                                         else preset)
-                req = RenderRequest(e.name, values, mesh, None, size, 0.0)
+                req = RenderRequest(e.name, values, mesh, None, size, 0.0, 4)
                 meta = render_metadata(e.name, "" if preset == DEFAULTS else preset, mesh,
-                                       0.0, e.schema, values, size)
+                                       0.0, e.schema, values, size, msaa=req.msaa)
                 stem = _safe(preset if preset != DEFAULTS else "defaults")
                 if len(e.meshes) > 1 or args.mesh:
                     stem += "--" + _safe(Path(mesh).stem)

@@ -258,7 +258,7 @@ def plan(args: Any, registry: Any) -> SweepPlan:
         scene = Scene(camera=Camera.parse(camera)) if camera else None
         req = RenderRequest(args.effect, vals, args.mesh, scene, size, float(args.time), msaa)
         meta = render_metadata(args.effect, args.preset, mesh, float(args.time), schema, vals,
-                               size, scene)
+                               size, scene, msaa)
         meta["shaderplay:sweep-cell"] = f"row {r} col {c}"
         path = keep / f"{args.effect}-r{r:03d}-c{c:03d}.png" if keep else None
         jobs.append(Job(req, meta, path, request_key(req, schema, src, camera)))
@@ -311,7 +311,7 @@ def sheet_metadata(sp: SweepPlan, layout: Any) -> dict[str, str]:
 
     scene = Scene(camera=Camera.parse(sp.camera)) if sp.camera else None
     meta = render_metadata(sp.effect, sp.preset, sp.mesh, sp.time, sp.schema, sp.grid.base,
-                           sp.size, scene)
+                           sp.size, scene, sp.jobs[0].request.msaa if sp.jobs else None)
     meta["shaderplay:sweep"] = json.dumps({
         "axes": [{"param": a.param.id, "spacing": a.spacing, "values": a.labels}
                  for a in sp.grid.axes],

@@ -71,6 +71,21 @@ def test_sweep_images_equal_single_render_processes(swept, tmp_path):
     assert np.array_equal(pixels(keep / "brick-r001-c001.png"), pixels(single))
 
 
+def test_a_kept_image_renders_again_from_its_metadata_at_its_msaa(tmp_path):
+    """``render --from`` a kept image of a ``--msaa 0`` sweep: the same pixels (the kept PNGs
+    did not record their MSAA, so --from drew them at the default 4x: up to 91/255 off)."""
+    keep = tmp_path / "keep"
+    assert main(["sweep", "brick", "--param", "specular=0:1:2", "--size", "32x32", "--msaa", "0",
+                 "--keep", str(keep), "--out", str(tmp_path / "sheet.png")]) == 0
+    kept = keep / "brick-r000-c001.png"
+    assert Image.open(kept).text["shaderplay:msaa"] == "0"
+    assert Image.open(tmp_path / "sheet.png").text["shaderplay:msaa"] == "0"
+    again = tmp_path / "again.png"
+    r = sp("render", "--from", str(kept), "--out", str(again))
+    assert r.returncode == 0, r.stderr
+    assert np.array_equal(pixels(kept), pixels(again))
+
+
 def test_every_kept_image_and_sheet_tile_equals_a_render_call(swept, tmp_path):
     out, keep = swept
     sheet = pixels(out)
