@@ -65,7 +65,7 @@ def add_arguments(p: Any) -> None:
                    help="also write the overview sheet here (the README's docs/gallery.png)")
     p.add_argument("--effects-dir", action="append", default=[], type=Path, metavar="DIR",
                    help="extra folder of effect plugins (repeatable)")
-    add_batch_arguments(p)
+    add_batch_arguments(p, parts_into="--out DIR")
 
 
 def _safe(name: str) -> str:

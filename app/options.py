@@ -92,3 +92,18 @@ def parse_jobs(n: int | None) -> int:
     if n < 1 or n > 256:
         raise UserError(f"--jobs {n}: the number of processes must be between 1 and 256.")
     return n
+
+
+def parse_time(text: str) -> float:
+    """``--time SECONDS``: a finite number (argparse type; NaN or infinity drew empty or
+    broken frames with exit 0)."""
+    import argparse
+    import math
+
+    try:
+        t = float(text)
+    except ValueError:
+        t = math.nan
+    if not math.isfinite(t):
+        raise argparse.ArgumentTypeError(f"{text!r} is not a finite number of seconds")
+    return t

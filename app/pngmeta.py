@@ -12,6 +12,7 @@ light and background, exactly).
 from __future__ import annotations
 
 import json
+import math
 from pathlib import Path
 from typing import Any
 
@@ -58,6 +59,13 @@ def scene_from_json(text: str) -> Scene:
                  near=float(c["near"]), far=float(c["far"]))
     light = Light(direction=tuple(float(x) for x in lt["direction"]),
                   color=tuple(float(x) for x in lt["color"]), ambient=float(lt["ambient"]))
+    numbers = [cam.yaw, cam.pitch, cam.distance, *cam.target, cam.fov, cam.near, cam.far,
+               *light.direction, *light.color, light.ambient]
+    if not all(math.isfinite(x) for x in numbers):
+        raise ValueError("a camera or light value is not a finite number")
+    if not (0 < cam.fov < 180 and 0 < cam.near < cam.far and cam.distance > 0):
+        raise ValueError(f"camera fov {cam.fov:g} (0..180 degrees), near {cam.near:g} and far "
+                         f"{cam.far:g} (0 < near < far), distance {cam.distance:g} (> 0)")
     return Scene(camera=cam, light=light, background=tuple(float(x) for x in d["background"]),
                  headlight=bool(d["headlight"]))
 
@@ -133,7 +141,9 @@ def request_from_png(path: Path, registry: Any,
     try:
         time_s = float(meta.get("time", "0"))
     except ValueError:
-        raise UserError(f"--from {path}: its time {meta['time']!r} is not a number.") from None
+        time_s = math.nan
+    if not math.isfinite(time_s):
+        raise UserError(f"--from {path}: its time {meta['time']!r} is not a finite number.")
     req = RenderRequest(effect, values, meta.get("mesh") or None, scene,
                         parse_size(meta["size"]), time_s,
                         parse_msaa(meta["msaa"]) if "msaa" in meta else None)

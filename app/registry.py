@@ -127,7 +127,8 @@ def discover(extra_dirs: list[Path] | None = None, entry_points: bool = True,
         d = Path(d).expanduser()
         origin = f"--effects-dir {d}" if d in (extra_dirs or []) else f"${ENV_PATH}"
         if not d.is_dir():
-            reg.problems.append(f"effects folder {d} ({origin}) does not exist.")
+            reg.problems.append(f"effects folder {d} ({origin}) "
+                                + ("is a file, not a folder." if d.exists() else "does not exist."))
             continue
         if (d / "effect.py").is_file():  # a single effect's folder
             reg.add(PluginEntry(d.resolve().name, d.resolve(), origin))

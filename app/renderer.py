@@ -439,7 +439,7 @@ class Frame:
         self.model = scene.model
         self.view = scene.camera.view()
         self.proj = scene.camera.projection(aspect)
-        self.near, self.far = float(scene.camera.near), float(scene.camera.far)
+        self.near, self.far = float(scene.camera.near), float(scene.camera.far_plane())
         self.eye_world = scene.camera.eye()
         self._std = self._standard_uniforms()
         self._param_uniforms = runtime.schema.uniforms(values)

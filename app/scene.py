@@ -99,8 +99,14 @@ class Camera:
     def view(self) -> np.ndarray:
         return look_at(self.eye(), np.asarray(self.target, dtype=np.float64))
 
+    def far_plane(self) -> float:
+        """``far``, or further when the camera is so far back that the mesh (normalised to
+        [-1, 1]^3 around a target within reach) would lie past it: ``--camera 30,20,101`` with a
+        fixed far plane of 100 drew nothing."""
+        return max(self.far, self.distance + 2.0 + float(np.linalg.norm(self.target)))
+
     def projection(self, aspect: float) -> np.ndarray:
-        return perspective(self.fov, aspect, self.near, self.far)
+        return perspective(self.fov, aspect, self.near, self.far_plane())
 
     # interactive controls (used by the window)
     def orbit(self, dyaw: float, dpitch: float) -> None:

@@ -194,10 +194,10 @@ def add_arguments(p: Any) -> None:
     add_batch_arguments(p)
 
 
-def add_batch_arguments(p: Any) -> None:
-    """--shard and --jobs (sweep and gallery)."""
+def add_batch_arguments(p: Any, parts_into: str = "--keep DIR") -> None:
+    """--shard and --jobs (sweep: the parts go into --keep DIR; gallery: into --out DIR)."""
     p.add_argument("--shard", metavar="I/N",
-                   help="render only the I-th of N disjoint parts (1 <= I <= N) into --keep DIR; "
+                   help=f"render only the I-th of N disjoint parts (1 <= I <= N) into {parts_into}; "
                         "a run without --shard then assembles the sheet from them")
     p.add_argument("--jobs", "-j", type=int, metavar="N",
                    help="split the work over N local processes")

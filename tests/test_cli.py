@@ -81,12 +81,54 @@ def test_preset_then_param_override(tmp_path):
     (["render", "brick", "--out", "x.jpg"], "must end in .png"),
     (["render", "brick", "--size", "big"], "is not WxH"),
     (["render", "brick", "--camera", "1,2"], "is not YAW,PITCH,DIST"),
+    (["render", "brick", "--time", "nan"], "'nan' is not a finite number of seconds"),
+    (["render", "brick", "--time", "inf"], "'inf' is not a finite number of seconds"),
+    (["sweep", "brick", "--time", "nan", "-p", "specular=0:1:2"], "not a finite number"),
+    (["watch", "brick", "--time=-inf"], "'-inf' is not a finite number"),
 ])
 def test_bad_input_gets_one_message_and_exit_2(args, needle):
     r = sp(*args)
     assert r.returncode == 2
     assert needle in r.stderr
     assert "Traceback" not in r.stderr
+
+
+def test_a_camera_past_the_old_far_plane_still_sees_the_mesh(tmp_path):
+    """The far plane follows the camera back: at distance 150 (allowed up to 1000) the unit
+    sphere covers the disc of its analytic image radius, not nothing (a fixed far plane at
+    100 clipped every distance over ~99 to an empty frame)."""
+    import math
+
+    out = tmp_path / "far.png"
+    r = sp("render", "brick", "--camera", "30,20,150", "--size", "512x512", "--msaa", "0",
+           "--out", str(out))
+    assert r.returncode == 0, r.stderr
+    a = np.asarray(Image.open(out).convert("RGB")).astype(int)
+    covered = int((np.abs(a - a[0, 0]).sum(2) > 0).sum())
+    radius = math.tan(math.asin(1 / 150)) / math.tan(math.radians(20)) * 256  # 4.7 px
+    assert abs(covered - math.pi * radius**2) < 0.3 * math.pi * radius**2, covered
+
+
+def test_a_png_with_broken_camera_or_time_metadata_is_one_message(tmp_path):
+    """--from a PNG whose scene says fov 0 / near 0 / far 0, or whose time is nan: exit 2 naming
+    the PNG and the value (before: "render raised ZeroDivisionError", or an empty frame)."""
+    from PIL.PngImagePlugin import PngInfo
+
+    good = tmp_path / "good.png"
+    assert sp("render", "brick", "--size", "16x16", "--out", str(good)).returncode == 0
+    text = Image.open(good).text
+    scene = json.loads(text["shaderplay:scene"])
+    scene["camera"].update(fov=0, near=0, far=0)
+    for key, value, needle in (("shaderplay:scene", json.dumps(scene), "camera fov 0"),
+                               ("shaderplay:time", "nan", "its time 'nan' is not a finite")):
+        bad = tmp_path / "bad.png"
+        info = PngInfo()
+        for k, v in {**text, key: value}.items():
+            info.add_text(k, v)
+        Image.open(good).save(bad, pnginfo=info)
+        r = sp("render", "--from", str(bad), "--out", str(tmp_path / "o.png"))
+        assert r.returncode == 2 and needle in r.stderr and "bad.png" in r.stderr, r.stderr
+        assert "Traceback" not in r.stderr and "ZeroDivision" not in r.stderr
 
 
 def test_bad_files(tmp_path):

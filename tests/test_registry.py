@@ -96,3 +96,11 @@ def test_broken_plugin_renders_nothing_but_others_render(session, tmp_path):
     with pytest.raises(ShaderError, match=r"brick\.frag:3:"):
         s.render_array("badglsl", size=(32, 32))
     assert s.render_array("brick", size=(32, 32)).max() > 0
+
+
+def test_an_effects_dir_that_is_a_file_says_so(tmp_path):
+    f = tmp_path / "notes.txt"
+    f.write_text("not a folder")
+    reg = discover([f], entry_points=False)
+    assert any("notes.txt" in p and "is a file, not a folder" in p for p in reg.problems)
+    assert "brick" in reg.names()
