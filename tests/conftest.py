@@ -52,8 +52,8 @@ def pytest_runtest_makereport(item, call):
     outcome = yield
     rep = outcome.get_result()
     if rep.when == "call" and rep.duration > SLOW_TEST_S:
-        doc = (getattr(getattr(item, "obj", None), "__doc__", None) or "").lower()
-        if "slow on purpose" not in doc:
+        doc = " ".join((getattr(getattr(item, "obj", None), "__doc__", None) or "").split())
+        if "slow on purpose" not in doc.lower():  # also when the words wrap onto a new line
             # user_properties travel from pytest-xdist's workers to the summary
             rep.user_properties.append(("slow_without_reason", rep.duration))
 

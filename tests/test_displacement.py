@@ -126,6 +126,9 @@ def test_sine_plane_depth_matches_cpu_ray_march(session) -> None:
 
 
 def test_depth_error_shrinks_with_refinement(session) -> None:
+    """Slow on purpose (5-8 s on a 2-core machine): three compile-time variants of the ray
+    march (refine 0, 2, 5), each JIT-compiled, and the CPU's exact march of every pixel for
+    each; the point is how the error falls from one to the next."""
     worst, mean = [], []
     for refine in (0, 2, 5):
         err, step, _, _ = depth_errors(session, refine)
