@@ -23,10 +23,18 @@ from shaderplay.options import (  # noqa: F401
 )
 
 
+def _preset_arg(text: str) -> str:
+    if not text.strip():
+        raise argparse.ArgumentTypeError("is empty: give a preset name of the effect or a path "
+                                         "to a preset .json")
+    return text
+
+
 def _add_scene_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--param", "-p", action="append", default=[], metavar="ID=VALUE",
                    help="set a parameter, e.g. brick_size=0.3,0.15 or brick_color=#ff4d33")
-    p.add_argument("--preset", help="a preset name of the effect, or a path to a preset .json")
+    p.add_argument("--preset", type=_preset_arg,
+                   help="a preset name of the effect, or a path to a preset .json")
     p.add_argument("--mesh", help="built-in mesh (sphere, torus, cube, plane, spot) or a mesh file")
     p.add_argument("--effects-dir", action="append", default=[], type=Path, metavar="DIR",
                    help="extra folder of effect plugins (repeatable)")

@@ -93,11 +93,11 @@ def read_preset(path: Path, effect: str, schema: Schema) -> dict[str, Any]:
     data = parse_preset_json(text, path)
     if not isinstance(data, dict) or not isinstance(data.get("values", {}), dict):
         raise PresetError(f"preset file {path} must be a JSON object with a \"values\" object.")
-    if data.get("effect") not in (None, effect):
+    if data.get("effect") not in (None, effect) and not _shipped_with(path, effect):
         raise PresetError(f"preset file {path} is for effect '{data.get('effect')}', "
                           f"not '{effect}'.")
     version = data.get("schema", SCHEMA_VERSION)
-    if version != SCHEMA_VERSION:
+    if type(version) is not int or version != SCHEMA_VERSION:  # true == 1 is not a version
         raise PresetError(f"preset file {path} has schema version {version!r}; this shaderplay "
                           f"reads version {SCHEMA_VERSION}.")
     values = data.get("values", {})
@@ -116,6 +116,17 @@ def read_preset(path: Path, effect: str, schema: Schema) -> dict[str, Any]:
                           "; ".join(p.rstrip(".") for p in problems) +
                           f". The parameters of '{effect}' are: {', '.join(schema.params)}.")
     return out
+
+
+def _shipped_with(path: Path, effect: str) -> bool:
+    """The preset lies in the ``presets/`` folder of the effect's own folder: a copied effect
+    (``cp -r effects/brick fx/brick2``) keeps its presets, which still say ``"effect":
+    "brick"``; their values are checked against the copy's parameters all the same."""
+    try:
+        d = Path(path).resolve().parent
+    except (OSError, RuntimeError):
+        return False
+    return d.name == "presets" and d.parent.name == effect and (d.parent / "effect.py").is_file()
 
 
 #: deepest nesting of arrays/objects a preset may have (a real one has 3: {values: {id: [..]}})

@@ -191,3 +191,43 @@ def test_stale_temporaries_of_dead_writers_go_live_ones_stay(tmp_path):
     os.utime(old, (1, 1))  # older than an hour: stale even though the pid is alive
     assert sorted(remove_stale_temporaries(tmp_path)) == sorted([stale, old])
     assert live.exists() and other.exists()
+
+
+def _cli(*args: str) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "shaderplay.cli", *args], capture_output=True,
+                          text=True, timeout=120)
+
+
+def test_a_copied_effect_keeps_its_presets_and_others_are_still_refused(tmp_path):
+    """``cp -r effects/brick fx/brick2``: the copy's shipped presets say "effect": "brick" and
+    every one of them failed ("is for effect 'brick', not 'brick2'"). A preset in the effect's
+    own presets/ folder is its own; one from anywhere else must still name the effect."""
+    import shutil
+
+    root = Path(__file__).resolve().parents[1]
+    shutil.copytree(root / "effects" / "brick", tmp_path / "fx" / "brick2")
+    out = tmp_path / "a.png"
+    r = _cli("render", "brick2", "--effects-dir", str(tmp_path / "fx"), "--preset", "fine-grey",
+             "--size", "16x16", "--out", str(out))
+    assert r.returncode == 0, r.stderr
+    ref = _cli("render", "brick", "--preset", "fine-grey", "--size", "16x16",
+               "--out", str(tmp_path / "b.png"))
+    assert ref.returncode == 0, ref.stderr
+    from PIL import Image
+    assert Image.open(out).tobytes() == Image.open(tmp_path / "b.png").tobytes()
+    elsewhere = tmp_path / "mine.json"
+    shutil.copy(root / "effects" / "brick" / "presets" / "fine-grey.json", elsewhere)
+    r = _cli("render", "brick2", "--effects-dir", str(tmp_path / "fx"), "--preset",
+             str(elsewhere), "--size", "16x16", "--out", str(out))
+    assert r.returncode == 2 and "is for effect 'brick', not 'brick2'" in r.stderr
+
+
+def test_schema_true_and_an_empty_preset_name_are_refused(tmp_path):
+    p = tmp_path / "p.json"
+    p.write_text(json.dumps({"effect": "brick", "schema": True, "values": {}}))
+    r = _cli("render", "brick", "--preset", str(p), "--size", "8x8", "--out",
+             str(tmp_path / "o.png"))
+    assert r.returncode == 2 and "schema version True" in r.stderr, r.stderr
+    r = _cli("render", "brick", "--preset", "", "--size", "8x8", "--out", str(tmp_path / "o.png"))
+    assert r.returncode == 2 and "--preset" in r.stderr and "is empty" in r.stderr, r.stderr
+    assert not (tmp_path / "o.png").exists()
