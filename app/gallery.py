@@ -118,14 +118,27 @@ def plan(args: Any, registry: Any, size: tuple[int, int]) -> tuple[list[EffectEn
     from shaderplay.paths import GLSL_DIR
     from shaderplay.pngmeta import render_metadata
 
-    effects = collect(args, registry)
+    effects = []
     items = []
-    for e in effects:
+    for e in collect(args, registry):
+        resolved = {}
+        for preset in e.presets:  # a broken preset is skipped, named; the others are drawn
+            try:
+                resolved[preset] = resolve_values(registry, e.name, [], None if preset == DEFAULTS
+                                                  else preset)
+            except UserError as err:
+                print(f"warning: gallery skips preset '{preset}' of '{e.name}': "
+                      f"{str(err).splitlines()[0]}", file=sys.stderr)
+        if not resolved:
+            print(f"warning: gallery skips '{e.name}': none of its presets can be read",
+                  file=sys.stderr)
+            continue
+        e.presets = list(resolved)
+        effects.append(e)
         src = source_hash([registry.entry(e.name).folder, GLSL_DIR])
         for mesh in e.meshes:
             for preset in e.presets:
-                values = resolve_values(registry, e.name, [], None if preset == DEFAULTS
-                                        else preset)
+                values = dict(resolved[preset])
                 req = RenderRequest(e.name, values, mesh, None, size, 0.0, 4)
                 meta = render_metadata(e.name, "" if preset == DEFAULTS else preset, mesh,
                                        0.0, e.schema, values, size, msaa=req.msaa)

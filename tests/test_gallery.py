@@ -108,3 +108,22 @@ def test_jobs_gives_the_same_gallery(tmp_path):
     for p in sorted(b.rglob("*.png")):
         q = a / p.relative_to(b)
         assert np.array_equal(np.asarray(Image.open(q)), np.asarray(Image.open(p))), p
+
+
+def test_a_broken_preset_is_skipped_and_named_and_the_rest_is_drawn(tmp_path, capsys):
+    """One bad preset file among an effect's presets cost the whole gallery (exit 2, nothing
+    written): now it is named on stderr and every other image is made."""
+    import shutil
+
+    root = Path(__file__).resolve().parents[1]
+    fx = tmp_path / "fx"
+    shutil.copytree(root / "effects" / "brick", fx / "brick2")
+    presets = sorted(p.stem for p in (fx / "brick2" / "presets").glob("*.json"))
+    (fx / "brick2" / "presets" / "zz-broken.json").write_text('{"values": {"nope": 1}}')
+    out = tmp_path / "g"
+    assert main(["gallery", "--effect", "brick2", "--effects-dir", str(fx), "--size", "16x16",
+                 "--out", str(out)]) == 0
+    err = capsys.readouterr().err
+    assert "gallery skips preset 'zz-broken' of 'brick2'" in err and "nope" in err
+    made = sorted(p.stem for p in (out / "brick2").glob("*.png"))
+    assert made == sorted(presets) and "zz-broken" not in (out / "index.html").read_text()
