@@ -130,6 +130,13 @@ def request_from_png(path: Path, registry: Any,
     values = schema.defaults()
     values.update(schema.parse_assignments([f"{k}={v}" for k, v in params.items()
                                             if k in schema]))
+    gone = [k for k in params if k not in schema]
+    if gone:  # an image of an older version of the effect: said, not silently dropped
+        import logging
+
+        logging.getLogger("shaderplay").warning(
+            "--from %s: %s %s not a parameter of '%s' now (ignored)", path,
+            ", ".join(repr(k) for k in gone), "is" if len(gone) == 1 else "are", effect)
     scene = None
     if "scene" in meta:
         try:

@@ -86,3 +86,24 @@ def test_from_png_errors_are_one_line(tmp_path):
         assert r.returncode == 2, (args, r.stderr)
         lines = r.stderr.strip().splitlines()
         assert len(lines) == 1 and words in lines[0], (args, r.stderr)
+
+
+def test_a_parameter_the_effect_no_longer_has_is_named_not_silently_dropped(tmp_path):
+    """An image of an older version of the effect: its other values are drawn, and the one it
+    cannot use is said (it used to vanish without a word)."""
+    from PIL.PngImagePlugin import PngInfo
+
+    first = tmp_path / "a.png"
+    assert sp("render", "brick", "--size", "16x16", "--out", str(first)).returncode == 0
+    text = Image.open(first).text
+    params = json.loads(text["shaderplay:params"])
+    params["retired_knob"] = "1"
+    info = PngInfo()
+    for k, v in {**text, "shaderplay:params": json.dumps(params)}.items():
+        info.add_text(k, v)
+    old = tmp_path / "old.png"
+    Image.open(first).save(old, pnginfo=info)
+    r = sp("render", "--from", str(old), "--out", str(tmp_path / "b.png"))
+    assert r.returncode == 0, r.stderr
+    assert "'retired_knob' is not a parameter of 'brick' now (ignored)" in r.stderr
+    assert np.array_equal(pixels(first), pixels(tmp_path / "b.png"))
