@@ -58,6 +58,8 @@ _VERSION_RE = re.compile(rf"^{_HSPACE}*#{_HSPACE}*version\b")
 _COND_RE = re.compile(rf"^{_HSPACE}*#{_HSPACE}*(if|ifdef|ifndef|endif)\b")
 #: the include guard's macro around an included file (``n``: its number in ``files``)
 ONCE_MACRO = "SHADERPLAY_ONCE_{}"
+#: the preprocessed text's limit (a file included inside many #if blocks is inlined once per block)
+MAX_OUTPUT_LINES = 500_000
 _DEFINE_NAME_RE = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
 # driver log formats -> (source, line, message)
 _LOG_FORMATS = [
@@ -246,17 +248,19 @@ def preprocess(path: Path, defines: dict[str, Any] | None = None,
     files: list[Path] = []
     index: dict[Path, int] = {}
     out: list[str] = []
-    # [file, its blanked lines, next line index, chain of includers]: an explicit stack, so the
-    # nesting depth is ours to bound (not Python's recursion limit)
+    # [file, its blanked lines, next line index, chain of includers, guarded, the line indices of
+    # its own classic include guard]: an explicit stack, so the nesting depth is ours to bound
+    # (not Python's recursion limit)
     stack: list[list[Any]] = []
     cond = 0  # how many #if blocks the current line is inside (every open file's counted)
     unconditional: set[Path] = set()  # included outside every #if: compiled, never inlined again
+    guarded_copies: set[Path] = set()  # has a copy inside an #if block (wrapped in its guard)
 
-    def open_file(p: Path, chain: list[Path], first: bool) -> None:
+    def open_file(p: Path, chain: list[Path], first: bool, guarded: bool = False) -> None:
         if p not in index:
             index[p] = len(files)
             files.append(p)
-        if not first:
+        if guarded:
             guard = ONCE_MACRO.format(index[p])
             out.append(f"#ifndef {guard}")
             out.append(f"#define {guard}")
@@ -273,17 +277,18 @@ def preprocess(path: Path, defines: dict[str, Any] | None = None,
             out.append(version)
             out.extend(format_defines(defines))
         out.append(f"#line {index[p] * LINE_BASE + start + 1} {index[p]}")
-        stack.append([p, lines, start, chain])
+        stack.append([p, lines, start, chain, guarded, _cond_shape(p, lines)[1]])
 
     open_file(path, [], first=True)
     while stack:
         frame = stack[-1]
-        p, lines, i, chain = frame
+        p, lines, i, chain, guarded, own_guard = frame
         if i >= len(lines):
             stack.pop()
-            if stack:  # back in the including file, at the line after the #include
+            if guarded:
                 out.append("#endif")  # the include guard
-                q, _, j, _ = stack[-1]
+            if stack:  # back in the including file, at the line after the #include
+                q, j = stack[-1][0], stack[-1][2]
                 out.append(f"#line {index[q] * LINE_BASE + j + 1} {index[q]}")
             continue
         ln, n = lines[i], i + 1
@@ -294,7 +299,8 @@ def preprocess(path: Path, defines: dict[str, Any] | None = None,
         if not _INCLUDE_START_RE.match(ln):
             c = _COND_RE.match(ln)
             if c:
-                cond = cond - 1 if c.group(1) == "endif" else cond + 1
+                if i not in own_guard:  # a classic #ifndef X / #endif around the whole file
+                    cond = cond - 1 if c.group(1) == "endif" else cond + 1
             elif _VERSION_RE.match(ln):
                 raise ShaderError(f"{display_path(p)}:{n}: #version must be the first line of "
                                   "the main shader file, not inside an included file.")
@@ -314,14 +320,71 @@ def preprocess(path: Path, defines: dict[str, Any] | None = None,
             raise ShaderError(f"{display_path(p)}:{n}: include cycle: {cycle}.")
         if target in unconditional:  # compiled already, whatever the #if blocks around
             continue
+        if not _cond_shape(target, _blanked_lines(target))[0]:
+            # opens or closes a block its includer finishes (begin/end pairs): no guard fits
+            # around it, so the plain rule: its first copy, wherever that is
+            if target in index:
+                continue
+            guard_it = False
+        else:  # a copy inside an #if block may be inactive: the next copy is inlined too, and
+            # every copy is wrapped in the file's guard so that only the first active one counts
+            guard_it = cond > 0 or target in guarded_copies
         if cond <= 0:
             unconditional.add(target)
+        elif guard_it:
+            guarded_copies.add(target)
         if len(chain) + 1 >= MAX_INCLUDE_DEPTH:
             raise ShaderError(f"{display_path(p)}:{n}: #include \"{name}\" nests includes "
                               f"deeper than {MAX_INCLUDE_DEPTH} files (the chain starts at "
                               f"{display_path(path)}).")
-        open_file(target, [*chain, p], first=False)
+        if len(out) > MAX_OUTPUT_LINES:
+            raise ShaderError(f"{display_path(p)}:{n}: the includes expand to over "
+                              f"{MAX_OUTPUT_LINES:,} lines (files included inside many #if "
+                              "blocks are inlined once per block).")
+        open_file(target, [*chain, p], first=False, guarded=guard_it)
     return Preprocessed("\n".join(out) + "\n", files)
+
+
+_SHAPES: dict[int, tuple[list[str], tuple[bool, frozenset[int]]]] = {}
+_GUARD_OPEN_RE = re.compile(r"^\s*#\s*ifndef\s+([A-Za-z_]\w*)\s*$")
+_GUARD_DEFINE_RE = re.compile(r"^\s*#\s*define\s+([A-Za-z_]\w*)\b")
+
+
+def _cond_shape(p: Path, lines: list[str]) -> tuple[bool, frozenset[int]]:
+    """Whether the file's #if/#endif blocks balance, and the line indices of its classic include
+    guard (the first directive ``#ifndef X``, then ``#define X``, the last directive the
+    ``#endif`` closing it): inside that guard a nested #include still counts as unconditional,
+    or every path through a tree of guarded libraries would be inlined again."""
+    key = id(lines)
+    hit = _SHAPES.get(key)
+    if hit is not None and hit[0] is lines:
+        return hit[1]
+    directives = [(i, ln) for i, ln in enumerate(lines) if "#" in ln and ln.lstrip().startswith("#")]
+    balanced, opener = True, {}
+    stack_open: list[int] = []
+    for i, ln in directives:
+        c = _COND_RE.match(ln)
+        if not c:
+            continue
+        if c.group(1) == "endif":
+            if not stack_open:
+                balanced = False
+                break
+            opener[i] = stack_open.pop()
+        else:
+            stack_open.append(i)
+    balanced = balanced and not stack_open
+    own: frozenset[int] = frozenset()
+    if balanced and len(directives) >= 3:
+        (i0, l0), (_, l1), (il, _) = directives[0], directives[1], directives[-1]
+        g, d = _GUARD_OPEN_RE.match(l0), _GUARD_DEFINE_RE.match(l1)
+        if g and d and g.group(1) == d.group(1) and opener.get(il) == i0:
+            own = frozenset((i0, il))
+    shape = (balanced, own)
+    if len(_SHAPES) > 1024:
+        _SHAPES.clear()
+    _SHAPES[key] = (lines, shape)  # keyed by the cached lines object: new text, new shape
+    return shape
 
 
 def _resolve_include(name: str, including: Path, line: int, dirs: list[Path],

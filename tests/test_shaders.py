@@ -109,6 +109,54 @@ def test_an_error_in_a_library_included_in_a_block_points_at_the_library(tmp_pat
     assert Path(e.value.file).name == "lib.glsl" and e.value.line == 2
 
 
+def test_begin_and_end_files_still_pair_up(tmp_path):
+    """A file that opens a block its includer's next include closes (begin/end pairs) is not
+    wrapped in a guard (the guard's #endif would close the user's #ifdef early)."""
+    write(tmp_path, "begin.glsl", "#ifdef FEATURE\n")
+    write(tmp_path, "util.glsl", "float feature_only() { return 0.5; }\n")
+    write(tmp_path, "end.glsl", "#endif\n")
+    # without FEATURE, util.glsl must be left out: main defines the same function then
+    main = write(tmp_path, "m.frag", '#version 410 core\n#include "begin.glsl"\n'
+                 '#include "util.glsl"\n#include "end.glsl"\n'
+                 "#ifndef FEATURE\nfloat feature_only() { return 0.25; }\n#endif\n"
+                 "out vec4 f;\nvoid main() { f = vec4(feature_only()); }\n")
+    assert _draw_value(main, {"FEATURE": 1}) == 128
+    assert _draw_value(main) == 64
+
+
+def test_a_tree_of_guarded_libraries_is_inlined_once_each(tmp_path):
+    """Classic #ifndef X / #define X / #endif libraries, 16 levels deep, two includes each: a
+    file inside its own guard counts as unconditional, so each library appears once (counting
+    every #include inside an #if as conditional made 2^16 copies)."""
+    import time
+
+    depth = 16
+    for k in range(depth):
+        inc = "" if k == depth - 1 else f'#include "l{k + 1}a.glsl"\n#include "l{k + 1}b.glsl"\n'
+        for side in "ab":
+            g = f"L{k}{side.upper()}_GLSL"
+            write(tmp_path, f"l{k}{side}.glsl",
+                  f"#ifndef {g}\n#define {g}\n{inc}float f{k}{side}() {{ return 1.0; }}\n#endif\n")
+    main = write(tmp_path, "m.frag", '#version 410 core\n#include "l0a.glsl"\n'
+                 "out vec4 f;\nvoid main() { f = vec4(f0a() * 0.25); }\n")
+    t0 = time.perf_counter()
+    pp = preprocess(main)
+    assert time.perf_counter() - t0 < 5.0
+    assert pp.text.count("float f5a()") == 1 and len(pp.text.splitlines()) < 2000
+    assert _draw_value(main) == 64
+
+
+def test_an_unterminated_if_in_a_library_points_at_the_library(tmp_path):
+    write(tmp_path, "noend.glsl", "float g() { return 1.0; }\n#ifdef X\nfloat h() { return 2.0; }\n")
+    main = write(tmp_path, "m.frag", '#version 410 core\n#include "noend.glsl"\nout vec4 f;\n'
+                 "void main() { f = vec4(g()); }\n")
+    with pytest.raises(ShaderCompileError) as e:
+        _draw_value(main)
+    # not wrapped in a guard (it does not balance), so the open block is its own, located
+    assert (Path(e.value.file).name, e.value.line) == ("noend.glsl", 2)
+    assert "Unterminated #if" in e.value.message
+
+
 def test_shared_library_is_on_the_include_path(tmp_path):
     main = write(tmp_path, "m.frag", '#include "color.glsl"\nout vec4 f;\n'
                  "void main() { f = vec4(linear_to_srgb(vec3(0.5)), 1.0); }\n")
