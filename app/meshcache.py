@@ -8,12 +8,15 @@ After the first load, the finished mesh (normalised positions, normals, faces, U
 :func:`shaderplay.meshes.load_mesh` returns) is kept in ``$XDG_CACHE_HOME/shaderplay/meshes``
 (``~/.cache`` by default) and read back with numpy alone.
 
-An entry is keyed by the file's bytes (not its name or time stamp), for an OBJ also the bytes of
-the material libraries its ``mtllib`` lines name, by the source of ``meshes.py`` (the loader)
-and by the installed trimesh (its ``__init__.py``'s size and time). Only formats that are one
-file are cached (OBJ, PLY, STL, OFF); a glTF's buffers and a GLB's external images are other
-files, so those always load through trimesh. A file that fails to load is not cached: its
-message comes from trimesh each time.
+An entry is keyed by the file's bytes (not its name or time stamp; the mesh is parsed from
+those very bytes, so a file saved again meanwhile cannot be filed under the old key), by the
+source of ``meshes.py`` (the loader) and by the installed trimesh, numpy and Pillow (their
+distributions' names and versions, and the size and time of trimesh's files that parse).
+Only a file that is the whole mesh is cached: OBJ, PLY, STL, OFF, but not an OBJ that names a
+material library (``mtllib``: its texture images can reorder the UVs when trimesh merges
+materials) nor a PLY that names a texture file; glTF and GLB may keep buffers and images in
+other files, so those always load through trimesh. Nor is a file larger than the cache, or one
+that fails to load (its message comes from trimesh each time).
 
 Entries are written atomically (a unique temporary file + rename), an unreadable or inconsistent
 entry is loaded again from the file, an unwritable cache logs once. The folder is kept under
@@ -26,7 +29,6 @@ import hashlib
 import importlib.util
 import logging
 import os
-import re
 from pathlib import Path
 
 import numpy as np
@@ -41,7 +43,6 @@ LIMIT_ENV = "SHADERPLAY_MESH_CACHE_MB"
 #: formats that are a single file (what the key can describe)
 CACHED_SUFFIXES = (".obj", ".ply", ".stl", ".off")
 
-_MTLLIB_RE = re.compile(rb"^[ \t]*mtllib[ \t]+(.+?)[ \t]*$", re.MULTILINE)
 _loader_digest: str | None = None
 _warned_unwritable = False
 
@@ -56,43 +57,65 @@ def limit_bytes() -> int:
     return diskcache.limit_bytes(LIMIT_ENV, DEFAULT_LIMIT_MB)
 
 
+def _library(name: str, dist: str, files: tuple[str, ...] = ("__init__.py",)) -> str:
+    """An installed package's identity without importing it: its distribution's dist-info
+    folder names (name and version) and the size and time of ``files`` in the package."""
+    spec = importlib.util.find_spec(name)
+    if spec is None or not spec.origin:
+        return f"{name} missing"
+    pkg = Path(spec.origin).parent
+    try:
+        infos = sorted(e.name for e in os.scandir(pkg.parent)
+                       if e.name.lower().startswith(dist.lower() + "-")
+                       and e.name.endswith((".dist-info", ".egg-info")))
+    except OSError:
+        infos = []
+    stats = []
+    for f in files:
+        for q in sorted(pkg.glob(f)):
+            try:
+                st = q.stat()
+                stats.append(f"{q.name} {st.st_size} {st.st_mtime_ns}")
+            except OSError:
+                stats.append(f"{q.name} missing")
+    return f"{name} {pkg} {infos} {stats}"
+
+
 def _loader() -> str:
-    """The loader's source and the installed trimesh, without importing trimesh (once)."""
+    """The loader's source and the libraries it uses, without importing them (once)."""
     global _loader_digest
     if _loader_digest is None:
         h = hashlib.blake2b(digest_size=16)
         h.update(f"format {FORMAT}\n".encode())
         h.update((Path(__file__).resolve().parent / "meshes.py").read_bytes())
-        spec = importlib.util.find_spec("trimesh")
-        if spec is not None and spec.origin:
-            st = os.stat(spec.origin)
-            h.update(f"trimesh {spec.origin} {st.st_size} {st.st_mtime_ns}".encode())
+        h.update(_library("trimesh", "trimesh", ("__init__.py", "exchange/*.py", "util.py",
+                                                 "base.py", "visual/*.py")).encode())
+        h.update(_library("numpy", "numpy").encode())
+        h.update(_library("PIL", "pillow").encode())
         _loader_digest = h.hexdigest()
     return _loader_digest
 
 
+def cacheable(path: Path, size: int) -> bool:
+    """Whether a file of this name and size may be cached at all (before reading it)."""
+    limit = limit_bytes()
+    return limit > 0 and size <= limit and path.suffix.lower() in CACHED_SUFFIXES
+
+
 def key_for(path: Path, data: bytes) -> str | None:
-    """The entry's key for the mesh file ``path`` holding ``data``; None: not cached."""
-    if limit_bytes() == 0 or path.suffix.lower() not in CACHED_SUFFIXES:
+    """The entry's key for the mesh file ``path`` holding ``data``; None: not cached (the
+    cache is off, the format is not cached, or the file names other files it depends on)."""
+    suffix = path.suffix.lower()
+    if not cacheable(path, len(data)):
         return None
-    try:
-        h = hashlib.blake2b(digest_size=20)
-        h.update(_loader().encode())
-        h.update(path.suffix.lower().encode())
-        h.update(len(data).to_bytes(8, "little"))
-        h.update(data)
-        if path.suffix.lower() == ".obj":
-            for m in _MTLLIB_RE.finditer(data):
-                rest = m.group(1).decode("utf-8", "replace")
-                # one name with spaces, or several names: each reading counts
-                for name in dict.fromkeys([rest, *rest.split()]):
-                    try:
-                        h.update(b"mtllib " + (path.parent / name).read_bytes())
-                    except OSError:
-                        h.update(b"mtllib missing")
-        return h.hexdigest()
-    except (OSError, ValueError):
+    if (suffix == ".obj" and b"mtllib" in data) or (suffix == ".ply" and b"TextureFile" in data):
         return None
+    h = hashlib.blake2b(digest_size=20)
+    h.update(_loader().encode())
+    h.update(suffix.encode())
+    h.update(len(data).to_bytes(8, "little"))
+    h.update(data)
+    return h.hexdigest()
 
 
 def _entry(key: str) -> Path:

@@ -305,11 +305,10 @@ def load_mesh(path: Path) -> Mesh:
         raise MeshError(f"mesh file {path} does not exist.")
     if path.is_dir():
         raise MeshError(f"mesh path {path} is a directory, not a mesh file.")
-    cacheable = path.suffix.lower() in meshcache.CACHED_SUFFIXES
     data = None
     try:
         size = path.stat().st_size
-        if cacheable:
+        if meshcache.cacheable(path, size):
             data = path.read_bytes()
         else:
             with open(path, "rb"):
@@ -323,18 +322,25 @@ def load_mesh(path: Path) -> Mesh:
     hit = meshcache.load(key) if key is not None else None
     if hit is not None:
         return Mesh(path.stem, *hit, source=str(path))
-    mesh = _load_with_trimesh(path)
+    # parsed from the bytes the key was made of (a save meanwhile cannot be filed under it)
+    mesh = _load_with_trimesh(path, data if key is not None else None)
     if key is not None:
         meshcache.save(key, mesh.positions, mesh.normals, mesh.faces, mesh.uvs)
     return mesh
 
 
-def _load_with_trimesh(path: Path) -> Mesh:
+def _load_with_trimesh(path: Path, data: bytes | None = None) -> Mesh:
     before = interrupt_count()
     import trimesh  # lazy: only when a file is loaded (and not found in the mesh cache)
 
     try:
-        loaded = trimesh.load(str(path), process=False, force=None)
+        if data is not None:  # a file that is the whole mesh (meshcache.key_for)
+            import io
+
+            loaded = trimesh.load(io.BytesIO(data), file_type=path.suffix.lower().lstrip("."),
+                                  process=False, force=None)
+        else:
+            loaded = trimesh.load(str(path), process=False, force=None)
     except Exception as e:  # trimesh raises many types for corrupt files
         reraise_swallowed_interrupt(before)
         raise MeshError(f"mesh file {path} could not be read as a mesh: {e}".rstrip(".") + ".") \

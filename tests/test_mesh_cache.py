@@ -103,23 +103,52 @@ def test_an_edit_that_keeps_size_and_time_stamp_is_loaded(cache, tmp_path):
     assert len(list(cache.glob("*.npz"))) == 2
 
 
-def test_an_objs_material_library_is_part_of_the_key(cache, tmp_path):
-    path = tmp_path / "m.obj"
-    data = ("mtllib m.mtl\n" + QUAD_UV).encode()
-    path.write_bytes(data)
-    no_lib = meshcache.key_for(path, data)
+def test_files_that_name_other_files_are_not_cached(cache, tmp_path, monkeypatch):
+    """An OBJ with a material library (its texture images can reorder the UVs when trimesh
+    merges materials) and a PLY naming a texture file always load through trimesh."""
+    obj = tmp_path / "m.obj"
+    obj.write_text("mtllib m.mtl\n" + QUAD_UV)
     (tmp_path / "m.mtl").write_text("newmtl a\nKd 1 0 0\n")
-    red = meshcache.key_for(path, data)
-    (tmp_path / "m.mtl").write_text("newmtl a\nKd 0 1 0\n")
-    green = meshcache.key_for(path, data)
-    assert len({no_lib, red, green}) == 3
-    assert meshcache.key_for(path, data) == green  # and stable
-    # several libraries on one line: an edit of the second one counts too
-    data2 = ("mtllib m.mtl other.mtl\n" + QUAD_UV).encode()
-    (tmp_path / "other.mtl").write_text("newmtl b\nKd 0 0 1\n")
-    blue = meshcache.key_for(path, data2)
-    (tmp_path / "other.mtl").write_text("newmtl b\nKd 1 1 0\n")
-    assert meshcache.key_for(path, data2) != blue
+    assert meshcache.key_for(obj, obj.read_bytes()) is None
+    m = meshes.load_mesh(obj)
+    assert m.face_count == 2 and not list(cache.glob("*.npz"))
+    ply = tmp_path / "m.ply"
+    data = b"ply\nformat ascii 1.0\ncomment TextureFile t.png\nelement vertex 0\nend_header\n"
+    assert meshcache.key_for(ply, data) is None
+    monkeypatch.setenv(meshcache.LIMIT_ENV, "0.0001")  # a file larger than the cache: not read
+    big = tmp_path / "big.obj"
+    big.write_text(TETRA * 20)
+    assert not meshcache.cacheable(big, big.stat().st_size)
+
+
+def test_a_save_during_the_load_is_not_filed_under_the_old_key(cache, tmp_path, monkeypatch):
+    """The mesh is parsed from the bytes its key was made of: a save that lands between the
+    read and trimesh's parse (over a second on a cold start) cannot put B under A's key."""
+    path = tmp_path / "m.obj"
+    path.write_text(TETRA)
+    real_key_for = meshcache.key_for
+
+    def key_then_save_over(p, data):
+        key = real_key_for(p, data)
+        p.write_text(TETRA.replace("v 0 0 1", "v 0 0 9"))  # the editor saves meanwhile
+        return key
+
+    monkeypatch.setattr(meshcache, "key_for", key_then_save_over)
+    first = meshes.load_mesh(path)
+    monkeypatch.setattr(meshcache, "key_for", real_key_for)
+    path.write_text(TETRA)  # back to A (undo, git checkout): A's mesh, from the cache
+    again = meshes.load_mesh(path)
+    assert _same(first, again) and _same(again, _uncached(path, monkeypatch))
+
+
+def test_parsing_the_bytes_gives_what_parsing_the_file_gives(tmp_path, monkeypatch):
+    for src in (SPOT, ):
+        monkeypatch.setenv(meshcache.LIMIT_ENV, "0")
+        by_path = meshes.load_mesh(src)
+        monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "xdg"))
+        monkeypatch.delenv(meshcache.LIMIT_ENV)
+        by_bytes = meshes.load_mesh(src)  # a miss: trimesh parses the bytes read
+        assert _same(by_path, by_bytes) and by_bytes.has_uvs
 
 
 def test_the_loader_and_the_format_are_part_of_the_key(cache, tmp_path, monkeypatch):
@@ -130,6 +159,10 @@ def test_the_loader_and_the_format_are_part_of_the_key(cache, tmp_path, monkeypa
     assert meshcache.key_for(path, data) != key
     for suffix in (".gltf", ".glb"):  # their buffers/images may be other files: never cached
         assert meshcache.key_for(tmp_path / f"m{suffix}", data) is None
+    # the libraries that parse: trimesh, numpy, Pillow (a Pillow-less trimesh drops UVs)
+    assert all(n in meshcache._library(n, d) for n, d in (("trimesh", "trimesh"),
+                                                          ("numpy", "numpy"), ("PIL", "pillow")))
+    assert "dist-info" in meshcache._library("trimesh", "trimesh")
 
 
 def test_a_corrupt_entry_is_loaded_again_and_rewritten(cache, tmp_path, monkeypatch):
