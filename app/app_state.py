@@ -177,7 +177,7 @@ class AppState:
 
         try:
             path = find_preset(self.effect_name, self.live.folder, name)
-            loaded = read_preset(path, self.effect_name, self.schema)
+            loaded = read_preset(path, self.effect_name, self.schema, self.live.folder)
         except PresetError as e:
             self.preset_error = str(e)
             self.error(str(e))

@@ -65,8 +65,8 @@ def resolve_values(registry, effect: str, params: list[str], preset: str | None)
     schema = Schema(cls.params, owner=f"effect '{effect}'")
     values = schema.defaults()
     if preset:
-        values.update(read_preset(find_preset(effect, registry.entry(effect).folder, preset),
-                                  effect, schema))
+        folder = registry.entry(effect).folder
+        values.update(read_preset(find_preset(effect, folder, preset), effect, schema, folder))
     values.update(schema.parse_assignments(params))
     return values
 
@@ -104,6 +104,6 @@ def parse_time(text: str) -> float:
         t = float(text)
     except ValueError:
         t = math.nan
-    if not math.isfinite(t):
+    if not math.isfinite(t) or abs(t) > 3.4e38:  # the shader's float: 1e39 is infinity there
         raise argparse.ArgumentTypeError(f"{text!r} is not a finite number of seconds")
     return t

@@ -63,9 +63,11 @@ def scene_from_json(text: str) -> Scene:
                *light.direction, *light.color, light.ambient]
     if not all(math.isfinite(x) for x in numbers):
         raise ValueError("a camera or light value is not a finite number")
-    if not (0 < cam.fov < 180 and 0 < cam.near < cam.far and cam.distance > 0):
+    if not (0 < cam.fov < 180 and 0 < cam.near < cam.far and 0 < cam.distance <= 1000
+            and -90 <= cam.pitch <= 90 and max(abs(x) for x in numbers) <= 3.4e38):
         raise ValueError(f"camera fov {cam.fov:g} (0..180 degrees), near {cam.near:g} and far "
-                         f"{cam.far:g} (0 < near < far), distance {cam.distance:g} (> 0)")
+                         f"{cam.far:g} (0 < near < far), distance {cam.distance:g} (0..1000), "
+                         f"pitch {cam.pitch:g} (-90..90)")
     return Scene(camera=cam, light=light, background=tuple(float(x) for x in d["background"]),
                  headlight=bool(d["headlight"]))
 
@@ -149,7 +151,7 @@ def request_from_png(path: Path, registry: Any,
         time_s = float(meta.get("time", "0"))
     except ValueError:
         time_s = math.nan
-    if not math.isfinite(time_s):
+    if not math.isfinite(time_s) or abs(time_s) > 3.4e38:
         raise UserError(f"--from {path}: its time {meta['time']!r} is not a finite number.")
     req = RenderRequest(effect, values, meta.get("mesh") or None, scene,
                         parse_size(meta["size"]), time_s,

@@ -82,8 +82,10 @@ def find_preset(effect: str, folder: Path, name: str) -> Path:
     raise PresetError(f"effect '{effect}' has no preset '{name}'; its presets are: {known}.")
 
 
-def read_preset(path: Path, effect: str, schema: Schema) -> dict[str, Any]:
-    """Parse and validate a preset file: every unknown key and bad value is named."""
+def read_preset(path: Path, effect: str, schema: Schema,
+                folder: Path | None = None) -> dict[str, Any]:
+    """Parse and validate a preset file: every unknown key and bad value is named. ``folder``:
+    the effect's folder, whose own presets/ are its presets whatever effect they name."""
     try:
         text = Path(path).read_text(encoding="utf-8")
     except FileNotFoundError:
@@ -93,7 +95,7 @@ def read_preset(path: Path, effect: str, schema: Schema) -> dict[str, Any]:
     data = parse_preset_json(text, path)
     if not isinstance(data, dict) or not isinstance(data.get("values", {}), dict):
         raise PresetError(f"preset file {path} must be a JSON object with a \"values\" object.")
-    if data.get("effect") not in (None, effect) and not _shipped_with(path, effect):
+    if data.get("effect") not in (None, effect) and not _shipped_with(path, folder):
         raise PresetError(f"preset file {path} is for effect '{data.get('effect')}', "
                           f"not '{effect}'.")
     version = data.get("schema", SCHEMA_VERSION)
@@ -118,15 +120,16 @@ def read_preset(path: Path, effect: str, schema: Schema) -> dict[str, Any]:
     return out
 
 
-def _shipped_with(path: Path, effect: str) -> bool:
+def _shipped_with(path: Path, folder: Path | None) -> bool:
     """The preset lies in the ``presets/`` folder of the effect's own folder: a copied effect
     (``cp -r effects/brick fx/brick2``) keeps its presets, which still say ``"effect":
     "brick"``; their values are checked against the copy's parameters all the same."""
+    if folder is None:
+        return False
     try:
-        d = Path(path).resolve().parent
+        return Path(path).resolve().parent == Path(folder).resolve() / "presets"
     except (OSError, RuntimeError):
         return False
-    return d.name == "presets" and d.parent.name == effect and (d.parent / "effect.py").is_file()
 
 
 #: deepest nesting of arrays/objects a preset may have (a real one has 3: {values: {id: [..]}})

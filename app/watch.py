@@ -81,7 +81,8 @@ def run_watch(args: Any) -> int:
             if preset_path is not None and preset_path in ev.changed:
                 try:  # the preset's values, then --param on top, as at the start
                     fresh = {**live.schema.defaults(),
-                             **read_preset(preset_path, args.effect, live.schema),
+                             **read_preset(preset_path, args.effect, live.schema,
+                                           live.folder),
                              **live.schema.parse_assignments(args.param)}
                     live.values.update(fresh)
                 except UserError as e:

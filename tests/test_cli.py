@@ -83,6 +83,7 @@ def test_preset_then_param_override(tmp_path):
     (["render", "brick", "--camera", "1,2"], "is not YAW,PITCH,DIST"),
     (["render", "brick", "--time", "nan"], "'nan' is not a finite number of seconds"),
     (["render", "brick", "--time", "inf"], "'inf' is not a finite number of seconds"),
+    (["render", "brick", "--time", "1e39"], "'1e39' is not a finite number"),  # not as a float
     (["sweep", "brick", "--time", "nan", "-p", "specular=0:1:2"], "not a finite number"),
     (["watch", "brick", "--time=-inf"], "'-inf' is not a finite number"),
 ])
@@ -119,7 +120,10 @@ def test_a_png_with_broken_camera_or_time_metadata_is_one_message(tmp_path):
     text = Image.open(good).text
     scene = json.loads(text["shaderplay:scene"])
     scene["camera"].update(fov=0, near=0, far=0)
+    far_off = json.loads(text["shaderplay:scene"])
+    far_off["camera"]["distance"] = 1e39
     for key, value, needle in (("shaderplay:scene", json.dumps(scene), "camera fov 0"),
+                               ("shaderplay:scene", json.dumps(far_off), "distance 1e+39"),
                                ("shaderplay:time", "nan", "its time 'nan' is not a finite")):
         bad = tmp_path / "bad.png"
         info = PngInfo()

@@ -220,6 +220,14 @@ def test_a_copied_effect_keeps_its_presets_and_others_are_still_refused(tmp_path
     r = _cli("render", "brick2", "--effects-dir", str(tmp_path / "fx"), "--preset",
              str(elsewhere), "--size", "16x16", "--out", str(out))
     assert r.returncode == 2 and "is for effect 'brick', not 'brick2'" in r.stderr
+    # the rule is the effect's own folder, not a folder of the same name elsewhere
+    other = tmp_path / "old-checkout" / "brick"
+    (other / "presets").mkdir(parents=True)
+    (other / "effect.py").write_text("")
+    (other / "presets" / "x.json").write_text('{"effect": "noise", "values": {}}')
+    r = _cli("render", "brick", "--preset", str(other / "presets" / "x.json"), "--size", "16x16",
+             "--out", str(out))
+    assert r.returncode == 2 and "is for effect 'noise', not 'brick'" in r.stderr, r.stderr
 
 
 def test_schema_true_and_an_empty_preset_name_are_refused(tmp_path):
