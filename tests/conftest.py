@@ -27,7 +27,8 @@ def _private_dir(prefix: str) -> str:
 # environment, so a shader one worker compiled is a cache hit for the other (Mesa's disk cache is
 # safe for concurrent processes: 276 JIT compiles in tests/test_goldens.py instead of 368 with
 # a cache per worker); a new run still starts empty.
-_CACHE = os.environ.get("SHADERPLAY_TEST_MESA_CACHE") or _private_dir("shaderplay-mesa-cache-")
+_CACHE = (os.environ.get("PYTEST_XDIST_WORKER") and os.environ.get("SHADERPLAY_TEST_MESA_CACHE")
+          or _private_dir("shaderplay-mesa-cache-"))  # the run's own: a worker reuses it
 os.environ["SHADERPLAY_TEST_MESA_CACHE"] = _CACHE
 os.environ["MESA_SHADER_CACHE_DIR"] = _CACHE
 # never read or write the user's real presets
