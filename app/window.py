@@ -269,6 +269,7 @@ class ShaderplayApp(mglw.WindowConfig):
         self._still: tuple[Any, int] = (None, -1)
         self._last_draw = 0.0
         self._last_input = time.perf_counter()
+        self._esc_closes_popups = False  # set by Esc with a popup open, done next frame
         self._wake = threading.Event()
         self._draw_cost = 0.0
         self._frame_t0 = 0.0
@@ -798,6 +799,11 @@ class ShaderplayApp(mglw.WindowConfig):
         fbo.viewport = (0, 0, *self.wnd.buffer_size)
         t_gui = time.perf_counter()
         self.gui.new_frame(self.wnd.size, self.wnd.buffer_size, dt if dt > 0 else 1 / 60)
+        if self._esc_closes_popups:  # Esc with a combo's list or a menu open: close it
+            from imgui_bundle import imgui
+
+            self._esc_closes_popups = False
+            imgui.internal.close_popups_except_modals()
         self.panels.draw()
         self.gui.end_frame_and_render(fbo)
         t_gui_cpu = time.perf_counter()
@@ -832,6 +838,17 @@ class ShaderplayApp(mglw.WindowConfig):
         self._last_input = time.perf_counter()
         self.gui.events.resize(*self.wnd.size, *self.wnd.buffer_size)
 
+    def _popup_open(self) -> bool:
+        """A combo's list, a menu or a popup is open: keyboard navigation is off, so imgui does
+        not claim the keyboard for it, and Esc meant for the popup quit the app."""
+        from imgui_bundle import imgui
+
+        try:
+            self.gui.make_current()
+            return bool(imgui.is_popup_open("", imgui.PopupFlags_.any_popup))
+        except Exception:  # no imgui context (shutting down)
+            return False
+
     def on_key_event(self, key: Any, action: Any, modifiers: Any) -> None:
         """Keys: to imgui; F-keys always work; letters/space/arrows only when imgui lets go.
 
@@ -841,7 +858,8 @@ class ShaderplayApp(mglw.WindowConfig):
         """
         self._last_input = time.perf_counter()
         wants = self.gui.events.key_event(key, action, modifiers)
-        wants = wants or self.gui.events.want_text_input or self.panels.editor.focused
+        popup = self._popup_open()
+        wants = wants or self.gui.events.want_text_input or self.panels.editor.focused or popup
         k = self.gui.events.keys
         if action != k.ACTION_PRESS:
             return
@@ -869,6 +887,9 @@ class ShaderplayApp(mglw.WindowConfig):
             self.request_quit()
         elif key == k.ESCAPE and self.panels.quit_prompt:
             self.panels.quit_prompt = []  # Esc again: cancel
+            return
+        elif key == k.ESCAPE and popup:
+            self._esc_closes_popups = True  # in the next frame (imgui's calls need one)
             return
         if wants or ctrl:
             return  # Esc in a text field, a popup or the editor is theirs (cancel, close)

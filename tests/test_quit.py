@@ -191,3 +191,26 @@ def test_pyglet_close_button_asks_too(xvfb):
     assert r.returncode == 0, r.stderr
     assert "asked True closing False has_exit False" in r.stdout, r.stdout + r.stderr
     assert "closed True" in r.stdout, r.stdout + r.stderr
+
+
+def test_esc_with_a_combo_open_closes_nothing_but_the_popup(app):
+    """Esc while the Presets combo's list is open: the app stays (it quit 1.5-3 s later, found
+    by the QA pass; an open combo or menu does not claim the keyboard)."""
+    x, y = center(app.panels.rects["preset.combo"])
+    app.on_mouse_position_event(x, y, 0, 0)
+    frames(app)
+    app.on_mouse_press_event(x, y, app.wnd.mouse.left)
+    frames(app)
+    app.on_mouse_release_event(x, y, app.wnd.mouse.left)
+    frames(app, 2)
+    from imgui_bundle import imgui
+
+    app.gui.make_current()
+    assert imgui.is_popup_open("", imgui.PopupFlags_.any_popup), "the combo did not open"
+    press(app, app.gui.events.keys.ESCAPE)
+    frames(app, 3)
+    assert not app.wnd.is_closing and not app.panels.quit_prompt
+    app.gui.make_current()
+    assert not imgui.is_popup_open("", imgui.PopupFlags_.any_popup), "Esc left the list open"
+    press(app, app.gui.events.keys.ESCAPE)  # with the popup gone, Esc quits as before
+    assert app.wnd.is_closing
