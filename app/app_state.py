@@ -235,6 +235,7 @@ class AppState:
             return False
         if self.preset == name:
             self.preset = None
+            self._preset_values = {}  # unsaved from now on: compared with the defaults
         self._presets_cache = None
         self.info(f"deleted preset '{name}'")
         return True

@@ -214,3 +214,16 @@ def test_esc_with_a_combo_open_closes_nothing_but_the_popup(app):
     assert not imgui.is_popup_open("", imgui.PopupFlags_.any_popup), "Esc left the list open"
     press(app, app.gui.events.keys.ESCAPE)  # with the popup gone, Esc quits as before
     assert app.wnd.is_closing
+
+
+def test_deleting_the_current_preset_leaves_its_values_unsaved(app):
+    """The values stay, so a quit asks (it quit at once: the deleted preset still counted as
+    the saved state; found by the second QA pass)."""
+    st = app.state
+    st.set_value("specular", 0.75)
+    assert st.save_preset("qa-delete-me") and not st.dirty
+    assert st.delete_preset("qa-delete-me")
+    assert st.preset is None and st.values["specular"] == 0.75 and st.dirty
+    app.on_key_event(app.gui.events.keys.Q, app.gui.events.keys.ACTION_PRESS, mods(ctrl=True))
+    frames(app)
+    assert not app.wnd.is_closing and any("preset" in r for r in app.panels.quit_prompt)
