@@ -325,6 +325,8 @@ class Panels:
         self.sweep = SweepPanel(host)
         #: what quitting would lose, while the "Quit?" question is open (empty: closed)
         self.quit_prompt: list[str] = []
+        #: ("preset" | "effect", name) chosen while the values were unsaved: asked first
+        self.switch_prompt: tuple[str, str] | None = None
         #: what the viewport's error strip says (tests read it)
         self.overlay_lines: list[str] = []
         self._plot_spec = implot.Spec()
@@ -372,6 +374,7 @@ class Panels:
             self.editor.focused = False
         self.sweep.draw(self.viewport)
         self._quit_popup()
+        self._switch_popup()
         self._overlay()
         if self.show_help:
             self._help_window()
@@ -514,7 +517,7 @@ class Panels:
                     if e["description"]:
                         imgui.set_item_tooltip(e["description"])
                     if sel and e["name"] != current:
-                        h.open_effect(e["name"])
+                        self.switch_to("effect", e["name"])
                 imgui.pop_id()
             imgui.end_combo()
         desc = h.effect_description()
@@ -639,7 +642,7 @@ class Panels:
                 if imgui.is_item_hovered():
                     imgui.set_tooltip(str(p.path))
                 if sel:
-                    st.load_preset(p.name)
+                    self.switch_to("preset", p.name)
             imgui.end_combo()
         self.rects["preset.combo"] = _rect()
         current = next((p for p in presets if p.name == st.preset), None)
@@ -1129,6 +1132,54 @@ class Panels:
         imgui.end()
         imgui.pop_style_color(2)
         return hgt
+
+    def switch_to(self, kind: str, name: str) -> None:
+        """Load a preset or open another effect; with unsaved values, ask first (they were
+        thrown away without a word: there is no undo)."""
+        if self.host.state.dirty:
+            self.switch_prompt = (kind, name)
+        else:
+            self._do_switch(kind, name)
+
+    def _do_switch(self, kind: str, name: str) -> None:
+        if kind == "preset":
+            self.host.state.load_preset(name)
+        else:
+            self.host.open_effect(name)
+
+    def _switch_popup(self) -> None:
+        """Asked when a preset or another effect is chosen while the values are unsaved."""
+        title = "Unsaved changes"
+        is_open = imgui.is_popup_open(title)
+        if self.switch_prompt is None and not is_open:
+            return
+        if self.switch_prompt is not None and not is_open:
+            imgui.open_popup(title)
+        io = imgui.get_io()
+        imgui.set_next_window_pos(imgui.ImVec2(io.display_size.x / 2, io.display_size.y / 2),
+                                  imgui.Cond_.appearing, imgui.ImVec2(0.5, 0.5))
+        if imgui.begin_popup_modal(title, None, imgui.WindowFlags_.always_auto_resize)[0]:
+            if self.switch_prompt is None:  # cancelled with Esc (handled by the window)
+                imgui.close_current_popup()
+                imgui.end_popup()
+                return
+            kind, name = self.switch_prompt
+            st = self.host.state
+            what = f"preset '{name}'" if kind == "preset" else f"the effect '{name}'"
+            imgui.text(f"The values of {st.preset or 'the defaults'} were changed and not saved.")
+            imgui.text(f"Switching to {what} loses them.")
+            imgui.spacing()
+            if imgui.button("Discard and switch"):
+                self.switch_prompt = None
+                imgui.close_current_popup()
+                self._do_switch(kind, name)
+            self.rects["switch.discard"] = _rect()
+            imgui.same_line()
+            if imgui.button("Cancel (Esc)"):
+                self.switch_prompt = None
+                imgui.close_current_popup()
+            self.rects["switch.cancel"] = _rect()
+            imgui.end_popup()
 
     def _quit_popup(self) -> None:
         """Asked on Esc / Ctrl+Q when something is unsaved: quit anyway, save and quit, cancel."""

@@ -888,6 +888,9 @@ class ShaderplayApp(mglw.WindowConfig):
         elif key == k.ESCAPE and self.panels.quit_prompt:
             self.panels.quit_prompt = []  # Esc again: cancel
             return
+        elif key == k.ESCAPE and self.panels.switch_prompt is not None:
+            self.panels.switch_prompt = None  # keep the unsaved values
+            return
         elif key == k.ESCAPE and popup:
             self._esc_closes_popups = True  # in the next frame (imgui's calls need one)
             return

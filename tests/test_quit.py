@@ -227,3 +227,28 @@ def test_deleting_the_current_preset_leaves_its_values_unsaved(app):
     app.on_key_event(app.gui.events.keys.Q, app.gui.events.keys.ACTION_PRESS, mods(ctrl=True))
     frames(app)
     assert not app.wnd.is_closing and any("preset" in r for r in app.panels.quit_prompt)
+
+
+def test_choosing_a_preset_or_effect_with_unsaved_values_asks_first(app):
+    """The values were thrown away without a word (found by the second QA pass; no undo):
+    now a question, Esc or Cancel keeps them, Discard switches."""
+    st, keys = app.state, app.gui.events.keys
+    st.set_value("specular", 0.2)
+    assert st.save_preset("qa-target")
+    st.set_value("specular", 0.9)  # unsaved
+    for kind, name in (("preset", "qa-target"), ("effect", "brick")):
+        app.panels.switch_to(kind, name)
+        frames(app, 2)
+        assert "switch.discard" in app.panels.rects and app.panels.switch_prompt
+        press(app, keys.ESCAPE)  # Esc: stay, values kept
+        frames(app, 2)
+        assert app.panels.switch_prompt is None and not app.wnd.is_closing
+        assert st.values["specular"] == 0.9 and st.effect_name == "brickcopy"
+    app.panels.switch_to("preset", "qa-target")
+    frames(app, 2)
+    press_button(app, "switch.discard")
+    assert st.preset == "qa-target" and st.values["specular"] == pytest.approx(0.2)
+    assert not st.dirty
+    app.panels.switch_to("preset", "qa-target")  # nothing unsaved: no question
+    frames(app)
+    assert app.panels.switch_prompt is None

@@ -32,6 +32,8 @@ def _check_screenshot(path: Path, size: tuple[int, int]) -> np.ndarray:
 
 
 def test_real_glfw_window_under_xvfb(xvfb, tmp_path):
+    """Slow on purpose (3-5 s): the real app in a new process, a glfw window on Xvfb, five
+    frames and a screenshot."""
     env = {**os.environ, "DISPLAY": xvfb}
     env.pop("WAYLAND_DISPLAY", None)
     out = tmp_path / "x.png"
@@ -90,7 +92,8 @@ def test_render_never_imports_the_gui_stack(tmp_path):
 def test_layout_kept_between_runs_in_the_xdg_config_folder(xvfb, tmp_path):
     """Window size and position, panel widths and which panels show are saved on exit into
     $XDG_CONFIG_HOME/shaderplay (imgui.ini too), never the working directory, and used by the
-    next run (an explicit --size wins)."""
+    next run (an explicit --size wins). Slow on purpose (4-7 s): three runs of the real app
+    in glfw windows on Xvfb, each a new process."""
     import json
 
     config, work = tmp_path / "config", tmp_path / "work"
