@@ -1166,7 +1166,9 @@ class Panels:
             kind, name = self.switch_prompt
             st = self.host.state
             what = f"preset '{name}'" if kind == "preset" else f"the effect '{name}'"
-            imgui.text(f"The values of {st.preset or 'the defaults'} were changed and not saved.")
+            imgui.text(f"The values of preset '{st.preset}' were changed and not saved."
+                       if st.preset else "The values were changed from the defaults and not "
+                       "saved.")
             imgui.text(f"Switching to {what} loses them.")
             imgui.spacing()
             if imgui.button("Discard and switch"):
