@@ -1072,10 +1072,14 @@ class Panels:
                 scale = (f"  drawn at {render_scale.label(d)}: "
                          f"{'x'.join(map(str, render_scale.scaled_size((vw, vh), d)))}"
                          if d > 1 else "")
-                imgui.text_colored(DIM, f"{st.mesh_name}  {vw}x{vh}{scale}")
+                # a mesh file by its name, not its whole path (a long path widened the HUD
+                # over the side panel)
+                imgui.text_colored(DIM, f"{Path(st.mesh_name).name}  {vw}x{vh}{scale}")
                 live = getattr(h, "live", None)  # an effect's own HUD lines (timings...)
                 for line in getattr(getattr(live, "effect", None), "hud_lines", None) or ():
                     imgui.text_colored(DIM, str(line))
+                wp, ws = imgui.get_window_pos(), imgui.get_window_size()
+                self.rects["hud"] = (wp.x, wp.y, wp.x + ws.x, wp.y + ws.y)
             imgui.end()
         msg = st.last_message
         if msg is not None and time.monotonic() - msg.at < (8.0 if msg.level == "error" else 4.0):

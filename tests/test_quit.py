@@ -252,3 +252,16 @@ def test_choosing_a_preset_or_effect_with_unsaved_values_asks_first(app):
     app.panels.switch_to("preset", "qa-target")  # nothing unsaved: no question
     frames(app)
     assert app.panels.switch_prompt is None
+
+
+def test_the_hud_names_a_mesh_file_without_its_path(app, tmp_path):
+    """A long path widened the HUD over the side panel (second QA pass): the file's name."""
+    deep = tmp_path / ("a-long-folder-name-" * 4) / "deeper" / "still-deeper"
+    deep.mkdir(parents=True)
+    mesh = deep / "tetra.obj"
+    mesh.write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n")
+    assert app.state.set_mesh(str(mesh))
+    frames(app, 3)
+    x1, _, x2, _ = app.panels.rects["hud"]
+    vx, _, vw, _ = app.panels.viewport
+    assert x2 <= vx + vw and x2 - x1 < 300, app.panels.rects["hud"]
