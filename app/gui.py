@@ -303,6 +303,7 @@ class Panels:
         self.menu_h = self.MENU_FALLBACK
         self.preset_name = ""
         self.rename_to = ""
+        self._refocus_name = False
         self.mesh_path = ""
         self.custom_size = [1920, 1080]
         self.capture_size_mode = 0  # 0 viewport, 1 custom
@@ -686,9 +687,11 @@ class Panels:
 
     def _preset_popups(self, st: Any, current: Any) -> None:
         flags = int(imgui.WindowFlags_.always_auto_resize)
+        esc = imgui.is_key_pressed(imgui.Key.escape, False)  # Esc cancels each dialog
         if imgui.begin_popup_modal("Save preset as", None, flags)[0]:
             imgui.text("Name of the new preset:")
-            if imgui.is_window_appearing():
+            if imgui.is_window_appearing() or self._refocus_name:
+                self._refocus_name = False  # after a refused name: type on at once
                 imgui.set_keyboard_focus_here()
             imgui.set_next_item_width(280)
             enter, self.preset_name = imgui.input_text(
@@ -701,10 +704,13 @@ class Panels:
             ok = imgui.button("Save##preset.ok", imgui.ImVec2(120, 0))
             self.rects["preset.ok"] = _rect()
             imgui.same_line()
-            if imgui.button("Cancel", imgui.ImVec2(120, 0)):
+            if imgui.button("Cancel", imgui.ImVec2(120, 0)) or esc:
                 imgui.close_current_popup()
-            if (ok or enter) and st.save_preset(self.preset_name):
-                imgui.close_current_popup()
+            elif ok or enter:
+                if st.save_preset(self.preset_name):
+                    imgui.close_current_popup()
+                else:
+                    self._refocus_name = True
             imgui.end_popup()
         if imgui.begin_popup_modal("Rename preset", None, flags)[0]:
             if imgui.is_window_appearing():
@@ -715,8 +721,9 @@ class Panels:
                 _ENTER)
             ok = imgui.button("Rename", imgui.ImVec2(120, 0))
             imgui.same_line()
-            if imgui.button("Cancel", imgui.ImVec2(120, 0)):
+            if imgui.button("Cancel", imgui.ImVec2(120, 0)) or esc:
                 imgui.close_current_popup()
+                ok = enter = False
             if (ok or enter) and current is not None and st.rename_preset(current.name,
                                                                           self.rename_to):
                 imgui.close_current_popup()
@@ -728,7 +735,7 @@ class Panels:
                     st.delete_preset(current.name)
                 imgui.close_current_popup()
             imgui.same_line()
-            if imgui.button("Cancel", imgui.ImVec2(120, 0)):
+            if imgui.button("Cancel", imgui.ImVec2(120, 0)) or esc:
                 imgui.close_current_popup()
             imgui.end_popup()
 

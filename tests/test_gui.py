@@ -544,3 +544,42 @@ def test_light_direction_fields_are_labelled_and_typed_into(fresh):
     frames(app, 2)
     assert app.state.scene.light.direction[1] == pytest.approx(-0.25)
     app.state.reset_light()
+
+
+def test_save_as_dialog_esc_cancels_and_a_refused_name_keeps_the_field(fresh):
+    """Second QA pass: after "must be 1-64 letters..." the name field lost the keyboard (the next
+    keys went nowhere), and Esc did not cancel the dialogs (nor quit the app)."""
+    app, st = fresh, fresh.state
+    keys = app.gui.events.keys
+    st.set_value("specular", 0.42)
+    frames(app, 2)
+
+    def open_dialog():
+        click(app, *center(app.panels.rects["preset.saveas"]))
+        frames(app, 2)
+        app.on_key_event(keys.LEFT_CTRL, keys.ACTION_PRESS, mods())
+        tap(app, keys.A, None, mods(ctrl=True))
+        app.on_key_event(keys.LEFT_CTRL, keys.ACTION_RELEASE, mods(ctrl=True))
+
+    open_dialog()
+    type_text(app, "-bad")  # must start with a letter or digit
+    tap(app, keys.ENTER)  # refused: the dialog stays, the field keeps the keyboard
+    frames(app, 2)
+    assert "preset.name" in app.panels.rects and st.preset is None
+    for _ in range(4):
+        tap(app, keys.BACKSPACE)
+    type_text(app, "good-name")
+    tap(app, keys.ENTER)
+    frames(app, 2)
+    assert st.preset == "good-name", [m.text for m in st.messages]
+
+    st.set_value("specular", 0.43)
+    open_dialog()
+    type_text(app, "never-saved")
+    tap(app, keys.ESCAPE)
+    frames(app, 3)
+    assert (user_preset_dir("brick") / "never-saved.json").exists() is False
+    app.gui.make_current()
+    from imgui_bundle import imgui
+    assert not imgui.is_popup_open("", imgui.PopupFlags_.any_popup)
+    assert not app.wnd.is_closing and st.preset == "good-name" and st.dirty
