@@ -78,6 +78,8 @@ class AppState:
         self._preset_values: dict[str, Any] = {}
         self.preset_error: str = ""
         self.mesh_name: str = "sphere"
+        #: mesh files loaded in this session, the latest first (offered again in the mesh combo)
+        self.recent_meshes: list[str] = []
         self.mesh: Any = None
         self.mesh_error: str = ""
         self.mesh_path_text: str = ""
@@ -243,7 +245,7 @@ class AppState:
     # --- mesh --------------------------------------------------------------------------------
     def set_mesh(self, name_or_path: str) -> bool:
         """Load a built-in, asset or file mesh; a bad one keeps the current mesh and says why."""
-        from shaderplay.meshes import get_mesh
+        from shaderplay.meshes import get_mesh, mesh_names
 
         text = str(name_or_path).strip()
         if not text:
@@ -260,6 +262,10 @@ class AppState:
             self.error(self.mesh_error)
             return False
         self.mesh, self.mesh_name, self.mesh_error = mesh, text, ""
+        if mesh.source != "built-in" and text not in mesh_names():  # a file given by path:
+            # offered again in the mesh combo without retyping it
+            path = str(Path(mesh.source).expanduser().resolve())
+            self.recent_meshes = [path, *[r for r in self.recent_meshes if r != path]][:8]
         return True
 
     # --- camera / light ----------------------------------------------------------------------

@@ -830,10 +830,20 @@ class Panels:
         names = h.mesh_names()
         imgui.set_next_item_width(-_FLT_MIN_WIDTH)
         shown = st.mesh_name if st.mesh_name in names else Path(st.mesh_name).name
-        if imgui.begin_combo("##mesh", shown):
+        if imgui.begin_combo("##mesh", shown, int(imgui.ComboFlags_.height_large)):
             for n in names:
                 if imgui.selectable(n, n == st.mesh_name)[0] and n != st.mesh_name:
                     h.set_mesh(n)
+            recent = [r for r in getattr(st, "recent_meshes", ()) if r not in names]
+            if recent:
+                imgui.separator_text("files loaded")
+            current = getattr(getattr(st, "mesh", None), "source", "")
+            for i, r in enumerate(recent):
+                now = current and str(Path(current).expanduser().resolve()) == r
+                if imgui.selectable(f"{Path(r).name}##recent{i}", bool(now))[0] and not now:
+                    h.set_mesh(r)
+                self.rects[f"mesh.recent.{i}"] = _rect()
+                imgui.set_item_tooltip(r)
             imgui.end_combo()
         self.rects["mesh.combo"] = _rect()
         avail = imgui.get_content_region_avail().x

@@ -265,3 +265,27 @@ def test_the_hud_names_a_mesh_file_without_its_path(app, tmp_path):
     x1, _, x2, _ = app.panels.rects["hud"]
     vx, _, vw, _ = app.panels.viewport
     assert x2 <= vx + vw and x2 - x1 < 300, app.panels.rects["hud"]
+
+
+def test_a_mesh_file_loaded_once_is_offered_again_in_the_mesh_combo(app, tmp_path):
+    """Going back to a loaded file meant retyping its path (second QA pass): files loaded in
+    the session are listed under the built-ins, the latest first."""
+    files = []
+    for i in (1, 2):
+        f = tmp_path / f"tetra{i}.obj"
+        f.write_text(f"v 0 0 0\nv {i} 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n")
+        assert app.set_mesh(str(f))
+        files.append(str(f.resolve()))
+    assert app.set_mesh("sphere") and app.state.recent_meshes == files[::-1]
+    frames(app, 2)
+    x, y = center(app.panels.rects["mesh.combo"])
+    app.on_mouse_position_event(x, y, 0, 0)
+    frames(app)
+    app.on_mouse_press_event(x, y, app.wnd.mouse.left)
+    frames(app)
+    app.on_mouse_release_event(x, y, app.wnd.mouse.left)
+    frames(app, 2)
+    click(app, *center(app.panels.rects["mesh.recent.1"]))  # the older one: tetra1
+    frames(app, 2)
+    assert app.state.mesh.source.endswith("tetra1.obj") and app.state.mesh.face_count == 4
+    assert app.state.recent_meshes == files  # now the latest
