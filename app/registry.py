@@ -261,9 +261,8 @@ def load_effect_class(name: str, folder: Path, class_name: str | None = None) ->
 
 
 # --- plugin code runs guarded ------------------------------------------------------------------
-#: the Ctrl+C count (shaderplay.errors.INTERRUPTS, the same list): a KeyboardInterrupt raised
-#: while the count did not move was raised by code
-_INTERRUPTS = INTERRUPTS
+# the Ctrl+C count is shaderplay.errors.INTERRUPTS: a KeyboardInterrupt raised while the count
+# did not move was raised by code
 
 
 def install_interrupt_counter() -> None:
@@ -271,7 +270,7 @@ def install_interrupt_counter() -> None:
     import signal
 
     def on_sigint(signum: int, frame: Any) -> None:
-        _INTERRUPTS[0] += 1
+        INTERRUPTS[0] += 1
         raise KeyboardInterrupt
 
     try:
@@ -283,7 +282,7 @@ def install_interrupt_counter() -> None:
 
 def is_user_interrupt(err: BaseException, interrupts_before: int) -> bool:
     """The user's own Ctrl+C (pressed since ``interrupts_before = interrupt_count()``)."""
-    return isinstance(err, KeyboardInterrupt) and _INTERRUPTS[0] != interrupts_before
+    return isinstance(err, KeyboardInterrupt) and INTERRUPTS[0] != interrupts_before
 
 
 def is_plugin_fault(err: BaseException, interrupts_before: int) -> bool:
@@ -295,7 +294,7 @@ def is_plugin_fault(err: BaseException, interrupts_before: int) -> bool:
 def call_plugin(name: str, folder: Path, what: str, fn: Callable[..., Any], *args: Any) -> Any:
     """Run a plugin's ``fn`` (``__init__``, ``on_load``, ...); whatever it raises becomes one
     :class:`EffectError` located at its innermost frame in the plugin's folder."""
-    before = _INTERRUPTS[0]
+    before = INTERRUPTS[0]
     try:
         return fn(*args)
     except BaseException as err:  # noqa: BLE001 - see is_plugin_fault

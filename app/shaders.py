@@ -199,7 +199,8 @@ def format_defines(defines: dict[str, Any] | None) -> list[str]:
 
 #: (path, mtime_ns, size, inode) -> a file's comment-blanked lines; every use stats the file,
 #: so an edit is always seen (an effect's variants include the same noise library 14 times)
-_LINES_CACHE: dict[Path, tuple[tuple[int, int, int], list[str]]] = {}
+#: file -> (stat signature, blanked lines, their #if shape: :func:`_cond_shape`)
+_LINES_CACHE: dict[Path, tuple[tuple[int, int, int], list[str], tuple[bool, frozenset[int]]]] = {}
 #: realpath results, cleared by :func:`forget_paths` on every reload (a symlink edited)
 _REAL_CACHE: dict[str, Path] = {}
 
@@ -219,8 +220,9 @@ def _real(p: Path | str) -> Path:
     return hit
 
 
-def _blanked_lines(p: Path) -> list[str]:
-    """``split_lines(strip_comments(read_source(p)))``, cached while the file is unchanged."""
+def _blanked_lines(p: Path) -> tuple[list[str], tuple[bool, frozenset[int]]]:
+    """``split_lines(strip_comments(read_source(p)))`` and its :func:`_cond_shape`, cached
+    while the file is unchanged."""
     try:
         st = p.stat()
         sig = (st.st_mtime_ns, st.st_size, st.st_ino)
@@ -228,13 +230,14 @@ def _blanked_lines(p: Path) -> list[str]:
         sig = None
     hit = _LINES_CACHE.get(p)
     if sig is not None and hit is not None and hit[0] == sig:
-        return hit[1]
+        return hit[1], hit[2]
     lines = split_lines(strip_comments(read_source(p)))
+    shape = _cond_shape(lines)
     if sig is not None:
         if len(_LINES_CACHE) > 512:
             _LINES_CACHE.clear()
-        _LINES_CACHE[p] = (sig, lines)
-    return lines
+        _LINES_CACHE[p] = (sig, lines, shape)
+    return lines, shape
 
 
 def preprocess(path: Path, defines: dict[str, Any] | None = None,
@@ -256,7 +259,8 @@ def preprocess(path: Path, defines: dict[str, Any] | None = None,
     unconditional: set[Path] = set()  # included outside every #if: compiled, never inlined again
     guarded_copies: set[Path] = set()  # has a copy inside an #if block (wrapped in its guard)
 
-    def open_file(p: Path, chain: list[Path], first: bool, guarded: bool = False) -> None:
+    def open_file(p: Path, chain: list[Path], first: bool, guarded: bool = False,
+                  source: tuple[list[str], Any] | None = None) -> None:
         if p not in index:
             index[p] = len(files)
             files.append(p)
@@ -264,7 +268,7 @@ def preprocess(path: Path, defines: dict[str, Any] | None = None,
             guard = ONCE_MACRO.format(index[p])
             out.append(f"#ifndef {guard}")
             out.append(f"#define {guard}")
-        lines = _blanked_lines(p)
+        lines, shape = source or _blanked_lines(p)
         start = 0
         if first:
             version = DEFAULT_VERSION
@@ -277,7 +281,7 @@ def preprocess(path: Path, defines: dict[str, Any] | None = None,
             out.append(version)
             out.extend(format_defines(defines))
         out.append(f"#line {index[p] * LINE_BASE + start + 1} {index[p]}")
-        stack.append([p, lines, start, chain, guarded, _cond_shape(p, lines)[1]])
+        stack.append([p, lines, start, chain, guarded, shape[1]])
 
     open_file(path, [], first=True)
     while stack:
@@ -320,7 +324,8 @@ def preprocess(path: Path, defines: dict[str, Any] | None = None,
             raise ShaderError(f"{display_path(p)}:{n}: include cycle: {cycle}.")
         if target in unconditional:  # compiled already, whatever the #if blocks around
             continue
-        if not _cond_shape(target, _blanked_lines(target))[0]:
+        source = _blanked_lines(target)
+        if not source[1][0]:
             # opens or closes a block its includer finishes (begin/end pairs): no guard fits
             # around it, so the plain rule: its first copy, wherever that is
             if target in index:
@@ -341,24 +346,19 @@ def preprocess(path: Path, defines: dict[str, Any] | None = None,
             raise ShaderError(f"{display_path(p)}:{n}: the includes expand to over "
                               f"{MAX_OUTPUT_LINES:,} lines (files included inside many #if "
                               "blocks are inlined once per block).")
-        open_file(target, [*chain, p], first=False, guarded=guard_it)
+        open_file(target, [*chain, p], first=False, guarded=guard_it, source=source)
     return Preprocessed("\n".join(out) + "\n", files)
 
 
-_SHAPES: dict[int, tuple[list[str], tuple[bool, frozenset[int]]]] = {}
 _GUARD_OPEN_RE = re.compile(r"^\s*#\s*ifndef\s+([A-Za-z_]\w*)\s*$")
 _GUARD_DEFINE_RE = re.compile(r"^\s*#\s*define\s+([A-Za-z_]\w*)\b")
 
 
-def _cond_shape(p: Path, lines: list[str]) -> tuple[bool, frozenset[int]]:
+def _cond_shape(lines: list[str]) -> tuple[bool, frozenset[int]]:
     """Whether the file's #if/#endif blocks balance, and the line indices of its classic include
     guard (the first directive ``#ifndef X``, then ``#define X``, the last directive the
     ``#endif`` closing it): inside that guard a nested #include still counts as unconditional,
     or every path through a tree of guarded libraries would be inlined again."""
-    key = id(lines)
-    hit = _SHAPES.get(key)
-    if hit is not None and hit[0] is lines:
-        return hit[1]
     directives = [(i, ln) for i, ln in enumerate(lines) if "#" in ln and ln.lstrip().startswith("#")]
     balanced, opener = True, {}
     stack_open: list[int] = []
@@ -380,11 +380,7 @@ def _cond_shape(p: Path, lines: list[str]) -> tuple[bool, frozenset[int]]:
         g, d = _GUARD_OPEN_RE.match(l0), _GUARD_DEFINE_RE.match(l1)
         if g and d and g.group(1) == d.group(1) and opener.get(il) == i0:
             own = frozenset((i0, il))
-    shape = (balanced, own)
-    if len(_SHAPES) > 1024:
-        _SHAPES.clear()
-    _SHAPES[key] = (lines, shape)  # keyed by the cached lines object: new text, new shape
-    return shape
+    return balanced, own
 
 
 def _resolve_include(name: str, including: Path, line: int, dirs: list[Path],

@@ -42,7 +42,7 @@ def press(app, key, modifiers=None) -> None:
 
 
 def press_button(app, rect: str) -> None:
-    """Click a button of the question; the frame of the release is the last one."""
+    """Click a widget (a button of the question, a combo), a frame after each event."""
     x, y = center(app.panels.rects[rect])
     app.on_mouse_position_event(x, y, 0, 0)
     frames(app)
@@ -196,13 +196,8 @@ def test_pyglet_close_button_asks_too(xvfb):
 def test_esc_with_a_combo_open_closes_nothing_but_the_popup(app):
     """Esc while the Presets combo's list is open: the app stays (it quit 1.5-3 s later, found
     by the QA pass; an open combo or menu does not claim the keyboard)."""
-    x, y = center(app.panels.rects["preset.combo"])
-    app.on_mouse_position_event(x, y, 0, 0)
+    press_button(app, "preset.combo")
     frames(app)
-    app.on_mouse_press_event(x, y, app.wnd.mouse.left)
-    frames(app)
-    app.on_mouse_release_event(x, y, app.wnd.mouse.left)
-    frames(app, 2)
     from imgui_bundle import imgui
 
     app.gui.make_current()
@@ -278,13 +273,8 @@ def test_a_mesh_file_loaded_once_is_offered_again_in_the_mesh_combo(app, tmp_pat
         files.append(str(f.resolve()))
     assert app.set_mesh("sphere") and app.state.recent_meshes == files[::-1]
     frames(app, 2)
-    x, y = center(app.panels.rects["mesh.combo"])
-    app.on_mouse_position_event(x, y, 0, 0)
+    press_button(app, "mesh.combo")
     frames(app)
-    app.on_mouse_press_event(x, y, app.wnd.mouse.left)
-    frames(app)
-    app.on_mouse_release_event(x, y, app.wnd.mouse.left)
-    frames(app, 2)
     click(app, *center(app.panels.rects["mesh.recent.1"]))  # the older one: tetra1
     frames(app, 2)
     assert app.state.mesh.source.endswith("tetra1.obj") and app.state.mesh.face_count == 4
