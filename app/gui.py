@@ -201,7 +201,7 @@ def param_widget(p: Param, value: Any, wid: str,
         else:
             ch, v = imgui.slider_float(wid, float(value), float(p.soft_min), float(p.soft_max),
                                        slider_fmt, flags)
-        return ch, p.clamp(v) if ch else value
+        return ch, p.from_widget(v) if ch else value
     if t == "int":
         if p.soft_min is None or p.soft_max is None:
             ch, v = imgui.drag_int(wid, int(value), max(_speed(p), 0.05),
@@ -210,7 +210,7 @@ def param_widget(p: Param, value: Any, wid: str,
         else:
             ch, v = imgui.slider_int(wid, int(value), int(p.soft_min), int(p.soft_max), "%d",
                                      _fmt_info(p)[4])
-        return ch, p.clamp(v) if ch else value
+        return ch, p.from_widget(v) if ch else value
     if t == "bool":
         return imgui.checkbox(wid, bool(value))
     if t == "enum":
@@ -221,15 +221,15 @@ def param_widget(p: Param, value: Any, wid: str,
         # values are sRGB in [0, 1]: exactly what the picker shows and edits
         if t == "color":
             ch, v = imgui.color_edit3(wid, list(value), _COLOR)
-            return ch, p.clamp(tuple(v)) if ch else value
+            return ch, p.from_widget(tuple(v)) if ch else value
         ch, v4 = imgui.color_edit4(wid, imgui.ImVec4(*value), _COLOR4)
-        return ch, p.clamp((v4.x, v4.y, v4.z, v4.w)) if ch else value
+        return ch, p.from_widget((v4.x, v4.y, v4.z, v4.w)) if ch else value
     if p.is_vector:
         _, speed, fixed, _, _ = _fmt_info(p)
         lo = p.min if p.min is not None else -_FLT_MAX
         hi = p.max if p.max is not None else _FLT_MAX
         ch, v = _DRAGS[p.components](wid, list(value), speed, lo, hi, fixed, _ALWAYS_CLAMP)
-        return ch, p.clamp(tuple(v)) if ch else value
+        return ch, p.from_widget(tuple(v)) if ch else value
     if t == "texture":
         return _texture_picker(p, value, wid, thumbnail)
     imgui.text_disabled(f"({t})")  # pragma: no cover - every type is handled above

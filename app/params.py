@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 import re
+import struct
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
@@ -199,6 +200,15 @@ class Param:
             return c(float(value))
         return value
 
+    def from_widget(self, value: Value) -> Value:
+        """A GUI widget's value: clamped, and each float as the shortest decimal of the same
+        float32 (imgui edits float32, so a slider's 0.765 would otherwise arrive as
+        0.7649999856948853 and be saved so in presets; the shader sees the same float32)."""
+        v = self.clamp(value)
+        if isinstance(v, tuple):
+            return tuple(float32_tidy(x) if isinstance(x, float) else x for x in v)
+        return float32_tidy(v) if isinstance(v, float) else v
+
     # --- text (CLI) ---------------------------------------------------------------------
     def parse(self, text: str) -> Value:
         """Parse CLI text (``0.3,0.15``, ``#ff4d33``, ``true``, a choice name) and validate it."""
@@ -289,6 +299,27 @@ class Param:
         if self.extra.get("host_only"):
             d["host_only"] = True   # read by the effect's Python (or a bake), not a uniform
         return d
+
+
+_F32 = struct.Struct("<f")
+
+
+def float32_tidy(x: float) -> float:
+    """The shortest decimal that is the same float32 as ``x`` (``x`` itself when it is not a
+    float32, or not finite): 0.7649999856948853 -> 0.765, 0.1 -> 0.1, 1e-45 -> 1e-45."""
+    if not math.isfinite(x):
+        return x
+    try:
+        (f,) = _F32.unpack(_F32.pack(x))
+    except OverflowError:
+        return x
+    if f != x:
+        return x
+    for digits in range(1, 10):  # 9 significant digits always give a float32 back
+        y = float(f"{x:.{digits}g}")
+        if _F32.unpack(_F32.pack(y))[0] == x:
+            return y
+    return x  # pragma: no cover - unreachable
 
 
 def _fmt(x: float) -> str:

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import json
 import math
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -229,6 +230,21 @@ def test_soft_range_slider_accepts_typed_values_up_to_the_hard_range(fresh):
     assert app.state.values["shininess"] == 2048.0
     # the texture picker draws thumbnails of the gloss maps
     assert app._thumbs, "no texture thumbnail was registered"
+
+
+def test_a_typed_slider_value_is_saved_as_typed(fresh):
+    """imgui edits float32: a typed 0.765 arrived as 0.7649999856948853 and was saved so in the
+    preset (a QA finding). The value is the same float32, written as the user typed it."""
+    app = fresh
+    type_into(app, "specular", "0.765")
+    assert app.state.values["specular"] == 0.765
+    type_into(app, "brick_pct", "0.81", at=0.15)  # a vector's first component
+    assert app.state.values["brick_pct"][0] == 0.81
+    app.state.save_preset("typed")
+    text = (user_preset_dir("brick") / "typed.json").read_text()
+    assert '"specular": 0.765' in text, text
+    for number in re.findall(r"-?\d+\.\d+(?:e-?\d+)?", text):
+        assert len(number.lstrip("-").split("e")[0]) <= 11, f"{number} in {text}"
 
 
 def test_reset_button_and_reset_all(fresh):

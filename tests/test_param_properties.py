@@ -74,3 +74,20 @@ def test_cli_assignments_are_values_or_one_user_error(items):
         return
     for k, v in out.items():
         assert schema[k].validate(v) == v
+
+
+@SETTINGS
+@given(x=st.floats(width=32, allow_nan=False))
+def test_a_widgets_float32_is_kept_as_its_shortest_decimal(x):
+    """What a slider hands back (a float32) becomes the shortest decimal of the same float32:
+    the shader sees the identical value, and a preset reads 0.765, not 0.7649999856948853."""
+    import struct
+
+    from shaderplay.params import float32_tidy
+
+    y = float32_tidy(x)
+    assert struct.unpack("<f", struct.pack("<f", y))[0] == x or (x == 0 and y == 0)
+    digits = f"{y:.9g}".lstrip("-").split("e")[0].replace(".", "").strip("0")
+    assert len(digits) <= 9
+    assert float32_tidy(0.7649999856948853) == 0.765 and float32_tidy(0.1) == 0.1
+    assert float32_tidy(0.123456789) == 0.123456789  # not a float32: kept as it is
