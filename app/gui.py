@@ -1041,7 +1041,8 @@ class Panels:
                                  "GL  - (turn on accurate timing)")
                            + (f"   GPU query {q:5.2f} ms" if q > 0 else ""))
         if not getattr(h, "effect_redrawn", True):
-            imgui.text_colored(DIM, "still image: shown again, not drawn (idle: 10 fps)")
+            imgui.text_colored(DIM, "still image: shown again, not drawn")
+            imgui.text_colored(DIM, "idle: presents only when a pixel changes")
         _, st.accurate_timing = imgui.checkbox("Accurate timing (ctx.finish)",
                                                st.accurate_timing)
         imgui.set_item_tooltip(

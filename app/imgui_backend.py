@@ -19,7 +19,9 @@ See ``docs/imgui.md`` for how to wire it into a ``moderngl_window.WindowConfig``
 from __future__ import annotations
 
 import ctypes
+import hashlib
 import logging
+import struct
 from collections.abc import Iterable
 from pathlib import Path
 from typing import Any
@@ -84,6 +86,9 @@ class ModernglImguiRenderer:
         self._user_textures: dict[int, moderngl.Texture] = {}
         self._warned_ids: set[int] = set()
         self._released = False
+        #: bumped whenever a texture the draw data can name changes (created, updated,
+        #: destroyed, registered, forgotten): part of :meth:`signature`
+        self.texture_serial = 0
 
         io = imgui.get_io()
         io.backend_flags |= imgui.BackendFlags_.renderer_has_textures
@@ -101,11 +106,13 @@ class ModernglImguiRenderer:
         moderngl textures are bottom-up: pass ``uv0=(0, 1), uv1=(1, 0)`` to show them upright.
         """
         self._user_textures[texture.glo] = texture
+        self.texture_serial += 1
         return imgui.ImTextureRef(texture.glo)
 
     def unregister_texture(self, texture: moderngl.Texture) -> None:
         """Forget a texture registered with :meth:`register_texture` (does not release it)."""
         self._user_textures.pop(texture.glo, None)
+        self.texture_serial += 1
 
     @property
     def atlas_texture_count(self) -> int:
@@ -124,6 +131,7 @@ class ModernglImguiRenderer:
 
     def _update_texture(self, tex: imgui.ImTextureData) -> None:
         """Port of ImGui_ImplOpenGL3_UpdateTexture to moderngl."""
+        self.texture_serial += 1
         status = tex.status
         if status == imgui.ImTextureStatus.want_create:
             self._create_texture(tex)
@@ -243,6 +251,36 @@ class ModernglImguiRenderer:
             self._vbo.write(self._vtx_stage[: vtx_base * vtx_size])
             self._ibo.write(istage[:idx_base])
         return draws
+
+    def signature(self, draw_data: imgui.ImDrawData) -> bytes | None:
+        """A digest of everything ``draw_data`` puts on screen: vertices, indices, every
+        command's texture, clip rectangle and range, the display rectangle and the textures'
+        serial. Two frames with the same signature draw the same pixels (over the same
+        background). None when a texture has requests pending (the frame must be drawn)."""
+        textures = draw_data.textures
+        if textures is not None:
+            for tex in textures:
+                if tex.status != imgui.ImTextureStatus.ok:
+                    return None
+        h = hashlib.blake2b(digest_size=16)
+        d, sz, sc = draw_data.display_pos, draw_data.display_size, draw_data.framebuffer_scale
+        h.update(struct.pack("<6dq", d.x, d.y, sz.x, sz.y, sc.x, sc.y, self.texture_serial))
+        vtx_size, idx_size = imgui.VERTEX_SIZE, imgui.INDEX_SIZE
+        pack = struct.Struct("<qIIIffff").pack
+        for dl in draw_data.cmd_lists:
+            nv, ni = dl.vtx_buffer.size(), dl.idx_buffer.size()
+            h.update(struct.pack("<II", nv, ni))
+            if nv:
+                h.update((ctypes.c_ubyte * (nv * vtx_size)).from_address(
+                    dl.vtx_buffer.data_address()))
+            if ni:
+                h.update((ctypes.c_ubyte * (ni * idx_size)).from_address(
+                    dl.idx_buffer.data_address()))
+            for cmd in dl.cmd_buffer:
+                c = cmd.clip_rect
+                h.update(pack(int(cmd.get_tex_id()), cmd.elem_count, cmd.idx_offset,
+                              cmd.vtx_offset, c.x, c.y, c.z, c.w))
+        return h.digest()
 
     def render(
         self, draw_data: imgui.ImDrawData, framebuffer: moderngl.Framebuffer | None = None
@@ -767,9 +805,21 @@ class ImguiLayer:
 
     def end_frame_and_render(self, framebuffer: moderngl.Framebuffer | None = None) -> None:
         """Finish the imgui frame and draw it into ``framebuffer`` (default: the bound one)."""
+        self.end_frame(sign=False)
+        self.draw(framebuffer)
+
+    def end_frame(self, sign: bool = True) -> bytes | None:
+        """Finish the imgui frame without drawing it; returns its :meth:`signature` (None:
+        it must be drawn, or ``sign`` is false). :meth:`draw` then draws it, until the next
+        :meth:`new_frame`."""
         self.make_current()
         imgui.render()
         self._in_frame = False
+        return self.renderer.signature(imgui.get_draw_data()) if sign else None
+
+    def draw(self, framebuffer: moderngl.Framebuffer | None = None) -> None:
+        """Draw the frame finished by :meth:`end_frame` into ``framebuffer``."""
+        self.make_current()
         self.renderer.render(imgui.get_draw_data(), framebuffer)
 
     @property

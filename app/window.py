@@ -274,6 +274,10 @@ class ShaderplayApp(mglw.WindowConfig):
         self._draw_cost = 0.0
         self._frame_t0 = 0.0
         self.effect_redrawn = True
+        #: what the screen shows after an idle frame (see :meth:`_look`), and whether this
+        #: frame drew nothing because the screen shows it already (the loop does not swap)
+        self._shown: tuple | None = None
+        self.frame_skipped = False
         self._thumbs: dict[int, tuple[Any, Any]] = {}
         self._entries: list[dict[str, Any]] | None = None
         self._mesh_names: tuple[float, list[str]] | None = None
@@ -558,6 +562,9 @@ class ShaderplayApp(mglw.WindowConfig):
             import glfw
 
             glfw.set_window_close_callback(native, lambda _w: self.on_window_close_request())
+            # an idle window presents nothing new: when the system asks for its contents again
+            # (uncovered, restored, resized by the window manager), the next frame draws
+            glfw.set_window_refresh_callback(native, lambda _w: self.show_again())
         elif self.opts.backend == "pyglet":
             import pyglet
 
@@ -565,7 +572,7 @@ class ShaderplayApp(mglw.WindowConfig):
                 self.on_window_close_request()
                 return pyglet.event.EVENT_HANDLED
 
-            native.push_handlers(on_close=on_close)
+            native.push_handlers(on_close=on_close, on_expose=self.show_again)
 
     def request_quit(self) -> None:
         """Esc, Ctrl+Q, File > Quit: quit, or ask first when something is unsaved."""
@@ -634,6 +641,39 @@ class ShaderplayApp(mglw.WindowConfig):
         self.drawn_divisor = divisor
         self._still = (key if ok else None, self.renderer.render_serial)
         return ok
+
+    def _build_gui(self, dt: float) -> None:
+        """This frame's imgui frame: new_frame and every panel (finished by the caller)."""
+        self.gui.new_frame(self.wnd.size, self.wnd.buffer_size, dt if dt > 0 else 1 / 60)
+        if self._esc_closes_popups:  # Esc with a combo's list or a menu open: close it
+            from imgui_bundle import imgui
+
+            self._esc_closes_popups = False
+            imgui.internal.close_popups_except_modals()
+        self.panels.draw()
+
+    def watching_quiet(self, ev: Any) -> bool:
+        """No reload happened this frame and none is compiling."""
+        return ev is None and not self.live.warming
+
+    def _look(self, gui_sig: bytes | None, vp: tuple[int, int, int, int]) -> tuple | None:
+        """What an idle frame puts on screen, as a key: the GUI's draw-data signature, the
+        viewport, the window's size, the still image's key (see :meth:`_still_key`) and the
+        renderer's serial (a sweep's thumbnails are drawn by it). None: it cannot be known (a
+        texture update is pending, the effect animates, a sharper image is due)."""
+        if gui_sig is None:
+            return None
+        key = self._still_key(vp)
+        if key is None or key != self._still[0]:
+            return None
+        if self.drawn_divisor > 1 and self.state.render_scale == AUTO:
+            return None  # the still image is refined to full size when idle: draw
+        return (gui_sig, vp, tuple(self.wnd.buffer_size), key, self.renderer.render_serial)
+
+    def show_again(self) -> None:
+        """The window's contents were lost (exposed, restored): draw the next frame."""
+        self._shown = None
+        self.wake()
 
     def frame_period(self) -> float:
         """The shortest time between frames the main loop keeps: 60 Hz; 20 Hz while a reload's
@@ -755,6 +795,7 @@ class ShaderplayApp(mglw.WindowConfig):
         dt = self.opts.fixed_dt if self.opts.fixed_dt is not None else frame_time
         if self.frame_index > 0 and self.effect_animated():  # time stands still otherwise
             st.clock.advance(dt)
+        ev = None
         if self.watching:
             was_warming = self.live.warming
             ev = self.live.update()
@@ -776,11 +817,31 @@ class ShaderplayApp(mglw.WindowConfig):
                 self.sequence = None
         fbo = self.wnd.fbo
         vp = self.viewport_px = self._viewport_pixels()
+        accurate = st.accurate_timing
+        # an idle frame (see frame_period) builds the GUI first: when it and the still image
+        # are what the screen shows already, nothing is drawn or presented (an idle window
+        # drew and presented a whole 1280x800 frame ten times a second: most of a core on
+        # llvmpipe, for pixels that did not change)
+        idle = (self.watching_quiet(ev) and not accurate and self.sequence is None
+                and self._window_capture is None and not self.quit_pending
+                and self.frame_period() == IDLE_FRAME_PERIOD)
+        self.frame_skipped = False
+        gui_sig = None
+        if idle:
+            t_gui = time.perf_counter()
+            self._build_gui(dt)
+            gui_sig = self.gui.end_frame()
+            t_gui_cpu = time.perf_counter()
+            look = self._look(gui_sig, vp)
+            if look is not None and look == self._shown:
+                self.frame_skipped = True
+                self._gui_s = t_gui_cpu - t_gui
+                self.frame_index += 1
+                return
         fbo.use()
         fbo.scissor = None
         fbo.viewport = (0, 0, *self.wnd.buffer_size)
         fbo.clear(*_PANEL_BG, 1.0)
-        accurate = st.accurate_timing
         t_eff = time.perf_counter()
         query = None
         if accurate:
@@ -797,16 +858,13 @@ class ShaderplayApp(mglw.WindowConfig):
         t_eff_done = time.perf_counter()
         gl_ms = (t_eff_done - t_eff) * 1e3
         fbo.viewport = (0, 0, *self.wnd.buffer_size)
-        t_gui = time.perf_counter()
-        self.gui.new_frame(self.wnd.size, self.wnd.buffer_size, dt if dt > 0 else 1 / 60)
-        if self._esc_closes_popups:  # Esc with a combo's list or a menu open: close it
-            from imgui_bundle import imgui
-
-            self._esc_closes_popups = False
-            imgui.internal.close_popups_except_modals()
-        self.panels.draw()
-        self.gui.end_frame_and_render(fbo)
-        t_gui_cpu = time.perf_counter()
+        if idle:
+            self.gui.draw(fbo)
+        else:
+            t_gui = time.perf_counter()
+            self._build_gui(dt)
+            self.gui.end_frame_and_render(fbo)
+            t_gui_cpu = time.perf_counter()
         if accurate:
             ctx.finish()
         t_end = time.perf_counter()
@@ -823,11 +881,17 @@ class ShaderplayApp(mglw.WindowConfig):
         self._sig_after = end_sig
         cpu = (t_end - t0) - (t_eff_done - t_eff_cpu) - (t_end - t_gui_cpu)
         effect_cpu = t_eff_cpu - t_eff
-        self.stats.push(frame=(frame_time if self.opts.fixed_dt is None else
-                               (t_end - t0)) * 1e3,
-                        cpu=cpu * 1e3, effect=effect_cpu * 1e3,
-                        gui=(t_gui_cpu - t_gui) * 1e3, overhead=(cpu - effect_cpu) * 1e3,
-                        gl=gl_ms, query=query_ms)
+        # an idle frame that drew the still image again is not counted: the HUD keeps the
+        # timings of the last frames that did something (and so stays the same, which lets
+        # the next idle frame be skipped)
+        still_again = idle and not self.effect_redrawn
+        if not still_again:
+            self.stats.push(frame=(frame_time if self.opts.fixed_dt is None else
+                                   (t_end - t0)) * 1e3,
+                            cpu=cpu * 1e3, effect=effect_cpu * 1e3,
+                            gui=(t_gui_cpu - t_gui) * 1e3, overhead=(cpu - effect_cpu) * 1e3,
+                            gl=gl_ms, query=query_ms)
+        self._shown = self._look(gui_sig, vp) if still_again and self.effect_ok else None
         self.frame_index += 1
         if self.quit_pending:
             self.wnd.close()
@@ -1168,7 +1232,8 @@ def run_loop(app: ShaderplayApp, opts: AppOptions) -> int:
         wnd.render(now - t_start, dt)
         if wnd.is_closing:
             break
-        wnd.swap_buffers()
+        if not app.frame_skipped:  # else the screen shows this frame already
+            wnd.swap_buffers()
         if n == 0:
             _record_first_frame()
         n += 1

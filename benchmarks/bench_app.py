@@ -1,6 +1,7 @@
 """Interactive app speed: time to the first presented frame, and the app's per-frame overhead.
 
     python benchmarks/bench_app.py [--runs 5] [--frames 200] [--reps 3] [--baseline DIR]
+                                   [--only startup|overhead|idle] [--idle-seconds 10]
 
 ``--baseline DIR``: another checkout of shaderplay (``git worktree add /tmp/base HEAD~3``, or
 ``git archive REV | tar -x -C DIR``), measured interleaved with this one, run for run, so a
@@ -24,6 +25,10 @@ change of machine load hits both alike; the tables then give ``new / baseline`` 
    (software-GPU work a hardware GPU does not charge to the CPU). A second row opens the code
    editor (F4) as well, and a third the default layout of a first start (an empty config folder). Each
    tree runs in its own process, ``--reps`` times, interleaved.
+3. *Idle*: ``shaderplay run brick`` in a real glfw window (1280x800, the default layout) under a
+   private Xvfb, left alone: the CPU time the whole process (every thread, llvmpipe's included)
+   uses over ``--idle-seconds``, starting 3 s after its first frame, as a share of one core;
+   ``--reps`` processes per tree, interleaved. What a window left open beside the editor costs.
 
 Prints Markdown tables.
 """
@@ -44,6 +49,21 @@ from typing import Any
 
 ROOT = Path(__file__).resolve().parents[1]
 FLOOR = ROOT / "benchmarks" / "minimal_window.py"
+
+
+_SHIMS: dict[Path, str] = {}
+
+
+def tree_env(root: Path) -> dict[str, str]:
+    """Environment that makes ``import shaderplay`` load ``root``'s ``app/`` (a folder with a
+    ``shaderplay`` link to it, first on PYTHONPATH: ahead of an editable install's finder,
+    which would otherwise load the installed tree for every ``--baseline``)."""
+    if root not in _SHIMS:
+        shim = Path(tempfile.mkdtemp(prefix="shaderplay-tree-"))
+        (shim / "shaderplay").symlink_to(root / "app", target_is_directory=True)
+        _SHIMS[root] = str(shim)
+    return {"PYTHONPATH": os.pathsep.join(
+        [_SHIMS[root]] + [p for p in os.environ.get("PYTHONPATH", "").split(os.pathsep) if p])}
 
 
 def _start_xvfb() -> tuple[subprocess.Popen, str]:
@@ -67,7 +87,8 @@ def first_frame(cmd: list[str], cwd: Path, display: str, pyc: str | None) -> flo
     with tempfile.TemporaryDirectory() as d:
         stamp = Path(d) / "first-frame"
         env = {**os.environ, "DISPLAY": display, "SHADERPLAY_FIRST_FRAME": str(stamp),
-               "XDG_CONFIG_HOME": d, "MESA_SHADER_CACHE_DIR": d}  # cold shader cache
+               "XDG_CONFIG_HOME": d, "MESA_SHADER_CACHE_DIR": d,  # cold shader cache
+               **(tree_env(cwd) if (cwd / "app").is_dir() else {})}
         env.pop("WAYLAND_DISPLAY", None)
         if pyc is None:
             env["PYTHONDONTWRITEBYTECODE"] = "1"
@@ -132,9 +153,12 @@ def overhead_worker(root: Path, frames: int, layout: str) -> dict[str, float]:
     """Median per-frame timings (ms) of the app in ``root``, headless; ``layout``: "all" (every
     panel and section open), "editor" (all + the code editor) or "default" (the layout a first
     start shows, from an empty config folder)."""
-    sys.path.insert(0, str(root))
+    import shaderplay
     from moderngl_window.context.headless import Window
     from shaderplay.window import AppOptions, ShaderplayApp
+
+    assert Path(shaderplay.__file__).resolve().parent == (root / "app").resolve(), \
+        f"measuring {shaderplay.__file__}, not {root}"
 
     wnd = Window(size=(1280, 800), backend="egl", gl_version=(4, 1))
     app = ShaderplayApp(ctx=wnd.ctx, wnd=wnd, options=AppOptions(
@@ -194,13 +218,86 @@ def bench_overhead(trees: dict[str, Path], frames: int, reps: int,
                    "--frames", str(frames), "--layout", layout]
             with tempfile.TemporaryDirectory() as config:  # no saved layout of the user's
                 res = subprocess.run(cmd, cwd=root, capture_output=True, text=True, check=True,
-                                     env={**os.environ, "XDG_CONFIG_HOME": config})
+                                     env={**os.environ, "XDG_CONFIG_HOME": config,
+                                          **tree_env(root)})
             runs[name].append(json.loads(res.stdout.strip().splitlines()[-1]))
     return {name: {k: statistics.median(r[k] for r in rs) for k in rs[0]}
             for name, rs in runs.items()}
 
 
 # --- report -------------------------------------------------------------------------------
+
+
+def idle_cpu(root: Path, display: str, seconds: float) -> float | None:
+    """Share of one core (%) that ``shaderplay run brick`` in ``root`` uses while left alone."""
+    with tempfile.TemporaryDirectory() as d:
+        stamp = Path(d) / "first-frame"
+        env = {**os.environ, "DISPLAY": display, "SHADERPLAY_FIRST_FRAME": str(stamp),
+               "XDG_CONFIG_HOME": d, **tree_env(root)}
+        env.pop("WAYLAND_DISPLAY", None)
+        proc = subprocess.Popen([sys.executable, "-m", "shaderplay.cli", "run", "brick"],
+                                cwd=root, env=env, stdout=subprocess.DEVNULL,
+                                stderr=subprocess.DEVNULL)
+        try:
+            deadline = time.time() + 60
+            while time.time() < deadline and proc.poll() is None and not (
+                    stamp.is_file() and stamp.read_text().strip()):
+                time.sleep(0.05)
+            if proc.poll() is not None or time.time() >= deadline:
+                return None
+            time.sleep(3.0)
+            tick = os.sysconf("SC_CLK_TCK")
+
+            def cpu() -> float:
+                fields = Path(f"/proc/{proc.pid}/stat").read_text().rsplit(")", 1)[1].split()
+                return (int(fields[11]) + int(fields[12])) / tick  # utime + stime
+
+            c0, t0 = cpu(), time.perf_counter()
+            time.sleep(seconds)
+            return 100.0 * (cpu() - c0) / (time.perf_counter() - t0)
+        finally:
+            proc.terminate()
+            try:
+                proc.wait(10)
+            except subprocess.TimeoutExpired:
+                proc.kill()
+
+
+def bench_idle(trees: dict[str, Path], reps: int, seconds: float) -> dict[str, list[float]]:
+    """{tree: idle CPU % per process}, trees interleaved."""
+    if shutil.which("Xvfb") is None or not Path("/proc/self/stat").is_file():
+        return {}
+    xvfb, display = _start_xvfb()
+    out: dict[str, list[float]] = {name: [] for name in trees}
+    try:
+        for _ in range(reps):
+            for name, root in trees.items():
+                v = idle_cpu(root, display, seconds)
+                if v is not None:
+                    out[name].append(v)
+    finally:
+        xvfb.terminate()
+        xvfb.wait(5)
+    return out
+
+
+def _print_idle(idle: dict[str, list[float]], seconds: float) -> None:
+    print(f"\n### Idle: `shaderplay run brick` left alone, real glfw window under Xvfb, the "
+          f"default layout; CPU of the whole process over {seconds:.0f} s (% of one core)\n")
+    if not idle:
+        print("(Xvfb or /proc is missing)")
+        return
+    print("| tree | median % | min % | max % | x baseline |")
+    print("|---|---|---|---|---|")
+    base = idle.get("baseline")
+    base_med = statistics.median(base) if base else None
+    for name, vals in idle.items():
+        if not vals:
+            print(f"| {name} | (no frame) | | | |")
+            continue
+        med = statistics.median(vals)
+        print(f"| {name} | {med:.1f} | {min(vals):.1f} | {max(vals):.1f} | "
+              f"{_ratio(med, base_med) if name != 'baseline' else ''} |")
 
 
 def _ratio(new: float, base: float | None) -> str:
@@ -213,7 +310,10 @@ def main() -> int:
     ap.add_argument("--frames", type=int, default=200, help="measured frames per process")
     ap.add_argument("--reps", type=int, default=3, help="overhead processes per tree")
     ap.add_argument("--baseline", type=Path, help="another shaderplay checkout to compare with")
-    ap.add_argument("--only", choices=("startup", "overhead"), help="measure one of the two")
+    ap.add_argument("--only", choices=("startup", "overhead", "idle"),
+                    help="measure one of the three")
+    ap.add_argument("--idle-seconds", type=float, default=10.0,
+                    help="how long each idle window is measured")
     ap.add_argument("--overhead-worker", type=Path, help=argparse.SUPPRESS)
     ap.add_argument("--layout", default="all", help=argparse.SUPPRESS)
     args = ap.parse_args()
@@ -224,9 +324,10 @@ def main() -> int:
     if args.baseline is not None:
         trees = {"baseline": args.baseline.resolve(), "this tree": ROOT}
     load0 = os.getloadavg()[0]
-    starts = bench_startup(trees, args.runs) if args.only != "overhead" else {}
+    starts = bench_startup(trees, args.runs) if args.only in (None, "startup") else {}
+    idle = bench_idle(trees, args.reps, args.idle_seconds) if args.only in (None, "idle") else {}
     ov = ov_ed = ov_def = {}
-    if args.only != "startup":
+    if args.only in (None, "overhead"):
         ov = bench_overhead(trees, args.frames, args.reps, layout="all")
         ov_ed = bench_overhead(trees, args.frames, args.reps, layout="editor")
         ov_def = bench_overhead(trees, args.frames, args.reps, layout="default")
@@ -235,9 +336,11 @@ def main() -> int:
           f"load average {load0:.2f} before, {load1:.2f} after"
           + (f"; baseline = {args.baseline}" if args.baseline else ""))
 
-    if args.only != "overhead":
+    if args.only in (None, "startup"):
         _print_startup(starts)
-    if args.only != "startup":
+    if args.only in (None, "idle"):
+        _print_idle(idle, args.idle_seconds)
+    if args.only in (None, "overhead"):
         _print_overhead(list(trees), ov, ov_ed, ov_def)
     return 0
 

@@ -374,30 +374,33 @@ def test_enabled_toggle_and_reload_now(fx, live, snap):
 
 
 # --- leaks -----------------------------------------------------------------------------------
-def test_thousand_reloads_do_not_leak(fx, live, snap):
-    """Slow on purpose (12 s alone, up to 19 s in the full suite): a thousand real rebuilds
-    (half of them failing compiles) and renders, so a leak of one GL object, GL name or a few KB per reload adds up to something
-    the assertions see; fewer reloads would hide a small per-reload leak in RSS noise."""
+def test_hundreds_of_reloads_do_not_leak(fx, live, snap):
+    """Slow on purpose (about 6 s alone): 300 real rebuilds (half of them failing compiles)
+    and renders. GL objects and GL names are counted exactly; RSS, which moves by well under
+    1 MB over a thousand reloads, may grow by 20 KB per reload at most (the bound the
+    thousand-reload version of this test had), so a leak of 20 KB or more per reload fails."""
     frag = fx / "brick.frag"
     good = frag.read_text()
     variants = [good.replace(*DARKER), good.replace(*BAD)]
     changed = {frag.resolve()}
     rss0 = objects0 = names0 = None
     t0 = time.perf_counter()
-    for i in range(1000):
+    reloads, warm = 300, 50
+    for i in range(reloads):
         save_atomic(frag, variants[i % 2])
         live.reload(changed)  # the real file, the real rebuild; no need to wait for events
         assert bool(live.errors) == bool(i % 2)
         assert snap.render() is not None
-        if i == 49:
+        if i == warm - 1:
             rss0, objects0 = rss_bytes(), live_gl_objects()
             names0 = leaked_gl_names()
     elapsed = time.perf_counter() - t0
     rss1, objects1, names1 = rss_bytes(), live_gl_objects(), leaked_gl_names()
-    print(f"1000 reloads in {elapsed:.1f} s; RSS +{(rss1 - rss0) / 1e6:.1f} MB after the first 50; "
+    print(f"{reloads} reloads in {elapsed:.1f} s; RSS +{(rss1 - rss0) / 1e6:.1f} MB after the "
+          f"first {warm}; "
           f"GL objects {objects1}; live GL program+shader names {names0} -> {names1}")
     assert objects1 == objects0
-    assert rss1 - rss0 < 20e6
+    assert rss1 - rss0 < 20e3 * (reloads - warm), f"RSS grew {(rss1 - rss0) / 1e6:.1f} MB"
     # no program or shader object left behind by the failed compiles (moderngl leaks them)
     assert names1 == names0
 

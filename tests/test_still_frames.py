@@ -181,3 +181,67 @@ def test_a_stream_of_input_does_not_spin_the_loop_past_60_hz(app):
         app.pace(t_prev)
         n += 1
     assert n <= 0.25 * 60 + 3  # each wait took its 1/60 s
+
+
+def window_pixels(app) -> np.ndarray:
+    """The whole window as it would be presented (panels, HUD, viewport)."""
+    w, h = app.wnd.buffer_size
+    return np.frombuffer(app.wnd.fbo.read(components=3), np.uint8).reshape(h, w, 3)
+
+
+def drawn(app, n: int) -> int:
+    """How many of ``n`` frames were drawn and presented (not skipped)."""
+    count = 0
+    for _ in range(n):
+        frames(app)
+        count += not app.frame_skipped
+    return count
+
+
+def quiet(app) -> None:
+    """No input for a second (the fixture's frames may have taken less)."""
+    import time
+
+    app._last_input = time.perf_counter() - 1.0
+
+
+def test_an_idle_window_presents_nothing_new_until_something_changes(app):
+    """An idle window used to build, draw and present the same frame ten times a second (84% of
+    a core on llvmpipe for a 1280x800 window under Xvfb). A frame whose GUI draws exactly what
+    the screen shows, over the same still image, is skipped now: nothing drawn or presented.
+    Whatever would change a pixel (a value, a message, the window's contents lost, input) draws
+    again, and what the skipped frames left on screen is what a full frame draws."""
+    app.panels.show_hud = True
+    frames(app, 2)
+    quiet(app)
+    frames(app)
+    assert not app.frame_skipped  # the first idle frame draws, and notes what it showed
+    shown = window_pixels(app)
+    serial, pushed = app.renderer.render_serial, app.stats.count
+    for _ in range(3):
+        frames(app)
+        assert app.frame_skipped
+    assert app.renderer.render_serial == serial and app.stats.count == pushed
+    assert np.array_equal(window_pixels(app), shown)
+
+    app.show_again()  # glfw's refresh callback, pyglet's on_expose
+    frames(app)
+    assert not app.frame_skipped
+    assert np.array_equal(window_pixels(app), shown)  # a full frame draws the same pixels
+    frames(app)
+    assert app.frame_skipped
+
+    app.state.info("a message")  # the toast appears over the viewport (imgui shows a new
+    assert drawn(app, 3) >= 1      # window from its second frame)
+    assert not np.array_equal(window_pixels(app), shown)
+    assert drawn(app, 2) == 0
+
+    app.state.set_value("specular", 0.9)  # no input event: a script, a preset loaded
+    frames(app)
+    assert not app.frame_skipped and app.effect_redrawn
+    frames(app, 3)  # the HUD shows the new frame's timings; then the idle frames again
+    assert drawn(app, 2) == 0
+
+    app.on_mouse_position_event(40, 40, 0, 0)  # input: every frame is drawn again
+    frames(app, 2)
+    assert not app.frame_skipped

@@ -46,7 +46,10 @@ def panel(app, tmp_path):
     sw.open, sw.thumb, sw.budget_ms = True, 48, 8.0
     sw.set_axes("specular", "lighting", lo=0.0, hi=1.0, n=3)
     app.on_mouse_position_event(5, SIZE[1] - 5, 0, 0)
-    frames(app)
+    # two frames: a window imgui shows for the first time is measured in its first frame and
+    # laid out in its second, and the tests click the rectangles the last frame recorded
+    # (with one, a test run on its own hovered the cell left of the one it aimed at)
+    frames(app, 2)
     return sw
 
 

@@ -3,7 +3,9 @@
 
 from __future__ import annotations
 
+import json
 import os
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -130,3 +132,66 @@ def test_layout_kept_between_runs_in_the_xdg_config_folder(xvfb, tmp_path):
     assert res.returncode == 0, res.stderr
     assert Image.open(shot).size == (700, 500)
     assert list(work.iterdir()) == []
+
+
+_IDLE_PROBE = r"""
+import json, os, subprocess, sys, threading, time
+import moderngl_window.context.glfw.window as gw
+
+swaps = [0]
+_swap = gw.Window.swap_buffers
+
+
+def swap(self):
+    swaps[0] += 1
+    _swap(self)
+
+
+gw.Window.swap_buffers = swap
+
+
+def probe():
+    out = {"settled": False}
+    deadline = time.monotonic() + 30
+    last, since = -1, time.monotonic()
+    while time.monotonic() < deadline:  # until nothing was presented for a second
+        time.sleep(0.1)
+        if swaps[0] != last:
+            last, since = swaps[0], time.monotonic()
+        elif time.monotonic() - since > 1.0:
+            out["settled"] = True
+            break
+    n0 = swaps[0]
+    time.sleep(1.5)
+    out["idle"] = swaps[0] - n0
+    n1 = swaps[0]
+    subprocess.run(["xdotool", "mousemove", "300", "300", "mousemove", "320", "310"],
+                   check=False)
+    time.sleep(1.0)
+    out["after_input"] = swaps[0] - n1
+    print("PROBE " + json.dumps(out), flush=True)
+    os._exit(0)
+
+
+threading.Thread(target=probe, daemon=True).start()
+from shaderplay.cli import main
+sys.exit(main(["run", "brick", "--size", "900x600"]))
+"""
+
+
+def test_an_idle_real_window_presents_nothing_until_input(xvfb, tmp_path):
+    """Slow on purpose (4-6 s): the real app in a glfw window on Xvfb. Once nothing changes it
+    presents no frame at all (it used to present ten a second: 84% of a core on llvmpipe at
+    1280x800), and moving the mouse over it presents frames again at once."""
+    if shutil.which("xdotool") is None:
+        pytest.skip("xdotool is not installed (apt-get install -y xdotool)")
+    env = {**os.environ, "DISPLAY": xvfb, "XDG_CONFIG_HOME": str(tmp_path / "config")}
+    env.pop("WAYLAND_DISPLAY", None)
+    res = subprocess.run([sys.executable, "-c", _IDLE_PROBE], cwd=ROOT, env=env,
+                         capture_output=True, text=True, timeout=120)
+    line = next((ln for ln in res.stdout.splitlines() if ln.startswith("PROBE ")), None)
+    assert line is not None, res.stdout + res.stderr
+    got = json.loads(line[6:])
+    assert got["settled"], f"the idle window kept presenting frames: {got}"
+    assert got["idle"] == 0, got
+    assert got["after_input"] >= 1, got
