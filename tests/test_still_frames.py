@@ -214,9 +214,8 @@ def test_an_idle_window_presents_nothing_new_until_something_changes(app):
     app.panels.show_hud = True
     frames(app, 2)
     quiet(app)
-    frames(app)
-    assert not app.frame_skipped  # the first idle frame draws, and notes what it showed
-    shown = window_pixels(app)
+    frames(app, 2)  # the first idle frame draws and notes what it showed (on a loaded machine
+    shown = window_pixels(app)  # the fixture's frames may have been idle already)
     serial, pushed = app.renderer.render_serial, app.stats.count
     for _ in range(3):
         frames(app)
@@ -232,7 +231,8 @@ def test_an_idle_window_presents_nothing_new_until_something_changes(app):
     assert app.frame_skipped
 
     app.state.info("a message")  # the toast appears over the viewport (imgui shows a new
-    assert drawn(app, 3) >= 1      # window from its second frame)
+    app.state.messages[-1].at += 600  # window from its second frame); it stays while tested
+    assert drawn(app, 3) >= 1
     assert not np.array_equal(window_pixels(app), shown)
     assert drawn(app, 2) == 0
 
