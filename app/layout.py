@@ -1,6 +1,6 @@
 """The window's layout kept between runs: window size and position, panel widths, the code
-editor's height, which panels are shown, and imgui's own ``imgui.ini`` (floating windows such as
-Sweep and Help) — all in ``$XDG_CONFIG_HOME/shaderplay/`` (``~/.config/shaderplay/``), never in
+editor's height, which panels are shown, the mesh files loaded lately (the mesh combo's "files
+loaded"), and imgui's own ``imgui.ini`` (floating windows such as Sweep and Help) — all in ``$XDG_CONFIG_HOME/shaderplay/`` (``~/.config/shaderplay/``), never in
 the working directory. A missing or unreadable file is the default layout, silently.
 """
 
@@ -59,6 +59,31 @@ def saved_position(data: dict[str, Any]) -> tuple[int, int] | None:
     return None
 
 
+#: how many mesh files the mesh combo offers again
+RECENT_MESHES = 8
+
+
+def saved_recent_meshes(data: dict[str, Any]) -> list[str]:
+    """The mesh files of earlier runs that still exist, latest first (others are dropped)."""
+    v = data.get("recent_meshes")
+    if not isinstance(v, list):
+        return []
+    out: list[str] = []
+    for p in v:
+        if isinstance(p, str) and p and p not in out and len(out) < RECENT_MESHES:
+            try:
+                if Path(p).is_file():
+                    out.append(p)
+            except (OSError, ValueError):  # an unreadable folder, a NUL in the text
+                continue
+    return out
+
+
+def merge_recent(now: list[str], saved: list[str]) -> list[str]:
+    """This run's files first, then the saved ones not among them."""
+    return [*now, *[p for p in saved if p not in now]][:RECENT_MESHES]
+
+
 def apply_panels(panels: Any, data: dict[str, Any]) -> None:
     """Set the saved panel sizes and visibility (wrong types are ignored)."""
     for key, kind in PANEL_KEYS.items():
@@ -71,10 +96,15 @@ def apply_panels(panels: Any, data: dict[str, Any]) -> None:
     panels.editor_frac = min(max(panels.editor_frac, 0.15), 0.85)
 
 
-def save(panels: Any, wnd: Any, window_geometry: bool) -> None:
-    """Write the layout atomically (a failure is logged, never raised: quitting goes on)."""
+def save(panels: Any, wnd: Any, window_geometry: bool,
+         recent_meshes: list[str] | None = None) -> None:
+    """Write the layout atomically (a failure is logged, never raised: quitting goes on).
+    ``recent_meshes``: this run's loaded files, latest first (merged with the saved ones, so
+    a second window closed later keeps the first one's files too)."""
     data = load()
     data["panels"] = {k: getattr(panels, k) for k in PANEL_KEYS}
+    if recent_meshes is not None:
+        data["recent_meshes"] = merge_recent(list(recent_meshes), saved_recent_meshes(data))
     if window_geometry:
         try:
             data["size"] = [int(v) for v in wnd.size]

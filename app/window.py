@@ -316,7 +316,10 @@ class ShaderplayApp(mglw.WindowConfig):
         setup_style(self.gui.io)
         self.panels = Panels(self)
         if self.opts.persist:
-            layout.apply_panels(self.panels, layout.load())
+            saved = layout.load()
+            layout.apply_panels(self.panels, saved)
+            self.state.recent_meshes = layout.merge_recent(self.state.recent_meshes,
+                                                           layout.saved_recent_meshes(saved))
 
     # --- effect (the seam: self.live is the one object owning the EffectRuntime) -------------
     def open_effect(self, name: str, values: dict[str, Any] | None = None,
@@ -1058,7 +1061,8 @@ class ShaderplayApp(mglw.WindowConfig):
         if self.opts.persist:
             from shaderplay import layout
 
-            layout.save(self.panels, self.wnd, window_geometry=self.opts.backend != "headless")
+            layout.save(self.panels, self.wnd, window_geometry=self.opts.backend != "headless",
+                        recent_meshes=self.state.recent_meshes)
         self.gui.shutdown()  # writes imgui.ini (when persisting)
 
 

@@ -4,6 +4,7 @@ Driven through the app's own key and mouse events."""
 
 from __future__ import annotations
 
+import json
 import shutil
 from pathlib import Path
 
@@ -279,3 +280,52 @@ def test_a_mesh_file_loaded_once_is_offered_again_in_the_mesh_combo(app, tmp_pat
     frames(app, 2)
     assert app.state.mesh.source.endswith("tetra1.obj") and app.state.mesh.face_count == 4
     assert app.state.recent_meshes == files  # now the latest
+
+
+def test_loaded_mesh_files_are_offered_again_in_the_next_run(tmp_path, monkeypatch):
+    """The mesh combo's 'files loaded' is kept in $XDG_CONFIG_HOME/shaderplay/window.json with
+    the layout: the next run offers them again (latest first); a file deleted since is dropped,
+    and a broken entry in the file is ignored."""
+    from moderngl_window.context.headless import Window
+
+    monkeypatch.setenv("XDG_CONFIG_HOME", str(tmp_path / "config"))
+    shutil.copytree(FIXTURE, tmp_path / "brickcopy")
+
+    def run():
+        wnd = Window(size=SIZE, backend="egl", gl_version=(4, 1))
+        a = ShaderplayApp(ctx=wnd.ctx, wnd=wnd, options=AppOptions(
+            effect="brickcopy", effects_dirs=[tmp_path], watch=False, fixed_dt=1 / 60,
+            backend="headless", persist=True))
+        a.t = 0.0
+        frames(a, 2)
+        return a, wnd
+
+    files = []
+    for i in (1, 2, 3):
+        f = tmp_path / f"tetra{i}.obj"
+        f.write_text(f"v 0 0 0\nv {i} 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n")
+        files.append(str(f.resolve()))
+    a, wnd = run()
+    for f in files:
+        assert a.set_mesh(f)
+    a.shutdown()
+    wnd.destroy()
+    saved = tmp_path / "config" / "shaderplay" / "window.json"
+    assert json.loads(saved.read_text())["recent_meshes"] == files[::-1]
+
+    Path(files[1]).unlink()  # gone since
+    data = json.loads(saved.read_text())
+    data["recent_meshes"].append(42)  # edited by hand
+    saved.write_text(json.dumps(data))
+    a, wnd = run()
+    try:
+        assert a.state.recent_meshes == [files[2], files[0]]
+        press_button(a, "mesh.combo")
+        frames(a)
+        click(a, *center(a.panels.rects["mesh.recent.1"]))  # tetra1, from the first run
+        frames(a, 2)
+        assert a.state.mesh.source.endswith("tetra1.obj") and a.state.mesh.face_count == 4
+    finally:
+        a.shutdown()
+        wnd.destroy()
+    assert json.loads(saved.read_text())["recent_meshes"] == [files[0], files[2]]
