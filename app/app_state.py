@@ -76,6 +76,8 @@ class AppState:
         self.live: EffectLike | None = live
         self.preset: str | None = None
         self._preset_values: dict[str, Any] = {}
+        #: the schema _preset_values were taken under (effect.py reloaded: carried over)
+        self._baseline_schema: Any = None
         self.preset_error: str = ""
         self.mesh_name: str = "sphere"
         #: mesh files loaded in this session, the latest first (offered again in the mesh combo)
@@ -108,6 +110,7 @@ class AppState:
         self.preset = preset
         self.preset_error = ""
         self._preset_values = dict(live.values)
+        self._baseline_schema = live.schema
         self.reset_camera()
 
     @property
@@ -149,11 +152,25 @@ class AppState:
         """Reset every parameter of the effect to its default."""
         self.values.update(self.schema.defaults())
 
+    def _baseline(self) -> dict[str, Any]:
+        """The values the dirty flag compares with. After effect.py was reloaded with another
+        schema they are carried over the way the running values are (a value equal to its old
+        default follows a changed default), so a new default alone changes nothing unsaved."""
+        schema = self.schema
+        if self._baseline_schema is not schema:
+            if self._baseline_schema is not None and self._preset_values:
+                from shaderplay.reload import carry_values
+
+                self._preset_values = carry_values(self._baseline_schema, schema,
+                                                   self._preset_values, [])
+            self._baseline_schema = schema
+        return self._preset_values
+
     @property
     def dirty(self) -> bool:
         """The values differ from the loaded preset (or from the defaults when none is)."""
         base = self.schema.defaults()
-        base.update({k: v for k, v in self._preset_values.items() if k in base})
+        base.update({k: v for k, v in self._baseline().items() if k in base})
         return any(self.values.get(k) != v for k, v in base.items())
 
     # --- presets -----------------------------------------------------------------------------
@@ -189,6 +206,7 @@ class AppState:
         self.values.update(values)
         self.preset = Path(name).stem if name.endswith(".json") else name
         self._preset_values = dict(values)
+        self._baseline_schema = self.schema
         self.preset_error = ""
         self.info(f"loaded preset '{self.preset}'")
         return True
@@ -205,6 +223,7 @@ class AppState:
             return False
         self.preset = name
         self._preset_values = dict(self.values)
+        self._baseline_schema = self.schema
         self.preset_error = ""
         self._presets_cache = None
         self.info(f"saved preset '{name}' to {path}")

@@ -265,6 +265,31 @@ def test_effect_py_reload_carries_values(fx, live, snap):
     assert snap.render() is not None
 
 
+def test_a_new_default_in_effect_py_is_not_an_unsaved_change(fx, live):
+    """QA: effect.py saved with another default moved the untouched value to it, but the window
+    called that unsaved ('defaults *' in the title, quit and switching asked, Reset All did not
+    clear it): the dirty flag's baseline is carried over the new schema like the values."""
+    from shaderplay.app_state import AppState
+
+    st = AppState()
+    st.bind(live)
+    st.set_value("brick_pct", (0.5, 0.5))
+    assert st.dirty
+    st.reset_all()
+    assert not st.dirty
+    py = fx / "effect.py"
+    src = py.read_text()
+    assert 'Float("specular", 0.3,' in src
+    save_atomic(py, src.replace('Float("specular", 0.3,', 'Float("specular", 0.6,'))
+    ev = wait_reload(live)
+    assert ev.ok and live.values["specular"] == 0.6
+    assert not st.dirty
+    st.set_value("specular", 0.7)
+    assert st.dirty
+    st.reset_all()
+    assert not st.dirty and live.values["specular"] == 0.6
+
+
 @pytest.mark.parametrize("bug", ["syntax", "import_raises", "render_raises", "no_class"])
 def test_effect_py_errors_keep_old_effect(fx, live, snap, bug):
     before = snap.render()
