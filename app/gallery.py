@@ -235,7 +235,8 @@ def write_sheets(out: Path, effects: list[EffectEntry], items: list[Item],
                               title=f"{e.name}: {e.cls.title or e.name}",
                               caption=[e.cls.description] if e.cls.description else (),
                               tile_size=size)
-        save_png(sheet, out / f"{_safe(e.name)}.png", {"shaderplay:effect": e.name})
+        save_png(sheet, out / f"{_safe(e.name)}.png",
+                 {"shaderplay:effect": e.name, "shaderplay:sheet": "gallery"})
     save_png(overview(effects, items, images, size, args.columns), out / "gallery.png")
     (out / "index.html").write_text(index_html(out, effects, items, size, args),
                                     encoding="utf-8")

@@ -108,6 +108,15 @@ def read_text(path: Path) -> dict[str, str]:
     if "effect" not in out:
         raise UserError(f"--from {path} has no shaderplay metadata (it was not written by "
                         "shaderplay render, watch, a capture or a sweep).")
+    if "sweep" in out and "sweep-cell" not in out:
+        raise UserError(f"--from {path} is a sweep's contact sheet: its cells have different "
+                        "values. Run the sweep with --keep DIR to have every cell as a PNG "
+                        "that --from renders again.")
+    if out.get("sheet") or "params" not in out:
+        raise UserError(f"--from {path} is a contact sheet of effect '{out['effect']}' (the "
+                        "gallery's), not one render: use one of its images, "
+                        f"DIR/{out['effect']}/PRESET.png, or the command under it in the "
+                        "gallery's index.html.")
     out.setdefault("size", f"{size[0]}x{size[1]}")
     return out
 

@@ -127,3 +127,20 @@ def test_a_broken_preset_is_skipped_and_named_and_the_rest_is_drawn(tmp_path, ca
     assert "gallery skips preset 'zz-broken' of 'brick2'" in err and "nope" in err
     made = sorted(p.stem for p in (out / "brick2").glob("*.png"))
     assert made == sorted(presets) and "zz-broken" not in (out / "index.html").read_text()
+
+
+def test_render_from_a_sheet_is_refused_and_points_to_the_single_images(gallery, capsys):
+    """QA: `render --from DIR/brick.png` (the effect's sheet) exited 0 and drew brick's defaults
+    on the sphere at the sheet's size, which is no tile of it. A sheet is refused, naming the
+    images that --from does render again."""
+    for sheet in (gallery / "brick.png", gallery / "gallery.png"):
+        assert main(["render", "--from", str(sheet), "--out", str(gallery / "x.png")]) == 2
+        err = capsys.readouterr().err
+        assert str(sheet) in err and "Traceback" not in err and len(err.strip().splitlines()) == 1
+    assert "brick/PRESET.png" in main_err(gallery / "brick.png", capsys)
+    assert not (gallery / "x.png").exists()
+
+
+def main_err(png: Path, capsys) -> str:
+    main(["render", "--from", str(png), "--out", str(png.with_name("y.png"))])
+    return capsys.readouterr().err

@@ -86,6 +86,15 @@ def test_a_kept_image_renders_again_from_its_metadata_at_its_msaa(tmp_path):
     assert np.array_equal(pixels(kept), pixels(again))
 
 
+def test_render_from_a_sweep_sheet_is_refused(swept, capsys):
+    """QA: `render --from` a sweep's sheet drew the sweep's base values, which no cell shows."""
+    out, _ = swept
+    assert main(["render", "--from", str(out), "--out", str(out.with_name("x.png"))]) == 2
+    err = capsys.readouterr().err
+    assert "sweep's contact sheet" in err and "--keep" in err and "Traceback" not in err
+    assert not out.with_name("x.png").exists()
+
+
 def test_every_kept_image_and_sheet_tile_equals_a_render_call(swept, tmp_path):
     out, keep = swept
     sheet = pixels(out)
