@@ -499,13 +499,19 @@ class Panels:
         current = st.effect_name
         if imgui.begin_combo("##effect", f"{h.effect_title()}  ({current})",
                              int(imgui.ComboFlags_.height_large)):
+            if imgui.is_window_appearing():  # the list opens: a plugin added or fixed since?
+                h.refresh_effects()
+                entries = h.effect_entries()
             for e in entries:
                 imgui.push_id(e["name"])
                 if e["error"]:
+                    # selectable: it opens showing its error, and fixing effect.py loads it
                     imgui.push_style_color(imgui.Col_.text, ERROR)
-                    imgui.selectable(f"{icon('warn', '!')}  {e['name']}  (failed to load)",
-                                     False, int(imgui.SelectableFlags_.disabled))
+                    sel, _ = imgui.selectable(f"{icon('warn', '!')}  {e['name']}  (failed to "
+                                              "load)", e["name"] == current)
                     imgui.pop_style_color()
+                    if sel and e["name"] != current:
+                        self.switch_to("broken-effect", e["name"])
                     if imgui.begin_item_tooltip():
                         imgui.push_text_wrap_pos(520)
                         imgui.text_unformatted(e["error"])
@@ -1080,9 +1086,11 @@ class Panels:
             imgui.set_next_window_bg_alpha(0.55)
             if imgui.begin("##hud", None, flags):
                 m = self.summary
-                idle = not getattr(h, "effect_redrawn", True)
+                still = not getattr(h, "effect_redrawn", True)
+                # idle: nothing is presented; the numbers are the last frames that drew
                 imgui.text(f"{m['fps']:5.1f} fps  {m['frame']:5.2f} ms"
-                           + ("  still" if idle else ""))
+                           + ("  still" if still else "")
+                           + (", idle" if getattr(h, "idle_frame", False) else ""))
                 imgui.text_colored(DIM, f"t = {st.clock.time:7.3f} s"
                                         f"{'' if st.clock.playing else '  (paused)'}")
                 vw, vh = h.viewport_px[2], h.viewport_px[3]
@@ -1115,6 +1123,8 @@ class Panels:
     def _keeps_running(self) -> str:
         """What the viewport shows while there are errors."""
         live = getattr(self.host, "live", None)
+        if live is not None and getattr(live, "placeholder", False):
+            return "its effect.py has not loaded yet: fix it and save"
         if live is not None and not getattr(live, "ever_rendered", True):
             return "no good version of this effect exists yet: fix it and save"
         return "the last good version keeps running"
@@ -1166,8 +1176,8 @@ class Panels:
     def _do_switch(self, kind: str, name: str) -> None:
         if kind == "preset":
             self.host.state.load_preset(name)
-        else:
-            self.host.open_effect(name)
+        else:  # a broken plugin chosen as such opens showing its error (see open_effect)
+            self.host.open_effect(name, start_broken=kind == "broken-effect")
 
     def _switch_popup(self) -> None:
         """Asked when a preset or another effect is chosen while the values are unsaved."""

@@ -445,7 +445,11 @@ class LiveEffect:
     def __init__(self, renderer: Any, name: str, folder: Path,
                  values: dict[str, Any] | None = None, class_name: str | None = None,
                  watch: bool = True, poll: bool = False, cls: type | None = None,
-                 watcher_options: dict[str, Any] | None = None) -> None:
+                 watcher_options: dict[str, Any] | None = None,
+                 start_broken: bool = False) -> None:
+        """``start_broken``: when effect.py cannot be loaded, run a placeholder that draws the
+        background (no parameters) with the error shown and effect.py watched, so fixing the
+        file opens the effect (the window; without it the EffectError is raised)."""
         from shaderplay.params import Schema
         from shaderplay.registry import load_effect_class
         from shaderplay.renderer import EffectRuntime
@@ -482,7 +486,16 @@ class LiveEffect:
         self.last_warm: tuple[str, float] | None = None  # (outcome, ms) of the last helper
         self._spare_due = False
 
-        cls = cls or load_effect_class(name, self.folder, class_name)  # EffectError: no effect
+        #: effect.py has never loaded: a placeholder runs (see start_broken)
+        self.placeholder = False
+        broken: ReloadError | None = None
+        if cls is None:
+            try:
+                cls = load_effect_class(name, self.folder, class_name)  # EffectError: no effect
+            except EffectError as e:
+                if not start_broken:
+                    raise
+                broken, cls, self.placeholder = python_error(e, self.folder), _placeholder(name), True
         # the plugin's __init__/on_load raising anything is an EffectError (located)
         self.runtime = EffectRuntime(renderer, call_plugin(name, self.folder, "__init__", cls),
                                      self.folder)
@@ -497,6 +510,8 @@ class LiveEffect:
         if values:
             self.values.update(Schema(cls.params).validate(values))
         self.warnings = list(self.runtime.warnings)
+        if broken is not None:
+            self._plugin_error = broken
         self.watcher: Watcher | None = None
         if watch:
             self.watcher = Watcher(self.watch_files(), poll=poll, **(watcher_options or {}))
@@ -816,6 +831,7 @@ class LiveEffect:
             return []
         self._plugin_error = None
         self._render_error = None
+        self.placeholder = False
         old_values = dict(self.values)
         self.values.clear()
         self.values.update(carry_values(self.runtime.schema, new.schema, old_values, notes))
@@ -876,6 +892,22 @@ class LiveEffect:
             self.watcher = None
         self._release_fallback()
         self.runtime.release()
+
+
+def _placeholder(name: str) -> type:
+    """What runs while a plugin's effect.py has never loaded: the background, no parameters."""
+    from shaderplay.effect import Effect
+
+    class NotLoaded(Effect):
+        title = name
+        description = "effect.py failed to load: fix it and save (the error is shown above)"
+        reload_helper = False
+
+        def render(self, frame: Any) -> None:
+            frame.clear()
+
+    NotLoaded.name = name
+    return NotLoaded
 
 
 def carry_values(old_schema: Any, new_schema: Any, values: dict[str, Any],

@@ -37,6 +37,10 @@ from shaderplay.shaders import GLSL_DIR, build_program
 #: frame, for benchmarks/bench_app.py
 FIRST_FRAME_ENV = "SHADERPLAY_FIRST_FRAME"
 _DISPLAY_BACKENDS_WITHOUT_X = {"headless"}
+#: backends on which an idle frame may be skipped (no swap): their events are read without
+#: swap_buffers (see ShaderplayApp.pump_events); moderngl-window's others (pygame2, sdl2, pyqt5,
+#: tk) read them only in swap_buffers, so they draw every frame as before
+_SKIPPING_BACKENDS = {"glfw", "pyglet", "headless"}
 _PANEL_BG = (0.105, 0.11, 0.125)
 
 
@@ -278,6 +282,7 @@ class ShaderplayApp(mglw.WindowConfig):
         #: frame drew nothing because the screen shows it already (the loop does not swap)
         self._shown: tuple | None = None
         self.frame_skipped = False
+        self.idle_frame = False
         self._thumbs: dict[int, tuple[Any, Any]] = {}
         self._entries: list[dict[str, Any]] | None = None
         self._mesh_names: tuple[float, list[str]] | None = None
@@ -323,16 +328,25 @@ class ShaderplayApp(mglw.WindowConfig):
 
     # --- effect (the seam: self.live is the one object owning the EffectRuntime) -------------
     def open_effect(self, name: str, values: dict[str, Any] | None = None,
-                    preset: str | None = None, initial: bool = False) -> bool:
-        """Switch to effect ``name`` (the old runtime's GL objects are released)."""
+                    preset: str | None = None, initial: bool = False,
+                    start_broken: bool = False) -> bool:
+        """Switch to effect ``name`` (the old runtime's GL objects are released).
+
+        A plugin whose effect.py does not load is refused (the running effect and its values
+        stay), unless it is the first effect (``shaderplay run BROKEN``) or ``start_broken`` (the
+        user chose it from the list's "failed to load" entries): then it opens as a
+        placeholder showing the error, and fixing and saving effect.py loads it."""
         from shaderplay.reload import LiveEffect
 
         try:
             if name not in self.registry.entries:
                 self.full_registry()
             entry = self.registry.entry(name)
+            # start_broken: a plugin whose effect.py does not load opens as a placeholder
+            # showing the error, its files watched: fixing and saving opens it (no restart)
             live = LiveEffect(self.renderer, name, entry.folder, values=values,
-                              class_name=entry.class_name, watch=self.watching)
+                              class_name=entry.class_name, watch=self.watching,
+                              start_broken=initial or start_broken)
             live.prewarm = self.prewarmer
             live.warm_context = self._warm_context
             if live.watcher is not None:
@@ -380,7 +394,8 @@ class ShaderplayApp(mglw.WindowConfig):
                 "effects_dirs": [str(d) for d in self.opts.effects_dirs]}
 
     def reload_now(self) -> None:
-        """F5: rebuild every program and re-import effect.py."""
+        """F5: rebuild every program and re-import effect.py (and look for plugins again)."""
+        self.refresh_effects()
         ev = self.live.reload_now()
         self._forget_thumbnails()
         if ev.ok:
@@ -413,10 +428,47 @@ class ShaderplayApp(mglw.WindowConfig):
         if not self._registry_full:
             from shaderplay.registry import discover
 
+            self._effects_fp = self._effects_fingerprint()
             self.registry = self.renderer.registry = discover(self.opts.effects_dirs)
             self._registry_full = True
             self._entries = None
         return self.registry
+
+    def _effect_class_changed(self) -> None:
+        """effect.py of the running effect reloaded: the effect list shows its new title (and
+        no longer its load error, when it had never loaded before)."""
+        entry = self.registry.entries.get(self.live.name)
+        if entry is not None and not self.live.placeholder:
+            entry.cls, entry.error = type(self.live.effect), None
+        self._entries = None
+
+    def refresh_effects(self) -> None:
+        """Find plugins again if an effects folder or a plugin's effect.py changed since the
+        last look (the effect list opening, F5): a plugin added while the window runs shows
+        up, and one fixed since shows as loadable."""
+        if self._registry_full and self._effects_fingerprint() != self._effects_fp:
+            self._registry_full = False  # full_registry() scans again
+            self._entries = None
+
+    def _effects_fingerprint(self) -> tuple:
+        """Modification times of the extra effects folders and of their plugins' effect.py."""
+        from shaderplay.registry import ENV_PATH
+
+        dirs = [Path(d).expanduser() for d in self.opts.effects_dirs]
+        dirs += [Path(p) for p in os.environ.get(ENV_PATH, "").split(os.pathsep) if p]
+        out = []
+        for d in dirs:
+            try:
+                out.append((str(d), d.stat().st_mtime_ns))
+                subs = [d] if (d / "effect.py").is_file() else sorted(d.iterdir())
+                for sub in subs:
+                    f = sub / "effect.py"
+                    if f.is_file():
+                        st = f.stat()
+                        out.append((str(f), st.st_mtime_ns, st.st_size))
+            except OSError:
+                out.append((str(d), None))
+        return tuple(out)
 
     def effect_entries(self) -> list[dict[str, Any]]:
         """Every discovered effect with its title and description, or its load error."""
@@ -673,6 +725,19 @@ class ShaderplayApp(mglw.WindowConfig):
             return None  # the still image is refined to full size when idle: draw
         return (gui_sig, vp, tuple(self.wnd.buffer_size), key, self.renderer.render_serial)
 
+    def pump_events(self) -> None:
+        """Read the window's pending events (what swap_buffers does besides swapping), after a
+        skipped frame: pace() waits on events too, but may return without reading them."""
+        native = getattr(self.wnd, "_window", None)
+        if native is None:
+            return
+        if self.opts.backend == "glfw":
+            import glfw
+
+            glfw.poll_events()
+        elif self.opts.backend == "pyglet":
+            native.dispatch_events()
+
     def show_again(self) -> None:
         """The window's contents were lost (exposed, restored): draw the next frame."""
         self._shown = None
@@ -814,6 +879,11 @@ class ShaderplayApp(mglw.WindowConfig):
                           if warm and warm[0] == "warmed" else "")
                     st.info(f"reloaded {', '.join(sorted(p.name for p in ev.changed))} "
                             f"in {ev.build_ms:.0f} ms{bg}" + (f" - {notes}" if notes else ""))
+                    if ev.plugin:
+                        self._effect_class_changed()
+                elif ev.errors:  # (replaces "compiling ... in the background", if shown)
+                    st.error(f"reload of {', '.join(sorted(p.name for p in ev.changed))} "
+                             f"failed: {ev.errors[0].headline()}")
         if self.sequence is not None:
             self.sequence.step(self.capturer, st, self.live)
             if self.sequence.finished:
@@ -825,9 +895,13 @@ class ShaderplayApp(mglw.WindowConfig):
         # are what the screen shows already, nothing is drawn or presented (an idle window
         # drew and presented a whole 1280x800 frame ten times a second: most of a core on
         # llvmpipe, for pixels that did not change)
+        # (not with --frames N: unpaced, nothing to save; not on a backend whose events only
+        # its swap_buffers reads: see pump_events)
         idle = (self.watching_quiet(ev) and not accurate and self.sequence is None
                 and self._window_capture is None and not self.quit_pending
+                and not self.opts.frames and self.opts.backend in _SKIPPING_BACKENDS
                 and self.frame_period() == IDLE_FRAME_PERIOD)
+        self.idle_frame = idle
         self.frame_skipped = False
         gui_sig = None
         if idle:
@@ -1086,8 +1160,19 @@ def resolve_options(args: Any) -> AppOptions:
     effect = args.effect or DEFAULT_EFFECT
     dirs = list(getattr(args, "effects_dir", []) or [])
     reg = discover(dirs, want=effect)  # a built-in: no entry-point scan before the window
-    values = resolve_values(reg, effect, list(getattr(args, "param", []) or []),
-                            getattr(args, "preset", None))
+    params, preset = list(getattr(args, "param", []) or []), getattr(args, "preset", None)
+    try:
+        values = resolve_values(reg, effect, params, preset)
+    except EffectError as e:
+        # a plugin whose effect.py does not import: the window opens it showing the error and
+        # loads it once the file is fixed (values given for it cannot be checked: refused)
+        if params or preset or effect not in reg.entries:
+            raise
+        values = {}
+        import logging
+
+        logging.getLogger("shaderplay").warning(
+            "%s (the window shows the error until effect.py is fixed and saved)", e)
     mesh = getattr(args, "mesh", None)
     if mesh:
         get_mesh(mesh)  # MeshError now, not later in the window
@@ -1238,6 +1323,8 @@ def run_loop(app: ShaderplayApp, opts: AppOptions) -> int:
             break
         if not app.frame_skipped:  # else the screen shows this frame already
             wnd.swap_buffers()
+        else:
+            app.pump_events()
         if n == 0:
             _record_first_frame()
         n += 1

@@ -36,6 +36,7 @@ Prints Markdown tables.
 from __future__ import annotations
 
 import argparse
+import atexit
 import json
 import os
 import shutil
@@ -60,6 +61,7 @@ def tree_env(root: Path) -> dict[str, str]:
     which would otherwise load the installed tree for every ``--baseline``)."""
     if root not in _SHIMS:
         shim = Path(tempfile.mkdtemp(prefix="shaderplay-tree-"))
+        atexit.register(shutil.rmtree, shim, True)
         (shim / "shaderplay").symlink_to(root / "app", target_is_directory=True)
         _SHIMS[root] = str(shim)
     return {"PYTHONPATH": os.pathsep.join(

@@ -245,3 +245,26 @@ def test_an_idle_window_presents_nothing_new_until_something_changes(app):
     app.on_mouse_position_event(40, 40, 0, 0)  # input: every frame is drawn again
     frames(app, 2)
     assert not app.frame_skipped
+
+
+@pytest.mark.parametrize("opts", [{"frames": 50}, {"backend": "pygame2"}])
+def test_no_frame_is_skipped_where_skipping_would_stop_the_events(tmp_path, opts):
+    """A review finding: moderngl-window's pygame2/sdl2/pyqt5/tk windows read their events only
+    in swap_buffers, and ``--frames N`` never waits in pace(): skipped frames stopped all input
+    (the window froze once idle). Those draw every frame as before."""
+    from moderngl_window.context.headless import Window
+    from shaderplay.window import AppOptions, ShaderplayApp
+
+    shutil.copytree(FIXTURE, tmp_path / "brickcopy")
+    wnd = Window(size=(900, 600), backend="egl", gl_version=(4, 1))
+    app = ShaderplayApp(ctx=wnd.ctx, wnd=wnd, options=AppOptions(**{
+        "effect": "brickcopy", "effects_dirs": [tmp_path], "watch": False, "fixed_dt": 1 / 60,
+        "backend": "headless", **opts}))
+    app.t = 0.0
+    try:
+        frames(app, 2)
+        quiet(app)
+        assert drawn(app, 4) == 4
+    finally:
+        app.shutdown()
+        wnd.destroy()

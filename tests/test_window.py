@@ -148,17 +148,26 @@ def swap(self):
 
 
 gw.Window.swap_buffers = swap
+from shaderplay import window
+
+skipped = [0]  # consecutive frames skipped
+_render = window.ShaderplayApp.on_render
+
+
+def on_render(self, *a):
+    _render(self, *a)
+    skipped[0] = skipped[0] + 1 if self.frame_skipped else 0
+
+
+window.ShaderplayApp.on_render = on_render
 
 
 def probe():
     out = {"settled": False}
-    deadline = time.monotonic() + 30
-    last, since = -1, time.monotonic()
-    while time.monotonic() < deadline:  # until nothing was presented for a second
-        time.sleep(0.1)
-        if swaps[0] != last:
-            last, since = swaps[0], time.monotonic()
-        elif time.monotonic() - since > 1.0:
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline:  # until the app has drawn and then skipped 5 frames
+        time.sleep(0.05)
+        if swaps[0] > 0 and skipped[0] >= 5:
             out["settled"] = True
             break
     n0 = swaps[0]
