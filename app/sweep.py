@@ -39,6 +39,19 @@ class Axis:
         return [self.param.format(v) for v in self.values]
 
     @property
+    def short_labels(self) -> list[str]:
+        """What the sheet prints: floats with the fewest significant digits (4 at least) that
+        still tell the values apart (a log sweep's 4.641588833612779 reads 4.642); the exact
+        text stays in the metadata and the kept images."""
+        if not all(isinstance(v, float) for v in self.values):
+            return self.labels
+        for digits in range(4, 18):
+            out = [f"{v:.{digits}g}" for v in self.values]
+            if len(set(out)) == len(out):
+                return out
+        return self.labels
+
+    @property
     def title(self) -> str:
         return self.param.id + (" (log)" if self.spacing == "log" else "")
 
@@ -298,7 +311,7 @@ def make_sheet(sp: SweepPlan, images: dict[int, np.ndarray]) -> tuple[Any, Any]:
     g = sp.grid
     tiles = [[images.get(r * g.cols + c) for c in range(g.cols)] for r in range(g.rows)]
     row_axis = g.axes[1] if len(g.axes) > 1 else None
-    return grid_sheet(tiles, g.axes[0].labels, row_axis.labels if row_axis else (),
+    return grid_sheet(tiles, g.axes[0].short_labels, row_axis.short_labels if row_axis else (),
                       g.axes[0].title, row_axis.title if row_axis else "",
                       title=f"{sp.effect} sweep", caption=caption(sp), tile_size=sp.size)
 

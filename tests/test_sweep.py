@@ -154,6 +154,18 @@ def test_log_parameter_is_spaced_logarithmically(brick_schema):
     assert lin.spacing == "linear" and list(lin.values) == [0.0, 0.25, 0.5, 0.75, 1.0]
 
 
+def test_the_sheet_prints_short_labels_that_tell_the_values_apart(brick_schema):
+    """QA: a log sweep's labels read 4.641588833612779; the sheet prints 4 significant digits
+    (more only where needed to tell two values apart), the metadata keeps the exact text."""
+    ax = parse_axis(brick_schema["color_noise_frequency"], "1:100:4")
+    assert ax.short_labels == ["1", "4.642", "21.54", "100"]
+    assert ax.labels[1] == brick_schema["color_noise_frequency"].format(ax.values[1])
+    assert float(ax.labels[1]) == ax.values[1]
+    close = parse_axis(brick_schema["specular"], "0.5:0.50001:3")
+    assert close.short_labels == ["0.5", "0.500005", "0.50001"]
+    assert parse_axis(brick_schema["specular"], "0:1:3").short_labels == ["0", "0.5", "1"]
+
+
 def test_log_int_parameter_and_soft_range_defaults():
     every = Int("every", 1, min=1, max=1000, log=True)
     assert parse_axis(every, "1:64:7").values == (1, 2, 4, 8, 16, 32, 64)
