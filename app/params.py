@@ -96,6 +96,12 @@ class Param:
             object.__setattr__(self, "soft_max", self.max)
         if self.log and not (self.min is not None and self.min > 0):
             raise ValueError(f"parameter {self.id!r}: a log slider needs min > 0")
+        for lo, hi, what in ((self.min, self.max, "min"), (self.soft_min, self.soft_max,
+                                                               "soft_min")):
+            if lo is not None and hi is not None and not lo <= hi:  # NaN fails too
+                other = "max" if what == "min" else "soft_max"
+                raise ValueError(f"parameter {self.id!r}: {what} {_fmt(float(lo))} is above "
+                                 f"{other} {_fmt(float(hi))}")
         # the default must itself be valid: a schema bug is a programming error
         object.__setattr__(self, "default", self.validate(self.default, _where="default"))
 

@@ -121,3 +121,15 @@ def test_schema_json_round_trip_has_every_field():
     assert [d["id"] for d in j] == list(SCHEMA.params)
     assert j[2]["log"] is True and j[5]["choices"] == ["value", "gradient", "simplex"]
     assert not math.isnan(j[2]["soft_max"])
+
+
+def test_a_range_upside_down_is_named_as_such():
+    """QA: min > max was reported as 'default 0.5 is out of range ... in [1, 0]', and
+    soft_min > soft_max was accepted (a slider that drags backwards)."""
+    import pytest
+    from shaderplay.params import Float
+
+    with pytest.raises(ValueError, match=r"'w': min 1 is above max 0"):
+        Float("w", 0.5, min=1, max=0)
+    with pytest.raises(ValueError, match=r"'w': soft_min 0.8 is above soft_max 0.2"):
+        Float("w", 0.5, min=0, max=1, soft_min=0.8, soft_max=0.2)
