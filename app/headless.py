@@ -167,6 +167,12 @@ class Session:
         except BaseException as e:  # noqa: BLE001 - the plugin's render() raised (SystemExit
             # too): one located message, no traceback
             if not is_plugin_fault(e, before):
+                from shaderplay.errors import EffectError
+                from shaderplay.registry import plugin_location
+
+                where = plugin_location(e, rt.folder) if isinstance(e, EffectError) else None
+                if where:  # the host's API refused a call of render(): say which line made it
+                    raise EffectError(f"{where}: {e}") from None
                 raise
             from shaderplay.errors import EffectError
             from shaderplay.reload import python_error

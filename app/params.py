@@ -323,8 +323,11 @@ def float32_tidy(x: float) -> float:
         return x
     for digits in range(1, 10):  # 9 significant digits always give a float32 back
         y = float(f"{x:.{digits}g}")
-        if _F32.unpack(_F32.pack(y))[0] == x:
-            return y
+        try:
+            if _F32.unpack(_F32.pack(y))[0] == x:
+                return y
+        except OverflowError:  # rounded up past the largest float32 (x near 3.4028e38)
+            continue
     return x  # pragma: no cover - unreachable
 
 

@@ -12,6 +12,7 @@
 from __future__ import annotations
 
 import logging
+import struct
 from collections.abc import Callable, Hashable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -192,6 +193,25 @@ class EffectRuntime:
         self._store: AttributeStore | None = None
         #: other effects this one drew with Frame.draw_effect (their files are watched too)
         self.composed: set[str] = set()
+
+    def note_missing_uniform(self, program: str, uname: str) -> None:
+        """render() passed ``uname`` to ``program``, which has no such active uniform: fine when
+        another program of the effect uses it (one dict for several draws); said once when no
+        program has it -- misspelt, or unused in the GLSL (the compiler drops those)."""
+        key = f"uniform {uname}"
+        if key in self._logged or self._pending:  # not every program built yet: ask later
+            return
+        if any(b.program.get(uname, None) is not None for b in self.builds.values()):
+            self._logged.add(key)
+            return
+        self._logged.add(key)
+        names = sorted(m for b in self.builds.values() for m in b.program
+                       if not m.startswith("gl_") and isinstance(b.program.get(m, None),
+                                                                  _UNIFORM_TYPES()))
+        log.warning("effect '%s': render() sets uniform '%s' (program '%s'), which no "
+                    "program of the effect has (misspelt, or unused in its GLSL)%s",
+                    self.effect.name, uname, program,
+                    f"; their uniforms: {', '.join(dict.fromkeys(names))}" if names else "")
 
     def composed_runtimes(self) -> list[EffectRuntime]:
         """The runtimes of the effects this one composed (see :meth:`Frame.draw_effect`)."""
@@ -485,8 +505,11 @@ class Frame:
             prog = self.runtime.programs[name]
         except KeyError:
             err = self.runtime.errors.get(name)
-            raise ShaderError(str(err) if err else
-                              f"effect {self.effect.name!r} has no program {name!r}") from None
+            if err:
+                raise ShaderError(str(err)) from None
+            raise EffectError(f"effect {self.effect.name!r} has no program {name!r} (its "
+                              f"programs: {', '.join(sorted(self.effect.programs)) or 'none'})"
+                              ) from None
         # prog.get, not `name in prog`: moderngl's Program has no __contains__, so `in` walks
         # every member for each of the ~30 names a draw offers (~500 steps a frame)
         member = prog.get
@@ -513,11 +536,21 @@ class Frame:
             else:
                 buf.bind_to_uniform_block(binding)
             block.binding = binding
-        for src in (self._std, self._param_uniforms, uniforms or {}):
+        for src in (self._std, self._param_uniforms):
             for uname, value in src.items():
                 m = member(uname, None)
                 if m is not None:
                     _set_uniform(m, value)
+        for uname, value in (uniforms or {}).items():  # the plugin's own: its mistakes named
+            m = member(uname, None)
+            if m is None:
+                self.runtime.note_missing_uniform(name, uname)
+                continue
+            try:
+                _set_uniform(m, value)
+            except (TypeError, ValueError, OverflowError, struct.error) as e:
+                raise EffectError(f"uniform {uname!r} of program {name!r}: {value!r} does "
+                                  f"not fit it ({e})") from None
         return prog
 
     def target(self, name: str) -> RenderTarget:
@@ -763,6 +796,12 @@ class Frame:
         self.renderer.draw_count += 1
         prog.run(*g)
         self.ctx.memory_barrier()
+
+
+def _UNIFORM_TYPES() -> tuple[type, ...]:  # noqa: N802 - a lazily imported constant
+    import moderngl
+
+    return (moderngl.Uniform,)
 
 
 def _set_uniform(member: Any, value: Any) -> None:

@@ -91,3 +91,6 @@ def test_a_widgets_float32_is_kept_as_its_shortest_decimal(x):
     assert len(digits) <= 9
     assert float32_tidy(0.7649999856948853) == 0.765 and float32_tidy(0.1) == 0.1
     assert float32_tidy(0.123456789) == 0.123456789  # not a float32: kept as it is
+    for big in (3.4025001647762064e+38, 3.4028234663852886e+38):  # found by CI: 3.403e38 and
+        assert float32_tidy(big) == big or struct.pack("<f", float32_tidy(big)) == \
+            struct.pack("<f", big)  # 3.4028e38 round up past the largest float32
