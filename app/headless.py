@@ -73,12 +73,20 @@ class Session:
         from shaderplay.registry import discover
 
         self.registry = registry or discover()
-        self.renderer = get_renderer()
-        self.renderer.registry = self.registry  # where composed effects come from
+        self._renderer = get_renderer()
+        self._renderer.registry = self.registry  # where composed effects come from
         self.runtimes: dict[str, Any] = {}
         self.meshes: dict[str, Any] = {}
         self._dests: dict[tuple[int, int], Any] = {}  # 8-bit sRGB framebuffers by size
         self._ignored_meshes: set[tuple[str, str]] = set()  # said once: "draws no mesh"
+
+    @property
+    def renderer(self) -> Any:
+        """The headless renderer, its context made current: whatever the caller builds or draws
+        with it lands in this context (a window test's destroyed context stays current on the
+        thread otherwise, and programs and meshes made there drew nothing later)."""
+        make_current(self._renderer.ctx)
+        return self._renderer
 
     def runtime(self, name: str) -> Any:
         """The effect's GL runtime, built on first use; compile errors raise."""
