@@ -54,8 +54,8 @@ def add_arguments(p: Any) -> None:
     p.add_argument("--out", "-o", type=Path, required=True, metavar="DIR",
                    help="folder to write the gallery into (created)")
     p.add_argument("--mesh", action="append", default=[], metavar="MESH",
-                   help="render every preset on this mesh too (repeatable; default: each "
-                        "effect's own mesh)")
+                   help="render every preset on this mesh instead of the effect's own "
+                        "(repeatable: one row per mesh; default: each effect's own mesh)")
     p.add_argument("--effect", action="append", default=[], metavar="NAME",
                    help="only this effect (repeatable; default: every effect)")
     p.add_argument("--size", default="256x256", help="image size WxH (default 256x256)")
