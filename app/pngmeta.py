@@ -130,6 +130,10 @@ def request_from_png(path: Path, registry: Any,
 
     meta = meta if meta is not None else read_text(path)
     effect = meta["effect"]
+    if effect not in registry.entries:  # a plugin's image: its folder is not given here
+        raise UserError(f"--from {path} shows effect '{effect}', which is not found here: if it "
+                        "is a plugin, give its folder with --effects-dir DIR (or "
+                        "$SHADERPLAY_EFFECTS_PATH); `shaderplay list` shows the known effects.")
     cls = registry.load(effect)
     schema = Schema(cls.params, owner=f"effect '{effect}'")
     try:

@@ -73,7 +73,16 @@ def test_from_png_errors_are_one_line(tmp_path):
     Image.new("RGB", (8, 8)).save(jpeg)
     made = tmp_path / "made.png"
     assert sp("render", "brick", "--size", "16x16", "--out", str(made)).returncode == 0
+    from PIL.PngImagePlugin import PngInfo
+
+    plugin = tmp_path / "plugin.png"  # a plugin's image, its folder not given (QA)
+    info = PngInfo()
+    for k, v in Image.open(made).text.items():
+        info.add_text(k, "stripes" if k == "shaderplay:effect" else v)
+    Image.open(made).save(plugin, pnginfo=info)
     cases = [
+        (["--from", str(plugin)], "effect 'stripes', which is not found here: if it is a "
+                                  "plugin, give its folder with --effects-dir"),
         (["--from", str(tmp_path / "none.png")], "no such file"),
         (["--from", str(plain)], "has no shaderplay metadata"),
         (["--from", str(jpeg)], "not a PNG"),
