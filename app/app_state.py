@@ -284,7 +284,10 @@ class AppState:
         if mesh.source != "built-in" and text not in mesh_names():  # a file given by path:
             # offered again in the mesh combo without retyping it
             path = str(Path(mesh.source).expanduser().resolve())
-            self.recent_meshes = [path, *[r for r in self.recent_meshes if r != path]][:8]
+            from shaderplay.layout import RECENT_MESHES
+
+            self.recent_meshes = [path, *[r for r in self.recent_meshes
+                                          if r != path]][:RECENT_MESHES]
         return True
 
     # --- camera / light ----------------------------------------------------------------------

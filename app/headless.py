@@ -92,7 +92,7 @@ class Session:
         """The effect's GL runtime, built on first use; compile errors raise."""
         from shaderplay.renderer import EffectRuntime
 
-        make_current(self.renderer.ctx)  # callers go on to draw with it
+        make_current(self._renderer.ctx)  # callers go on to draw with it
         if name not in self.runtimes:
             return self._build_runtime(name, EffectRuntime)
         return self.runtimes[name]
@@ -101,7 +101,7 @@ class Session:
         if name not in self.runtimes:
             from shaderplay.renderer import load_runtime
 
-            self.runtimes[name] = load_runtime(self.renderer, self.registry, name, runtime_cls)
+            self.runtimes[name] = load_runtime(self._renderer, self.registry, name, runtime_cls)
         return self.runtimes[name]
 
     def mesh_for(self, effect: Any, mesh: str | None) -> str:
@@ -149,8 +149,8 @@ class Session:
         """This session's context current, its output at ``msaa`` (None: the default, 4x)."""
         from shaderplay.renderer import DEFAULT_MSAA
 
-        make_current(self.renderer.ctx)
-        self.renderer.msaa = DEFAULT_MSAA if msaa is None else msaa
+        make_current(self._renderer.ctx)
+        self._renderer.msaa = DEFAULT_MSAA if msaa is None else msaa
 
     def _render_array(self, effect: str, values: dict[str, Any] | None, mesh: str | None,
                       scene: Scene | None, size: tuple[int, int], time: float,
@@ -171,7 +171,7 @@ class Session:
 
         before = interrupt_count()
         try:
-            self.renderer.render(rt, vals, m, scene, size, time, dest)
+            self._renderer.render(rt, vals, m, scene, size, time, dest)
         except BaseException as e:  # noqa: BLE001 - the plugin's render() raised (SystemExit
             # too): one located message, no traceback
             if not is_plugin_fault(e, before):
@@ -192,7 +192,7 @@ class Session:
             raise EffectError(text) from None
         lin = out = None
         if linear:
-            data = self.renderer.output_texture().read()
+            data = self._renderer.output_texture().read()
             a = np.frombuffer(data, dtype=np.float16).reshape(size[1], size[0], 4)
             lin = a[::-1, :, :3].astype(np.float32)
         if srgb:
@@ -203,7 +203,7 @@ class Session:
     def _dest(self, size: tuple[int, int]) -> Any:
         fbo = self._dests.get(size)
         if fbo is None:
-            ctx = self.renderer.ctx
+            ctx = self._renderer.ctx
             fbo = self._dests[size] = ctx.framebuffer(color_attachments=[ctx.renderbuffer(size, 4)])
         return fbo
 

@@ -204,10 +204,11 @@ class EffectRuntime:
         if any(b.program.get(uname, None) is not None for b in self.builds.values()):
             self._logged.add(key)
             return
+        import moderngl
+
         self._logged.add(key)
         names = sorted(m for b in self.builds.values() for m in b.program
-                       if not m.startswith("gl_") and isinstance(b.program.get(m, None),
-                                                                  _UNIFORM_TYPES()))
+                       if isinstance(b.program.get(m, None), moderngl.Uniform))
         log.warning("effect '%s': render() sets uniform '%s' (program '%s'), which no "
                     "program of the effect has (misspelt, or unused in its GLSL)%s",
                     self.effect.name, uname, program,
@@ -796,12 +797,6 @@ class Frame:
         self.renderer.draw_count += 1
         prog.run(*g)
         self.ctx.memory_barrier()
-
-
-def _UNIFORM_TYPES() -> tuple[type, ...]:  # noqa: N802 - a lazily imported constant
-    import moderngl
-
-    return (moderngl.Uniform,)
 
 
 def _set_uniform(member: Any, value: Any) -> None:

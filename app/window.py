@@ -707,10 +707,6 @@ class ShaderplayApp(mglw.WindowConfig):
             imgui.internal.close_popups_except_modals()
         self.panels.draw()
 
-    def watching_quiet(self, ev: Any) -> bool:
-        """No reload happened this frame and none is compiling."""
-        return ev is None and not self.live.warming
-
     def _look(self, gui_sig: bytes | None, vp: tuple[int, int, int, int]) -> tuple | None:
         """What an idle frame puts on screen, as a key: the GUI's draw-data signature, the
         viewport, the window's size, the still image's key (see :meth:`_still_key`) and the
@@ -897,13 +893,13 @@ class ShaderplayApp(mglw.WindowConfig):
         # llvmpipe, for pixels that did not change)
         # (not with --frames N: unpaced, nothing to save; not on a backend whose events only
         # its swap_buffers reads: see pump_events)
-        idle = (self.watching_quiet(ev) and not accurate and self.sequence is None
+        idle = (ev is None and not self.live.warming and not accurate and self.sequence is None
                 and self._window_capture is None and not self.quit_pending
                 and not self.opts.frames and self.opts.backend in _SKIPPING_BACKENDS
                 and self.frame_period() == IDLE_FRAME_PERIOD)
         self.idle_frame = idle
         self.frame_skipped = False
-        gui_sig = None
+        look = None  # what an idle frame shows (see _look)
         if idle:
             t_gui = time.perf_counter()
             self._build_gui(dt)
@@ -968,7 +964,8 @@ class ShaderplayApp(mglw.WindowConfig):
                             cpu=cpu * 1e3, effect=effect_cpu * 1e3,
                             gui=(t_gui_cpu - t_gui) * 1e3, overhead=(cpu - effect_cpu) * 1e3,
                             gl=gl_ms, query=query_ms)
-        self._shown = self._look(gui_sig, vp) if still_again and self.effect_ok else None
+        # the still image was presented again (nothing drew since the look was taken)
+        self._shown = look if still_again and self.effect_ok else None
         self.frame_index += 1
         if self.quit_pending:
             self.wnd.close()
