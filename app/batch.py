@@ -135,7 +135,6 @@ def run_jobs(session: Any, jobs: Sequence[Job], indices: Iterable[int],
              on_image: Callable[[int, np.ndarray], None] | None = None) -> dict[int, np.ndarray]:
     """Render ``jobs[i]`` for each index (a kept PNG with the same key is read instead);
     with ``keep``, each job that has a path is written there with its metadata."""
-    from PIL import Image
     from shaderplay.headless import save_png
 
     out: dict[int, np.ndarray] = {}
@@ -148,7 +147,7 @@ def run_jobs(session: Any, jobs: Sequence[Job], indices: Iterable[int],
             a = session.render_array(r.effect, r.values, r.mesh, r.scene, r.size, r.time,
                                      msaa=r.msaa)
             if keep and job.path is not None:
-                save_png(Image.fromarray(a, "RGB"), job.path, {**job.meta, KEY: job.key})
+                save_png(a, job.path, {**job.meta, KEY: job.key})
         out[i] = a
         if on_image is not None:
             on_image(i, a)

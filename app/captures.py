@@ -88,13 +88,12 @@ class Capturer:
 
 
 def _save(state: Any, a: np.ndarray, path: Path, extra: dict[str, str]) -> Path | None:
-    from PIL import Image
     from shaderplay.errors import UserError
 
     meta = state.metadata((a.shape[1], a.shape[0]))
     meta.update(extra)
     try:
-        save_png(Image.fromarray(a, "RGB"), path, meta)
+        save_png(a, path, meta)
     except UserError as e:
         state.error(str(e))
         return None
@@ -135,7 +134,6 @@ class SequenceJob:
             self.failed = True
             state.error("sequence stopped: the effect did not render.")
             return
-        from PIL import Image
         from shaderplay.errors import UserError
 
         meta = state.metadata((a.shape[1], a.shape[0]))
@@ -143,7 +141,7 @@ class SequenceJob:
                      "shaderplay:frame": str(self.done)})
         path = self.folder / f"{self.stem}-{self.done:04d}.png"
         try:
-            save_png(Image.fromarray(a, "RGB"), path, meta)
+            save_png(a, path, meta)
         except UserError as e:
             self.failed = True
             state.error(str(e))

@@ -225,7 +225,7 @@ def cmd_render(args) -> int:
     rt = session.runtime(effect)
     mesh = session.mesh_for(rt.effect, mesh)
     scene = scene or Scene(camera=Camera.of(rt.effect, session.mesh(mesh)))
-    img = session.render_image(RenderRequest(effect, values, mesh, scene, size, time_s, msaa))
+    img = session.render_request(RenderRequest(effect, values, mesh, scene, size, time_s, msaa))
     meta = render_metadata(effect, args.preset if source is None else source.get("preset"),
                            mesh, time_s, rt.schema, values, size, scene, msaa)
     save_png(img, out, meta)

@@ -1,8 +1,10 @@
-"""What the on-disk caches (``texcache``: generated textures, ``meshcache``: loaded mesh files)
-share: a size limit from the environment, atomic writes, least-recently-used pruning."""
+"""What the on-disk caches (``texcache``: generated textures and decoded image files,
+``meshcache``: loaded mesh files) share: a size limit from the environment, atomic writes,
+least-recently-used pruning, an installed library's identity for their keys."""
 
 from __future__ import annotations
 
+import importlib.util
 import os
 import tempfile
 import time
@@ -80,3 +82,27 @@ def prune(folder: Path, suffix: str, limit: int) -> None:
         except OSError:
             pass  # already gone (another process pruning): it no longer counts either
         total -= size
+
+
+def library(name: str, dist: str, files: tuple[str, ...] = ("__init__.py",)) -> str:
+    """An installed package's identity without importing it: its distribution's dist-info
+    folder names (name and version) and the size and time of ``files`` in the package."""
+    spec = importlib.util.find_spec(name)
+    if spec is None or not spec.origin:
+        return f"{name} missing"
+    pkg = Path(spec.origin).parent
+    try:
+        infos = sorted(e.name for e in os.scandir(pkg.parent)
+                       if e.name.lower().startswith(dist.lower() + "-")
+                       and e.name.endswith((".dist-info", ".egg-info")))
+    except OSError:
+        infos = []
+    stats = []
+    for f in files:
+        for q in sorted(pkg.glob(f)):
+            try:
+                st = q.stat()
+                stats.append(f"{q.name} {st.st_size} {st.st_mtime_ns}")
+            except OSError:
+                stats.append(f"{q.name} missing")
+    return f"{name} {pkg} {infos} {stats}"

@@ -207,12 +207,16 @@ class Session:
             fbo = self._dests[size] = ctx.framebuffer(color_attachments=[ctx.renderbuffer(size, 4)])
         return fbo
 
+    def render_request(self, req: RenderRequest) -> Any:
+        """The sRGB pixels of one request (``render_array``'s)."""
+        return self.render_array(req.effect, req.values, req.mesh, req.scene, req.size,
+                                 req.time, msaa=req.msaa)
+
     def render_image(self, req: RenderRequest) -> Any:
+        """The request's render as a Pillow image."""
         from PIL import Image
 
-        a = self.render_array(req.effect, req.values, req.mesh, req.scene, req.size, req.time,
-                              msaa=req.msaa)
-        return Image.fromarray(a, "RGB")
+        return Image.fromarray(self.render_request(req), "RGB")
 
 
 def _check_uvs(rt: Any, mesh: Any) -> None:
@@ -224,8 +228,9 @@ def _check_uvs(rt: Any, mesh: Any) -> None:
 
 
 def save_png(image: Any, path: Path, text: dict[str, str] | None = None) -> None:
-    """Write a PNG atomically (temporary file + rename), with text metadata."""
-    from PIL import PngImagePlugin
+    """Write a PNG atomically (temporary file + rename), with text metadata. ``image``: a uint8
+    ``(height, width[, channels])`` array, row 0 at the top, or a Pillow image."""
+    from shaderplay.png import encode, pixels_of
 
     path = Path(path)
     if path.suffix.lower() != ".png":
@@ -233,12 +238,11 @@ def save_png(image: Any, path: Path, text: dict[str, str] | None = None) -> None
     parent = path.parent if str(path.parent) else Path(".")
     if not parent.is_dir():
         raise UserError(f"cannot write {path}: folder {parent} does not exist.")
-    info = PngImagePlugin.PngInfo()
-    for k, v in (text or {}).items():
-        info.add_text(k, v)
+    data = encode(pixels_of(image), text)  # speed over size: zlib level 1
     tmp = parent / f".{path.name}.{os.getpid()}.tmp"
     try:
-        image.save(tmp, format="PNG", pnginfo=info, compress_level=1)  # speed over size
+        with open(tmp, "wb") as f:
+            f.write(data)
         os.replace(tmp, path)
     except OSError as e:
         tmp.unlink(missing_ok=True)

@@ -26,7 +26,6 @@ entry is loaded again from the file, an unwritable cache logs once. The folder i
 from __future__ import annotations
 
 import hashlib
-import importlib.util
 import logging
 import os
 from pathlib import Path
@@ -57,30 +56,6 @@ def limit_bytes() -> int:
     return diskcache.limit_bytes(LIMIT_ENV, DEFAULT_LIMIT_MB)
 
 
-def _library(name: str, dist: str, files: tuple[str, ...] = ("__init__.py",)) -> str:
-    """An installed package's identity without importing it: its distribution's dist-info
-    folder names (name and version) and the size and time of ``files`` in the package."""
-    spec = importlib.util.find_spec(name)
-    if spec is None or not spec.origin:
-        return f"{name} missing"
-    pkg = Path(spec.origin).parent
-    try:
-        infos = sorted(e.name for e in os.scandir(pkg.parent)
-                       if e.name.lower().startswith(dist.lower() + "-")
-                       and e.name.endswith((".dist-info", ".egg-info")))
-    except OSError:
-        infos = []
-    stats = []
-    for f in files:
-        for q in sorted(pkg.glob(f)):
-            try:
-                st = q.stat()
-                stats.append(f"{q.name} {st.st_size} {st.st_mtime_ns}")
-            except OSError:
-                stats.append(f"{q.name} missing")
-    return f"{name} {pkg} {infos} {stats}"
-
-
 def _loader() -> str:
     """The loader's source and the libraries it uses, without importing them (once)."""
     global _loader_digest
@@ -88,10 +63,11 @@ def _loader() -> str:
         h = hashlib.blake2b(digest_size=16)
         h.update(f"format {FORMAT}\n".encode())
         h.update((Path(__file__).resolve().parent / "meshes.py").read_bytes())
-        h.update(_library("trimesh", "trimesh", ("__init__.py", "exchange/*.py", "util.py",
-                                                 "base.py", "visual/*.py")).encode())
-        h.update(_library("numpy", "numpy").encode())
-        h.update(_library("PIL", "pillow").encode())
+        h.update(diskcache.library("trimesh", "trimesh", ("__init__.py", "exchange/*.py",
+                                                          "util.py", "base.py",
+                                                          "visual/*.py")).encode())
+        h.update(diskcache.library("numpy", "numpy").encode())
+        h.update(diskcache.library("PIL", "pillow").encode())
         _loader_digest = h.hexdigest()
     return _loader_digest
 

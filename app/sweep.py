@@ -14,11 +14,13 @@ import sys
 import tempfile
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-import numpy as np
 from shaderplay.errors import ParamError, UserError
 from shaderplay.params import Param, Schema
+
+if TYPE_CHECKING:  # numpy is imported where a sweep runs: the CLI parser needs none of it
+    import numpy as np
 
 MAX_AXIS = 1000
 MAX_CELLS = 10000
@@ -90,6 +92,8 @@ def parse_axis(p: Param, text: str) -> Axis:
         raise ParamError(f"{where}: N must be between 1 and {MAX_AXIS}.")
     lo = p.parse(lo_t) if lo_t.strip() else _soft_end(p, p.soft_min, where, "FROM")
     hi = p.parse(hi_t) if hi_t.strip() else _soft_end(p, p.soft_max, where, "TO")
+    import numpy as np
+
     a = np.atleast_1d(np.asarray(lo, dtype=np.float64))
     b = np.atleast_1d(np.asarray(hi, dtype=np.float64))
     if p.log:

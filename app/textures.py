@@ -1,5 +1,10 @@
 """Data textures (gloss, height, noise maps): loaded with pillow as *linear* data, upright.
 
+A decoded image file is kept in the texture cache (``texcache``'s folder, under its limit
+``SHADERPLAY_TEXTURE_CACHE_MB``), keyed by the file's bytes: the next process that draws it reads
+the texels back with numpy instead of importing Pillow and decoding again (~60 ms of a gloss
+render's 0.6 s).
+
 Image row 0 is the top of the picture; OpenGL's t = 0 is the bottom, so rows are flipped once
 here and a mesh's UV (0, 0) samples the picture's bottom-left corner, as every DCC tool expects.
 """
@@ -68,6 +73,64 @@ def read_data(path: Path) -> np.ndarray:
             raise UserError(f"texture {path}: a .npy texture is (H, W) or (H, W, 1..4) of uint8, "
                             f"uint16, float16 or float32; this one is {a.shape} {a.dtype}.")
         return np.ascontiguousarray(a)
+    try:
+        data = path.read_bytes()
+    except OSError as e:
+        raise UserError(f"texture {path} could not be read as an image: {e}.") from None
+    entry = _cache_entry(path, data)
+    if entry is not None:
+        a = _cached(entry)
+        if a is not None:
+            return a
+    a = _decode(path, data)
+    if entry is not None:
+        from shaderplay import texcache
+
+        texcache.save(entry, a)
+    return a
+
+
+def _cache_entry(path: Path, data: bytes) -> Path | None:
+    """Where the decoded texels of an image file holding ``data`` are cached (None: the texture
+    cache is off). Keyed by the file's bytes, this module's source and the installed Pillow,
+    so an edited image, decoder or Pillow never reads an old entry."""
+    import hashlib
+
+    from shaderplay import diskcache, texcache
+
+    if texcache.limit_bytes() == 0:
+        return None
+    global _decoder_digest
+    if _decoder_digest is None:
+        h = hashlib.blake2b(f"image format {IMAGE_FORMAT}\n".encode(), digest_size=16)
+        h.update(Path(__file__).read_bytes())
+        h.update(diskcache.library("PIL", "pillow").encode())
+        h.update(np.__version__.encode())
+        _decoder_digest = h.hexdigest()
+    h = hashlib.blake2b(_decoder_digest.encode(), digest_size=20)
+    h.update(path.suffix.lower().encode() + b"\0")
+    h.update(data)
+    return texcache.cache_dir() / f"image.{h.hexdigest()}.npy"
+
+
+def _cached(entry: Path) -> np.ndarray | None:
+    from shaderplay import texcache
+
+    a = texcache.load(entry)
+    if a is None or a.ndim != 3 or not 1 <= a.shape[2] <= 4 or a.dtype not in (
+            np.uint8, np.uint16, np.float32) or a.shape[0] * a.shape[1] > MAX_TEXELS:
+        return None  # not what _decode makes: decoded again
+    return a
+
+
+#: layout of the decoded-image entries (bump when _decode's output changes)
+IMAGE_FORMAT = 1
+_decoder_digest: str | None = None
+
+
+def _decode(path: Path, data: bytes) -> np.ndarray:
+    """An image file's bytes decoded with Pillow (see :func:`read_data`)."""
+    import io
     import warnings
 
     from PIL import Image
@@ -75,7 +138,7 @@ def read_data(path: Path) -> np.ndarray:
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("error", Image.DecompressionBombWarning)
-            im = Image.open(path)
+            im = Image.open(io.BytesIO(data))
     except (Image.DecompressionBombError, Image.DecompressionBombWarning) as e:
         raise UserError(f"texture {path}: {e} Image files over {MAX_TEXELS / 1e6:.0f} million "
                         "texels (8192x8192) are refused.") from None

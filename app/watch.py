@@ -146,7 +146,6 @@ class _Writer:
 
     def write(self) -> bool:
         """Render and save; False when the effect could not render (PNG left as it was)."""
-        from PIL import Image
         from shaderplay.headless import save_png
 
         self.t_start = time.perf_counter()
@@ -159,7 +158,7 @@ class _Writer:
                                self.args.mesh or self.live.effect.default_mesh, self.args.time,
                                self.live.schema, self.live.values, self.snap.size,
                                self.snap.scene, self.live.renderer.msaa)
-        save_png(Image.fromarray(a, "RGB"), self.out, meta)
+        save_png(a, self.out, meta)
         return True
 
     def release(self) -> None:

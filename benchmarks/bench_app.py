@@ -36,7 +36,6 @@ Prints Markdown tables.
 from __future__ import annotations
 
 import argparse
-import atexit
 import json
 import os
 import shutil
@@ -48,24 +47,10 @@ import time
 from pathlib import Path
 from typing import Any
 
+from trees import tree_env
+
 ROOT = Path(__file__).resolve().parents[1]
 FLOOR = ROOT / "benchmarks" / "minimal_window.py"
-
-
-_SHIMS: dict[Path, str] = {}
-
-
-def tree_env(root: Path) -> dict[str, str]:
-    """Environment that makes ``import shaderplay`` load ``root``'s ``app/`` (a folder with a
-    ``shaderplay`` link to it, first on PYTHONPATH: ahead of an editable install's finder,
-    which would otherwise load the installed tree for every ``--baseline``)."""
-    if root not in _SHIMS:
-        shim = Path(tempfile.mkdtemp(prefix="shaderplay-tree-"))
-        atexit.register(shutil.rmtree, shim, True)
-        (shim / "shaderplay").symlink_to(root / "app", target_is_directory=True)
-        _SHIMS[root] = str(shim)
-    return {"PYTHONPATH": os.pathsep.join(
-        [_SHIMS[root]] + [p for p in os.environ.get("PYTHONPATH", "").split(os.pathsep) if p])}
 
 
 def _start_xvfb() -> tuple[subprocess.Popen, str]:

@@ -1,7 +1,7 @@
 """Cold start of `shaderplay render brick` as a whole process, against a minimal moderngl
 script in the same run (target: at most 2x the baseline's wall time).
 
-    python benchmarks/bench_startup.py [--runs 7]
+    python benchmarks/bench_startup.py [--runs 7] [--baseline DIR]
 
 Cold: each run uses a fresh, empty Mesa shader cache (MESA_SHADER_CACHE_DIR), so compiles are
 cold; warm: a shader cache filled by earlier runs (the normal case after the first start).
@@ -26,6 +26,8 @@ import tempfile
 import time
 from pathlib import Path
 
+from trees import tree_env
+
 HERE = Path(__file__).resolve().parent
 
 
@@ -35,13 +37,19 @@ ENV["PYTHONPYCACHEPREFIX"] = PYC
 ENV["XDG_CACHE_HOME"] = tempfile.mkdtemp(prefix="shaderplay-bench-xdg-")
 
 
-def timed(cmd: list[str], cache: str | None = None) -> float:
-    """Wall time of one process; a fresh empty shader cache unless ``cache`` is given. A leading
-    ``NAME=VALUE`` item of ``cmd`` is set in its environment."""
+def split_env(cmd: list[str]) -> tuple[dict[str, str], list[str]]:
+    """The leading ``NAME=VALUE`` items of ``cmd`` as an environment, and the command after them."""
     extra = {}
     while cmd and "=" in cmd[0] and not cmd[0].startswith(("/", "-")):
         name, value = cmd[0].split("=", 1)
         extra[name], cmd = value, cmd[1:]
+    return extra, cmd
+
+
+def timed(cmd: list[str], cache: str | None = None) -> float:
+    """Wall time of one process; a fresh empty shader cache unless ``cache`` is given. A leading
+    ``NAME=VALUE`` item of ``cmd`` is set in its environment."""
+    extra, cmd = split_env(cmd)
     with tempfile.TemporaryDirectory() as fresh:
         env = {**ENV, "MESA_SHADER_CACHE_DIR": cache or fresh, **extra}
         t0 = time.perf_counter()
@@ -52,20 +60,27 @@ def timed(cmd: list[str], cache: str | None = None) -> float:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--runs", type=int, default=7)
+    ap.add_argument("--baseline", type=Path, metavar="DIR",
+                    help="another checkout (the tree before a change): its render brick and "
+                         "render gloss run too, interleaved with this tree's")
     args = ap.parse_args()
     out = Path(tempfile.mkdtemp()) / "x.png"
+    here = f"PYTHONPATH={tree_env(HERE.parent)['PYTHONPATH']}"  # this tree, installed or not
+    render = [sys.executable, "-m", "shaderplay.cli", "render"]
     cases = {
         "baseline: bare moderngl triangle -> PNG": [sys.executable, str(HERE / "minimal_render.py"), str(out)],
-        "shaderplay render brick (512x512)": [sys.executable, "-m", "shaderplay.cli", "render", "brick",
-                                              "--out", str(out)],
-        "shaderplay render gloss (512x512)": [sys.executable, "-m", "shaderplay.cli", "render", "gloss",
-                                              "--out", str(out)],
-        "render brick --mesh spot (mesh cache)": [sys.executable, "-m", "shaderplay.cli", "render",
-                                                  "brick", "--mesh", "spot", "--out", str(out)],
+        "shaderplay render brick (512x512)": [here, *render, "brick", "--out", str(out)],
+        "shaderplay render gloss (512x512)": [here, *render, "gloss", "--out", str(out)],
+        "render brick --mesh spot (mesh cache)": [here, *render, "brick", "--mesh", "spot",
+                                                  "--out", str(out)],
         "render brick --mesh spot (mesh cache off)": [
-            "SHADERPLAY_MESH_CACHE_MB=0", sys.executable, "-m", "shaderplay.cli", "render", "brick",
-            "--mesh", "spot", "--out", str(out)],
+            "SHADERPLAY_MESH_CACHE_MB=0", here, *render, "brick", "--mesh", "spot",
+            "--out", str(out)],
     }
+    if args.baseline:
+        before = f"PYTHONPATH={tree_env(args.baseline)['PYTHONPATH']}"
+        cases["--baseline tree: render brick"] = [before, *render, "brick", "--out", str(out)]
+        cases["--baseline tree: render gloss"] = [before, *render, "gloss", "--out", str(out)]
     for cmd in cases.values():  # warm the OS file cache, not the shader cache
         timed(cmd)
     warm_dir = tempfile.mkdtemp()
@@ -89,7 +104,8 @@ def main() -> None:
 
 def breakdown(cmd: list[str], cache: str) -> None:
     """-X importtime of one warm run: the top-level imports' cumulative times, and the rest."""
-    env = {**ENV, "MESA_SHADER_CACHE_DIR": cache}
+    extra, cmd = split_env(cmd)
+    env = {**ENV, "MESA_SHADER_CACHE_DIR": cache, **extra}
     t0 = time.perf_counter()
     r = subprocess.run([cmd[0], "-X", "importtime", *cmd[1:]], env=env, capture_output=True,
                        text=True, check=True)

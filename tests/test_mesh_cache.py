@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from shaderplay import meshcache, meshes
+from shaderplay import diskcache, meshcache, meshes
 from shaderplay.errors import MeshError
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -160,9 +160,9 @@ def test_the_loader_and_the_format_are_part_of_the_key(cache, tmp_path, monkeypa
     for suffix in (".gltf", ".glb"):  # their buffers/images may be other files: never cached
         assert meshcache.key_for(tmp_path / f"m{suffix}", data) is None
     # the libraries that parse: trimesh, numpy, Pillow (a Pillow-less trimesh drops UVs)
-    assert all(n in meshcache._library(n, d) for n, d in (("trimesh", "trimesh"),
+    assert all(n in diskcache.library(n, d) for n, d in (("trimesh", "trimesh"),
                                                           ("numpy", "numpy"), ("PIL", "pillow")))
-    assert "dist-info" in meshcache._library("trimesh", "trimesh")
+    assert "dist-info" in diskcache.library("trimesh", "trimesh")
 
 
 def test_a_corrupt_entry_is_loaded_again_and_rewritten(cache, tmp_path, monkeypatch):

@@ -1,0 +1,105 @@
+"""Decoded image files are kept in the texture cache (shaderplay.textures.read_data): a second
+read, or a second process, gets the same texels without Pillow; an edit of the file — even one
+that keeps its size and time stamp — is decoded again; a corrupt entry is decoded again; the
+cache off writes nothing."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+from PIL import Image
+from shaderplay import texcache, textures
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+@pytest.fixture
+def cache(tmp_path, monkeypatch):
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "xdg"))
+    monkeypatch.delenv(texcache.LIMIT_ENV, raising=False)
+    return tmp_path / "xdg" / "shaderplay" / "textures"
+
+
+def _no_decode(*a):
+    raise AssertionError("decoded with Pillow again")
+
+
+@pytest.mark.parametrize("mode,dtype,channels", [("L", np.uint8, 1), ("RGBA", np.uint8, 4),
+                                                 ("RGB", np.uint8, 4), ("I;16", np.uint16, 1)])
+def test_a_second_read_is_the_same_texels_from_the_cache(cache, tmp_path, monkeypatch, mode,
+                                                         dtype, channels):
+    rng = np.random.default_rng(3)
+    path = tmp_path / "map.png"
+    if mode == "I;16":
+        Image.fromarray(rng.integers(0, 65536, (6, 5), dtype=np.uint16)).save(path)
+    else:
+        bands = len(mode)
+        Image.fromarray(rng.integers(0, 256, (6, 5, bands), dtype=np.uint8).squeeze(),
+                        mode).save(path)
+    first = textures.read_data(path)
+    assert first.dtype == dtype and first.shape == (6, 5, channels)
+    assert len(list(cache.glob("image.*.npy"))) == 1
+    monkeypatch.setattr(textures, "_decode", _no_decode)
+    again = textures.read_data(path)
+    assert again.dtype == first.dtype and np.array_equal(again, first)
+
+
+def test_an_edit_that_keeps_size_and_time_stamp_is_decoded_again(cache, tmp_path):
+    path = tmp_path / "map.png"
+    Image.fromarray(np.full((4, 4), 10, np.uint8)).save(path)
+    st = path.stat()
+    assert textures.read_data(path).max() == 10
+    Image.fromarray(np.full((4, 4), 20, np.uint8)).save(path)
+    os.utime(path, ns=(st.st_atime_ns, st.st_mtime_ns))
+    assert path.stat().st_size == st.st_size
+    assert textures.read_data(path).max() == 20
+
+
+def test_a_corrupt_entry_is_decoded_again(cache, tmp_path):
+    path = tmp_path / "map.png"
+    Image.fromarray(np.full((4, 4), 77, np.uint8)).save(path)
+    textures.read_data(path)
+    (entry,) = cache.glob("image.*.npy")
+    entry.write_bytes(b"\x93NUMPY garbage")
+    assert textures.read_data(path).max() == 77
+    np.save(entry, np.zeros((2, 2), np.float64))  # an array, but not what decoding makes
+    assert textures.read_data(path).shape == (4, 4, 1)
+
+
+def test_with_the_cache_off_nothing_is_written(cache, tmp_path, monkeypatch):
+    monkeypatch.setenv(texcache.LIMIT_ENV, "0")
+    path = tmp_path / "map.png"
+    Image.fromarray(np.full((4, 4), 5, np.uint8)).save(path)
+    assert textures.read_data(path).max() == 5
+    assert not cache.exists() or not list(cache.iterdir())
+
+
+def test_a_broken_image_file_still_says_what_is_wrong(cache, tmp_path):
+    path = tmp_path / "map.png"
+    path.write_bytes(b"not a png at all")
+    with pytest.raises(textures.UserError, match="map.png could not be read as an image"):
+        textures.read_data(path)
+    assert not list(cache.glob("image.*.npy"))
+
+
+def test_a_second_gloss_render_does_not_import_pillow(tmp_path):
+    """Two ``shaderplay render gloss`` processes (its gloss map is a PNG): the second reads the
+    decoded map from the cache, imports no Pillow and writes the same pixels."""
+    env = {**os.environ, "XDG_CACHE_HOME": str(tmp_path / "xdg")}
+    env.pop(texcache.LIMIT_ENV, None)
+    pixels = []
+    for i in range(2):
+        out = tmp_path / f"{i}.png"
+        r = subprocess.run([sys.executable, "-X", "importtime", "-m", "shaderplay.cli", "render",
+                            "gloss", "--size", "64x64", "--msaa", "0", "--out", str(out)],
+                           capture_output=True, text=True, env=env)
+        assert r.returncode == 0, r.stderr
+        imported = any(ln.rstrip().endswith("| PIL") for ln in r.stderr.splitlines())
+        assert imported == (i == 0)
+        pixels.append(np.asarray(Image.open(out)))
+    assert np.array_equal(pixels[0], pixels[1]) and pixels[0].std() > 0
