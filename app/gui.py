@@ -330,7 +330,6 @@ class Panels:
         self.switch_prompt: tuple[str, str] | None = None
         #: what the viewport's error strip says (tests read it)
         self.overlay_lines: list[str] = []
-        self._plot_spec = implot.Spec()
         self._groups: tuple[Any, dict[str, list[Param]]] | None = None
         self._row_cache: dict[tuple[str, str], tuple[Param, str, str, str]] = {}
 
@@ -1059,21 +1058,26 @@ class Panels:
         # the plot takes what is left of the panel (60..130 px): not cut off at the bottom
         plot_h = float(_clip(imgui.get_content_region_avail().y
                              - 2 * imgui.get_style().item_spacing.y, 60, 130))
+        # a point per 2 pixels at most, each the slowest frame of its bucket: 300 frames drawn
+        # one point each were ~5,800 of the default layout's ~13,000 GUI indices (llvmpipe
+        # pays for every vertex on the CPU), and a spike still shows at its full height
+        width = max(imgui.get_content_region_avail().x, 1.0)
+        n = min(s.count, s.n)
+        keys = ("frame", "cpu", "gl") if st.accurate_timing else ("frame", "cpu")
+        xs, ys = s.peaks(keys, max(1, math.ceil(2.0 * n / width)))
         if implot.begin_plot("##frametimes", imgui.ImVec2(-1, plot_h), _PLOT):
-            frame, first, offset = s.ring("frame")  # the ring buffers as they are: no copies
-            n = len(frame)
+            first = s.count - n
             implot.setup_axes("", "ms", _AXIS_NO_TICKS, _AXIS_AUTO_FIT)
             implot.setup_axis_limits(implot.ImAxis_.x1, float(first) if n else 0.0,
-                                     float(first + n - 1) if n else 1.0, implot.Cond_.always)
+                                     float(first + n - 1) if n > 1 else 1.0,
+                                     implot.Cond_.always)
             implot.setup_legend(implot.Location_.north_west, _LEGEND_HORIZONTAL)
             if n:
-                spec = self._plot_spec
-                spec.offset = offset
-                implot.plot_line("frame", frame, 1.0, float(first), spec)
-                implot.plot_line("cpu", s.ring("cpu")[0], 1.0, float(first), spec)
-                if st.accurate_timing:
-                    implot.plot_line("gl", s.ring("gl")[0], 1.0, float(first), spec)
+                for key, row in zip(keys, ys, strict=True):
+                    implot.plot_line(key, xs, row)
             implot.end_plot()
+        imgui.set_item_tooltip("Milliseconds per frame over the last frames; where frames share "
+                               "a point, it is the slowest of them.")
 
     # --- overlay -------------------------------------------------------------------------------
     def _overlay(self) -> None:

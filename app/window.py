@@ -180,6 +180,24 @@ class FrameStats:
         xs = np.arange(self.count - m, self.count, dtype=np.float64)
         return xs, {k: np.ascontiguousarray(self._recent(k, m)) for k in self.KEYS}
 
+    def peaks(self, keys: tuple[str, ...], k: int) -> tuple[np.ndarray, np.ndarray]:
+        """The frames in the buffer in buckets of ``k``, the slowest frame of each: (x, values)
+        with x the bucket's middle frame number (clipped to the frames there are) and values
+        ``(len(keys), buckets)``. Buckets start at multiples of ``k`` of the frame number, so
+        a new frame never moves an old bucket's boundaries: the plot scrolls without
+        shimmering, and a spike keeps its height however many frames share its point."""
+        m = min(self.count, self.n)
+        first = self.count - m
+        rows = [self.KEYS.index(key) for key in keys]
+        a = self._window(m)[rows]
+        if k <= 1 or m == 0:
+            return np.arange(first, self.count, dtype=np.float64), a
+        lo, hi = first - first % k, -(-self.count // k) * k
+        padded = np.full((len(rows), hi - lo), -np.inf)
+        padded[:, first - lo : first - lo + m] = a
+        xs = np.clip(np.arange(lo, hi, k) + (k - 1) / 2.0, first, self.count - 1)
+        return xs, padded.reshape(len(rows), -1, k).max(axis=2)
+
     def ring(self, key: str) -> tuple[np.ndarray, int, int]:
         """(values, frame number of the oldest, its index) of ``key``, without a copy.
 

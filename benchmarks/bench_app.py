@@ -23,8 +23,9 @@ change of machine load hits both alike; the tables then give ``new / baseline`` 
    time is not a stall on the effect's rasterisation. The GUI's draw-call submission is listed
    apart: on llvmpipe, vertex processing and binning run synchronously inside each draw call
    (software-GPU work a hardware GPU does not charge to the CPU). A second row opens the code
-   editor (F4) as well, and a third the default layout of a first start (an empty config folder). Each
-   tree runs in its own process, ``--reps`` times, interleaved.
+   editor (F4) as well, and a third the default layout of a first start (an empty config folder). The
+   frame-time ring starts full (300 frames), so the performance plot draws what it does after
+   5 s of use. Each tree runs in its own process, ``--reps`` times, interleaved.
 3. *Idle*: ``shaderplay run brick`` in a real glfw window (1280x800, the default layout) under a
    private Xvfb, left alone: the CPU time the whole process (every thread, llvmpipe's included)
    uses over ``--idle-seconds``, starting 3 s after its first frame, as a share of one core;
@@ -169,6 +170,8 @@ def overhead_worker(root: Path, frames: int, layout: str) -> dict[str, float]:
         p.show_left = p.show_right = p.show_hud = p.show_help = True
         p.show_editor = layout == "editor"
     app.state.accurate_timing = True
+    for _ in range(app.stats.n):  # the performance plot as after 5 s of use: a full ring
+        app.stats.push(**{key: 16.0 for key in app.stats.KEYS})
 
     def run(n: int, force: bool = False) -> None:
         for i in range(n):

@@ -599,3 +599,63 @@ def test_save_as_dialog_esc_cancels_and_a_refused_name_keeps_the_field(fresh):
     from imgui_bundle import imgui
     assert not imgui.is_popup_open("", imgui.PopupFlags_.any_popup)
     assert not app.wnd.is_closing and st.preset == "good-name" and st.dirty
+
+
+def test_frame_time_peaks_keep_spikes_and_old_buckets():
+    """The performance plot's points (FrameStats.peaks): each the slowest frame of its bucket;
+    buckets aligned to the frame number, so a new frame leaves older points as they were."""
+    from shaderplay.window import FrameStats
+
+    s = FrameStats(n=10)
+    for i in range(23):  # wrapped twice: frames 13..22 are in the ring
+        s.push(frame=float(i), cpu=100.0 if i == 17 else 1.0)
+    xs, ys = s.peaks(("frame", "cpu"), 1)
+    assert xs.tolist() == list(range(13, 23)) and ys[0].tolist() == list(range(13, 23))
+    xs, ys = s.peaks(("frame", "cpu"), 4)  # buckets 12-15 (partly gone), 16-19, 20-23 (so far)
+    assert ys[0].tolist() == [15.0, 19.0, 22.0] and ys[1].tolist() == [1.0, 100.0, 1.0]
+    assert xs.tolist() == [13.5, 17.5, 21.5]
+    s.push(frame=23.0, cpu=1.0)
+    xs2, ys2 = s.peaks(("frame", "cpu"), 4)
+    assert ys2[1].tolist() == [1.0, 100.0, 1.0] and ys2[0].tolist() == [15.0, 19.0, 23.0]
+    assert FrameStats().peaks(("frame",), 3)[1].shape == (1, 0)
+
+
+def test_the_performance_plot_draws_a_point_per_two_pixels_and_its_spike(fresh, monkeypatch):
+    """A full ring of 300 frames in a ~300 px plot: at most one point per 2 px, and the one
+    slow frame among them still at its height."""
+    import shaderplay.gui as gui_mod
+    from imgui_bundle import imgui
+
+    app = fresh
+    for i in range(app.stats.n):
+        app.stats.push(frame=200.0 if i == 150 else 16.0, cpu=5.0)
+    drawn: dict[str, tuple[np.ndarray, np.ndarray]] = {}
+    widths: list[float] = []
+    real = gui_mod.implot.plot_line
+
+    def plot_line(label, xs, ys, *a, **k):
+        drawn[label] = (np.array(xs), np.array(ys))
+        widths.append(imgui.get_content_region_avail().x)
+        return real(label, xs, ys, *a, **k)
+
+    monkeypatch.setattr(gui_mod.implot, "plot_line", plot_line)
+    real_section = gui_mod.Panels._section
+
+    def only(open_label):  # every section closed but one (the window is 640 px tall)
+        def section(self, label, default_open=True):
+            imgui.set_next_item_open(label == open_label if open_label else default_open)
+            return imgui.collapsing_header(label, 0)
+        return section
+
+    app.panels.show_right = True
+    try:
+        monkeypatch.setattr(gui_mod.Panels, "_section", only("Performance"))
+        frames(app, 2)
+    finally:
+        monkeypatch.setattr(gui_mod.Panels, "_section", only(None))  # as a first start shows
+        frames(app, 1)
+        monkeypatch.setattr(gui_mod.Panels, "_section", real_section)
+    assert set(drawn) >= {"frame", "cpu"}
+    xs, ys = drawn["frame"]
+    assert 10 < len(xs) <= app.panels.right_w / 2 + 2 and np.all(np.diff(xs) > 0)
+    assert ys.max() == 200.0 and np.median(ys) == 16.0

@@ -124,12 +124,23 @@ def test_begin_and_end_files_still_pair_up(tmp_path):
     assert _draw_value(main) == 64
 
 
-def test_a_tree_of_guarded_libraries_is_inlined_once_each(tmp_path):
+def test_a_tree_of_guarded_libraries_is_inlined_once_each(tmp_path, monkeypatch):
     """Classic #ifndef X / #define X / #endif libraries, 16 levels deep, two includes each: a
     file inside its own guard counts as unconditional, so each library appears once (counting
-    every #include inside an #if as conditional made 2^16 copies)."""
-    import time
+    every #include inside an #if as conditional made 2^16 copies). The work is bounded by
+    counting the files the preprocessor opens (stopped early past the bound), not by a clock."""
+    import shaderplay.shaders as shaders_mod
 
+    opened: list[Path] = []
+    real_lines = shaders_mod._blanked_lines
+
+    def counted(p, *a, **k):
+        opened.append(p)
+        if len(opened) > 4 * 2 * 16 + 1:
+            raise AssertionError(f"{len(opened)} files opened for 33 libraries: copies again")
+        return real_lines(p, *a, **k)
+
+    monkeypatch.setattr(shaders_mod, "_blanked_lines", counted)
     depth = 16
     for k in range(depth):
         inc = "" if k == depth - 1 else f'#include "l{k + 1}a.glsl"\n#include "l{k + 1}b.glsl"\n'
@@ -139,9 +150,7 @@ def test_a_tree_of_guarded_libraries_is_inlined_once_each(tmp_path):
                   f"#ifndef {g}\n#define {g}\n{inc}float f{k}{side}() {{ return 1.0; }}\n#endif\n")
     main = write(tmp_path, "m.frag", '#version 410 core\n#include "l0a.glsl"\n'
                  "out vec4 f;\nvoid main() { f = vec4(f0a() * 0.25); }\n")
-    t0 = time.perf_counter()
     pp = preprocess(main)
-    assert time.perf_counter() - t0 < 5.0
     assert pp.text.count("float f5a()") == 1 and len(pp.text.splitlines()) < 2000
     assert _draw_value(main) == 64
 
