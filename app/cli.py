@@ -230,6 +230,9 @@ def cmd_render(args) -> int:
                            mesh, time_s, rt.schema, values, size, scene, msaa)
     save_png(img, out, meta)
     print(f"wrote {out} ({size[0]}x{size[1]})")
+    if args.mesh and not session.mesh_used and getattr(rt.effect, "draws_mesh", True):
+        print(f"note: {effect} draws no mesh with these values (a full-screen view): --mesh "
+              f"{args.mesh} made no difference.", file=sys.stderr)
     return 0
 
 

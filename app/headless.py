@@ -171,7 +171,9 @@ class Session:
 
         before = interrupt_count()
         try:
-            self._renderer.render(rt, vals, m, scene, size, time, dest)
+            frame = self._renderer.render(rt, vals, m, scene, size, time, dest)
+            #: whether the last render used its mesh (a full-screen view draws none)
+            self.mesh_used = frame.mesh_used
         except BaseException as e:  # noqa: BLE001 - the plugin's render() raised (SystemExit
             # too): one located message, no traceback
             if not is_plugin_fault(e, before):

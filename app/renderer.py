@@ -450,12 +450,15 @@ class Frame:
         self.renderer, self.runtime = renderer, runtime
         #: the raw moderngl context: for reading, never for creating objects (they would leak)
         self.ctx = renderer.ctx
-        self.values, self.mesh, self.scene = values, mesh, scene
+        self.values, self._mesh, self.scene = values, mesh, scene
         self.size, self.time, self.output = size, time, output
         self.effect = runtime.effect
         self._attrs = runtime.bind_mesh(mesh.mesh)
-        #: the current mesh as the effect sees it (positions, faces, attached vertex data...)
-        self.mesh_data = MeshData(mesh.mesh, self._attrs)
+        self._mesh_data = MeshData(mesh.mesh, self._attrs)
+        #: whether this frame used the mesh (drew or captured it, read :attr:`mesh` or
+        #: :attr:`mesh_data`, composed an effect that did): ``render --mesh`` says when a
+        #: full-screen effect's values draw no mesh at all
+        self.mesh_used = False
         aspect = size[0] / size[1]
         self.model = scene.model
         self.view = scene.camera.view()
@@ -464,6 +467,18 @@ class Frame:
         self.eye_world = scene.camera.eye()
         self._std = self._standard_uniforms()
         self._param_uniforms = runtime.schema.uniforms(values)
+
+    @property
+    def mesh(self) -> GpuMesh:
+        """The scene's mesh on the GPU (``.mesh``: its CPU data; ``.vao(...)``)."""
+        self.mesh_used = True
+        return self._mesh
+
+    @property
+    def mesh_data(self) -> MeshData:
+        """The current mesh as the effect sees it (positions, faces, attached vertex data...)."""
+        self.mesh_used = True
+        return self._mesh_data
 
     def _standard_uniforms(self) -> dict[str, Any]:
         m, v, p = self.model, self.view, self.proj
@@ -491,8 +506,8 @@ class Frame:
             "u_light_color": tuple(float(c) for c in self.scene.light.color),
             "u_ambient": float(self.scene.light.ambient),
             "u_time": float(self.time), "u_resolution": (float(w), float(h)),
-            "u_has_uvs": int(self.mesh.mesh.has_uvs),
-            "u_mesh_radius": float(self.mesh.mesh.radius()),
+            "u_has_uvs": int(self._mesh.mesh.has_uvs),
+            "u_mesh_radius": float(self._mesh.mesh.radius()),
         }
 
     # --- resources -----------------------------------------------------------------------
@@ -730,9 +745,12 @@ class Frame:
         self.runtime.composed.add(name)
         vals = rt.schema.defaults()
         vals.update(values or {})
-        sub = Frame(self.renderer, rt, vals, self.mesh, self.scene, self.size, self.time,
+        sub = Frame(self.renderer, rt, vals, self._mesh, self.scene, self.size, self.time,
                     self.output)
-        rt.effect.render(sub)
+        try:
+            rt.effect.render(sub)
+        finally:
+            self.mesh_used = self.mesh_used or sub.mesh_used
         drawstate.restore(self.ctx, self.use().fbo)
 
     def draw_fullscreen(self, program: str, target: RenderTarget | None = None,

@@ -183,3 +183,44 @@ def test_render_path_does_not_import_the_gui_stack():
             "'trimesh','glfw') if m in sys.modules]; print(bad); sys.exit(1 if bad else 0)")
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT)
     assert r.returncode == 0, r.stdout + r.stderr
+
+
+def test_render_says_when_the_values_draw_no_mesh(tmp_path):
+    """noise's slice view is full screen: ``--mesh`` changes nothing and the user is told; its
+    mesh view draws the mesh (no note), as does brick."""
+    out = str(tmp_path / "n.png")
+    r = sp("render", "noise", "--mesh", "torus", "--size", "32x32", "--out", out)
+    assert r.returncode == 0 and "noise draws no mesh with these values" in r.stderr
+    assert "--mesh torus made no difference" in r.stderr
+    for args in (("noise", "--param", "view=mesh"), ("brick",)):
+        r = sp("render", *args, "--mesh", "torus", "--size", "32x32", "--out", out)
+        assert r.returncode == 0 and "no mesh" not in r.stderr, r.stderr
+    r = sp("render", "noise", "--size", "32x32", "--out", out)  # no --mesh given: nothing to say
+    assert r.returncode == 0 and "no mesh" not in r.stderr
+
+
+def test_a_frame_counts_the_mesh_used_through_a_composed_effect(tmp_path):
+    """Frame.mesh_used: False for full-screen draws only, True once the frame (or an effect it
+    composes with draw_effect) draws the mesh or reads it."""
+    from shaderplay.headless import Session
+    from shaderplay.registry import discover
+
+    d = tmp_path / "fx"
+    for name, body in (("over-brick", 'frame.draw_effect("brick")'),
+                       ("over-slice", 'frame.draw_effect("noise", {"view": "slice"})'),
+                       ("reads-mesh", 'if len(frame.mesh_data.positions):\n'
+                                      '            frame.draw_fullscreen("bg")')):
+        (d / name).mkdir(parents=True)
+        (d / name / "bg.frag").write_text("#version 410 core\nout vec4 f;\n"
+                                          "void main() { f = vec4(0.5, 0.2, 0.1, 1.0); }\n")
+        (d / name / "effect.py").write_text(
+            "from shaderplay import Effect, Program\n\n\n"
+            f"class E(Effect):\n    name = {name!r}\n"
+            '    programs = {"bg": Program("fullscreen.vert", "bg.frag")}\n\n'
+            f"    def render(self, frame):\n        {body}\n")
+    session = Session(discover([d]))
+    for effect, used in (("over-brick", True), ("over-slice", False), ("reads-mesh", True),
+                         ("brick", True), ("noise", False)):
+        a = session.render_array(effect, size=(16, 16))
+        assert session.mesh_used is used, effect
+        assert a.std() > 0 or effect == "reads-mesh" and a.mean() > 0
