@@ -165,6 +165,14 @@ def overhead_worker(root: Path, frames: int, layout: str) -> dict[str, float]:
             sub.append(time.perf_counter() - t)
 
     renderer._vao = TimedVao()
+    indices: list[int] = []
+    draw_gui = renderer.render
+
+    def counted_render(draw_data: Any, *a: Any, **k: Any) -> None:
+        indices.append(draw_data.total_idx_count)  # what llvmpipe processes on the CPU
+        return draw_gui(draw_data, *a, **k)
+
+    renderer.render = counted_render
     p = app.panels
     if layout != "default":
         p.show_left = p.show_right = p.show_hud = p.show_help = True
@@ -183,6 +191,7 @@ def overhead_worker(root: Path, frames: int, layout: str) -> dict[str, float]:
 
     run(30, force=True)
     sub.clear()
+    indices.clear()
     per_frame: list[float] = []
     for _ in range(frames):
         n0 = len(sub)
@@ -193,6 +202,7 @@ def overhead_worker(root: Path, frames: int, layout: str) -> dict[str, float]:
     res = {key: s.median(key, k) for key in s.KEYS}
     res["gui_draw_calls"] = statistics.median(per_frame)
     res["overhead_python"] = res["overhead"] - res["gui_draw_calls"]
+    res["gui_indices"] = statistics.median(indices) if indices else 0.0
     app.shutdown()
     wnd.destroy()
     return res
@@ -371,19 +381,22 @@ def _print_overhead(names: list[str], ov: dict[str, dict[str, float]],
         ("**overhead, every panel open (Python + GUI)**", ov, "overhead"),
         ("- Python (our frame + building the GUI)", ov, "overhead_python"),
         ("- GUI draw-call submission (llvmpipe vertex/binning)", ov, "gui_draw_calls"),
+        ("- GUI indices drawn a frame (count)", ov, "gui_indices"),
         ("GUI (new_frame + panels + imgui render)", ov, "gui"),
         ("**overhead, code editor (F4) open as well**", ov_ed, "overhead"),
         ("- Python", ov_ed, "overhead_python"),
         ("- GUI draw-call submission", ov_ed, "gui_draw_calls"),
+        ("- GUI indices drawn a frame (count)", ov_ed, "gui_indices"),
         ("**overhead, default layout (a first start)**", ov_def, "overhead"),
         ("- Python", ov_def, "overhead_python"),
         ("- GUI draw-call submission", ov_def, "gui_draw_calls"),
+        ("- GUI indices drawn a frame (count)", ov_def, "gui_indices"),
         ("effect CPU (Renderer.render submission), not overhead", ov, "effect"),
         ("effect GL time (ctx.finish), not overhead", ov, "gl"),
     ]
     for label, table, key in rows:
         vals = [table[n][key] for n in names]
-        cells = " | ".join(f"{v:.2f}" for v in vals)
+        cells = " | ".join(f"{v:.0f}" if key == "gui_indices" else f"{v:.2f}" for v in vals)
         ratio = f" {_ratio(vals[-1], vals[0])} |" if len(names) > 1 else ""
         print(f"| {label} | {cells} |{ratio}")
 
