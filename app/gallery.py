@@ -90,8 +90,10 @@ def collect(args: Any, registry: Any) -> list[EffectEntry]:
         if "default" in presets:  # the default first
             presets.remove("default")
             presets.insert(0, "default")
+        else:  # the look `shaderplay run` opens with, then the presets
+            presets.insert(0, DEFAULTS)
         out.append(EffectEntry(name, cls, Schema(cls.params, owner=f"effect '{name}'"),
-                               presets or [DEFAULTS], list(args.mesh) or [cls.default_mesh],
+                               presets, list(args.mesh) or [cls.default_mesh],
                                entry.origin != "builtin"))
     return out
 

@@ -189,14 +189,18 @@ class FrameStats:
         m = min(self.count, self.n)
         first = self.count - m
         rows = [self.KEYS.index(key) for key in keys]
-        a = self._window(m)[rows]
+        win = self._window(m)
         if k <= 1 or m == 0:
-            return np.arange(first, self.count, dtype=np.float64), a
+            return np.arange(first, self.count, dtype=np.float64), win[rows]
         lo, hi = first - first % k, -(-self.count // k) * k
+        buckets = (hi - lo) // k
         padded = np.full((len(rows), hi - lo), -np.inf)
-        padded[:, first - lo : first - lo + m] = a
-        xs = np.clip(np.arange(lo, hi, k) + (k - 1) / 2.0, first, self.count - 1)
-        return xs, padded.reshape(len(rows), -1, k).max(axis=2)
+        padded[:, first - lo : first - lo + m] = win[rows]
+        # one ufunc call, not ndarray.max's Python wrapper (~65 us a frame in all here)
+        out = np.maximum.reduce(padded.reshape(len(rows), buckets, k), axis=2)
+        xs = np.arange(buckets, dtype=np.float64) * k + (lo + (k - 1) / 2.0)
+        xs[0], xs[-1] = max(xs[0], first), min(xs[-1], self.count - 1)
+        return xs, out
 
     def ring(self, key: str) -> tuple[np.ndarray, int, int]:
         """(values, frame number of the oldest, its index) of ``key``, without a copy.

@@ -144,3 +144,19 @@ def test_render_from_a_sheet_is_refused_and_points_to_the_single_images(gallery,
 def main_err(png: Path, capsys) -> str:
     main(["render", "--from", str(png), "--out", str(png.with_name("y.png"))])
     return capsys.readouterr().err
+
+
+def test_a_plugin_without_a_default_preset_gets_its_defaults_first(tmp_path):
+    """The example plugin ships only thin-gold.json: its gallery starts with the look `run`
+    opens with (the code's defaults), then the preset; the command under it has no --preset."""
+    out = tmp_path / "g"
+    assert main(["gallery", "--out", str(out), "--size", "32x32", "--effects-dir",
+                 str(ROOT / "docs" / "example-plugin"), "--effect", "rimlight"]) == 0
+    assert sorted(p.name for p in (out / "rimlight").glob("*.png")) == ["defaults.png",
+                                                                        "thin-gold.png"]
+    im = Image.open(out / "rimlight" / "defaults.png")
+    assert im.text["shaderplay:preset"] == ""
+    assert json.loads(im.text["shaderplay:params"])["rim_power"] == "3"
+    cmds = commands((out / "index.html").read_text())
+    assert "--preset" not in cmds["rimlight/defaults.png"]
+    assert "--preset thin-gold" in cmds["rimlight/thin-gold.png"]
