@@ -60,7 +60,9 @@ class _Parser(argparse.ArgumentParser):
             (file or sys.stderr).write(message)
 
 
-def build_parser() -> argparse.ArgumentParser:
+def build_parser(command: str = "") -> argparse.ArgumentParser:
+    """The whole command line; ``command``: the one being run, when known, so the others'
+    heavier argument tables are left out (a ``render`` does not import sweep and gallery)."""
     ap = _Parser(prog="shaderplay", description=(
         "An interactive shader playground. With no command, opens the window on the default "
         "effect."))
@@ -108,16 +110,25 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--poll", action="store_true", help="poll files instead of OS events")
     p.add_argument("--max-reloads", type=int, default=0, help=argparse.SUPPRESS)
 
-    _add_sweep_parsers(sub)
+    _add_sweep_parsers(sub, full=command in ("", "sweep", "gallery"))
     return ap
 
 
-def _add_sweep_parsers(sub) -> None:
-    """``sweep`` and ``gallery`` (their logic lives in sweep.py and gallery.py)."""
+_SWEEP_HELP = ("render a grid over one or two parameters as a contact sheet (--param "
+               "NAME=FROM:TO:N, NAME=* for choices)")
+_GALLERY_HELP = "every effect x preset as PNGs, a contact sheet per effect and an index.html"
+
+
+def _add_sweep_parsers(sub, full: bool = True) -> None:
+    """``sweep`` and ``gallery`` (their logic lives in sweep.py and gallery.py); not ``full``:
+    their names and help only (another command runs: ~15 ms of imports saved)."""
+    if not full:
+        sub.add_parser("sweep", help=_SWEEP_HELP)
+        sub.add_parser("gallery", help=_GALLERY_HELP)
+        return
     from shaderplay.sweep import add_arguments
 
-    p = sub.add_parser("sweep", help="render a grid over one or two parameters as a contact "
-                                     "sheet (--param NAME=FROM:TO:N, NAME=* for choices)")
+    p = sub.add_parser("sweep", help=_SWEEP_HELP)
     p.add_argument("effect")
     _add_scene_args(p)
     _add_render_args(p)
@@ -125,8 +136,7 @@ def _add_sweep_parsers(sub) -> None:
 
     from shaderplay.gallery import add_arguments as add_gallery_arguments
 
-    p = sub.add_parser("gallery", help="every effect x preset as PNGs, a contact sheet per "
-                                       "effect and an index.html")
+    p = sub.add_parser("gallery", help=_GALLERY_HELP)
     add_gallery_arguments(p)
 
 
@@ -277,7 +287,7 @@ def main(argv: list[str] | None = None) -> int:
     if sys.stdout is None:  # started with stdout closed: printing would silently do nothing
         sys.stdout = _ClosedStdout()
     try:
-        args = build_parser().parse_args(argv)
+        args = build_parser(command).parse_args(argv)
         logging.basicConfig(level=logging.INFO if args.verbose else logging.WARNING,
                             format="%(levelname)s: %(message)s")
         if args.command is None:

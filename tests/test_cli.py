@@ -224,3 +224,15 @@ def test_a_frame_counts_the_mesh_used_through_a_composed_effect(tmp_path):
         a = session.render_array(effect, size=(16, 16))
         assert session.mesh_used is used, effect
         assert a.std() > 0 or effect == "reads-mesh" and a.mean() > 0
+
+
+def test_help_lists_sweep_and_gallery_and_their_own_help_is_whole():
+    top = sp("--help")
+    assert top.returncode == 0 and "sweep" in top.stdout and "gallery" in top.stdout
+    assert "contact sheet" in top.stdout
+    for cmd, option in (("sweep", "--keep"), ("gallery", "--overview")):
+        r = sp(cmd, "--help")
+        assert r.returncode == 0 and option in r.stdout, r.stdout
+    r = sp("-v", "sweep", "brick", "--param", "mortar=0:0.1:2", "--size", "16x16", "--out",
+           "/nonexistent-dir/x.png")
+    assert r.returncode == 2 and "Traceback" not in r.stderr

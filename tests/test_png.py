@@ -82,13 +82,15 @@ def test_a_text_key_png_does_not_allow_is_refused():
 
 def test_render_writes_its_png_without_importing_pillow(tmp_path):
     """``shaderplay render brick`` as a process: the PNG, its metadata, and no ``PIL`` import
-    (Pillow's import is ~45 ms of a 0.5 s render)."""
+    (Pillow's import is ~45 ms of a 0.5 s render), nor the sweep and gallery modules (their
+    argument tables are built only for their own commands and --help)."""
     out = tmp_path / "b.png"
     r = subprocess.run([sys.executable, "-X", "importtime", "-m", "shaderplay.cli", "render",
                         "brick", "--size", "64x48", "--msaa", "0", "--out", str(out)],
                        capture_output=True, text=True, env=os.environ)
     assert r.returncode == 0, r.stderr
-    assert not [ln for ln in r.stderr.splitlines() if ln.rstrip().endswith("| PIL")]
+    for module in ("PIL", "shaderplay.sweep", "shaderplay.gallery"):
+        assert not [ln for ln in r.stderr.splitlines() if ln.rstrip().endswith(f"| {module}")]
     with Image.open(out) as im:
         im.load()
         assert im.size == (64, 48) and im.text["shaderplay:effect"] == "brick"
