@@ -360,7 +360,8 @@ def test_no_starburst_at_the_vertices(session):
     """Radial coherence (radial_coherence above) in rings of radius 0.1-0.6 round the two inner
     vertices: with the fillets (automatic radius) mean 0.20, max 0.36, a little above isotropic
     noise (rings away from the curve: -0.35 .. +0.15 on this image); radius 0.01 (the sharp
-    corner's fan) mean 0.48, max 0.64."""
+    corner's fan) mean 0.48, max 0.64. Slow on purpose: two 800x800 frames of warped-noise (the
+    heaviest shader shipped), the resolution the thin rings need (2.5-5.5 s on 2 cores)."""
     vals = {**preset_values("polyline"), "show_curve": False, "view": "plane"}
     pts = np.array([vals[f"p{i}"] for i in range(4)], float)
 
