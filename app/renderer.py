@@ -11,12 +11,14 @@
 
 from __future__ import annotations
 
+import functools
 import logging
+import math
 import struct
 from collections.abc import Callable, Hashable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, Union
+from typing import TYPE_CHECKING, Any, NamedTuple, Union
 
 import numpy as np
 from shaderplay import drawstate
@@ -26,7 +28,7 @@ from shaderplay.errors import EffectError
 from shaderplay.meshes import Mesh
 from shaderplay.params import Schema
 from shaderplay.resources import ResourceCache, Sampler
-from shaderplay.scene import Scene, gl_bytes
+from shaderplay.scene import Camera, Light, Scene
 from shaderplay.shaders import (
     GLSL_DIR,
     ProgramBuild,
@@ -436,6 +438,76 @@ _GL_TYPE_NAMES = {0x1406: "float", 0x8B50: "vec2", 0x8B51: "vec3", 0x8B52: "vec4
                   0x8B5C: "mat4", 0x8B5B: "mat3", 0x8B5A: "mat2", 0x8B60: "samplerCube"}
 
 
+class SceneMatrices(NamedTuple):
+    """A scene's matrices at a viewport size, and the standard uniforms made of them."""
+
+    view: np.ndarray
+    proj: np.ndarray
+    eye: np.ndarray
+    near: float
+    far: float
+    uniforms: dict[str, Any]
+
+
+def scene_matrices(scene: Scene, size: tuple[int, int]) -> SceneMatrices:
+    """The camera's view and projection at ``size``, and every standard uniform that follows from
+    them, the model matrix and the light (inverses, products, the light in object space)."""
+    cam = scene.camera
+    m = np.asarray(scene.model, dtype=np.float64)
+    v, p = cam.view(), cam.projection(size[0] / size[1])
+    eye = np.asarray(cam.eye(), dtype=np.float64)
+    near, far = float(cam.near), float(cam.far_plane())
+    mv = v @ m
+    inv_m, normal_m = _model_inverses(m.tobytes(), m.shape)
+    inv_v, inv_p = np.linalg.inv(np.stack((v, p)))  # one call: ~15 us each
+    eye_obj = inv_m[:3, :3] @ eye + inv_m[:3, 3]
+    if scene.headlight:
+        light = inv_v[:3, 2].copy()  # the view's +z (towards the eye) in world space
+    else:
+        light = scene.light.dir_normalised()
+    light_obj = inv_m[:3, :3] @ light
+    light_obj = light_obj / max(math.sqrt(float(light_obj @ light_obj)), 1e-12)
+    names = ("u_model", "u_view", "u_proj", "u_model_view", "u_mvp", "u_normal_matrix",
+             "u_inv_view", "u_inv_proj", "u_view_proj", "u_inv_view_proj")
+    mats = np.stack((m, v, p, mv, p @ mv, normal_m, inv_v, inv_p, p @ v, inv_v @ inv_p))
+    # column-major float32, as GLSL reads a mat4 (gl_bytes), all ten in one conversion
+    cols = np.ascontiguousarray(mats.astype(np.float32).transpose(0, 2, 1))
+    uniforms: dict[str, Any] = {name: cols[i].tobytes() for i, name in enumerate(names)}
+    uniforms["u_normal_matrix"] = cols[5, :3, :3].tobytes()  # a mat3
+    uniforms.update({
+        "u_near": near, "u_far": far,
+        "u_eye_world": tuple(eye.tolist()), "u_eye_obj": tuple(eye_obj.tolist()),
+        "u_light_dir": tuple(light.tolist()), "u_light_dir_obj": tuple(light_obj.tolist()),
+        "u_light_color": tuple(float(c) for c in scene.light.color),
+        "u_ambient": float(scene.light.ambient),
+    })
+    return SceneMatrices(v, p, eye, near, far, uniforms)
+
+
+@functools.lru_cache(maxsize=8)
+def _model_inverses(model: bytes, shape: tuple[int, ...]) -> tuple[np.ndarray, np.ndarray]:
+    """The model matrix's inverse and its normal matrix (inverse transpose of the upper 3x3, in
+    a 4x4), by the matrix's bytes: it hardly ever changes (read-only results)."""
+    m = np.frombuffer(model, dtype=np.float64).reshape(shape)
+    normal_m = np.eye(4)
+    normal_m[:3, :3] = np.linalg.inv(m[:3, :3]).T
+    inv_m = np.linalg.inv(m)
+    inv_m.flags.writeable = normal_m.flags.writeable = False
+    return inv_m, normal_m
+
+
+def _scene_key(scene: Scene, size: tuple[int, int]) -> tuple | None:
+    """What :func:`scene_matrices` depends on, or None for a scene it cannot tell (a camera,
+    light or scene subclass may compute its matrices from anything)."""
+    cam, light = scene.camera, scene.light
+    if type(scene) is not Scene or type(cam) is not Camera or type(light) is not Light:
+        return None
+    model = np.asarray(scene.model, dtype=np.float64)
+    return (cam.yaw, cam.pitch, cam.distance, tuple(cam.target), cam.fov, cam.near, cam.far,
+            tuple(light.direction), tuple(light.color), light.ambient, bool(scene.headlight),
+            model.shape, model.tobytes(), tuple(size))
+
+
 class Frame:
     """What :meth:`Effect.render` draws with: the effect's programs and targets, the mesh, the
     standard uniforms, host-owned resources made from arrays, and per-draw state.
@@ -459,12 +531,12 @@ class Frame:
         #: :attr:`mesh_data`, composed an effect that did): ``render --mesh`` says when a
         #: full-screen effect's values draw no mesh at all
         self.mesh_used = False
-        aspect = size[0] / size[1]
         self.model = scene.model
-        self.view = scene.camera.view()
-        self.proj = scene.camera.projection(aspect)
-        self.near, self.far = float(scene.camera.near), float(scene.camera.far_plane())
-        self.eye_world = scene.camera.eye()
+        m = renderer.scene_matrices(scene, size)
+        # copies: an effect may change its frame's matrices; the renderer's stay as computed
+        self.view, self.proj, self.eye_world = m.view.copy(), m.proj.copy(), m.eye.copy()
+        self.near, self.far = m.near, m.far
+        self._scene_uniforms = m.uniforms
         self._std = self._standard_uniforms()
         self._param_uniforms = runtime.schema.uniforms(values)
 
@@ -481,30 +553,13 @@ class Frame:
         return self._mesh_data
 
     def _standard_uniforms(self) -> dict[str, Any]:
-        m, v, p = self.model, self.view, self.proj
-        mv = v @ m
-        inv_m = np.linalg.inv(m)
-        inv_v, inv_p = np.linalg.inv(v), np.linalg.inv(p)
-        eye_obj = (inv_m @ np.append(self.eye_world, 1.0))[:3]
-        light = self.scene.light.dir_normalised()
-        if self.scene.headlight:
-            light = (inv_v[:3, :3] @ np.array([0.0, 0.0, 1.0]))
-        light_obj = inv_m[:3, :3] @ light
-        light_obj = light_obj / max(np.linalg.norm(light_obj), 1e-12)
-        normal_m = np.linalg.inv(m[:3, :3]).T
+        """The standard uniforms (docs/plugins.md): the scene's matrices, light and eye (computed
+        once per camera, light, model and size: :meth:`Renderer.scene_matrices`), then what
+        changes every frame (time) or with the mesh."""
         w, h = self.size
         return {
-            "u_model": gl_bytes(m), "u_view": gl_bytes(v), "u_proj": gl_bytes(p),
-            "u_model_view": gl_bytes(mv), "u_mvp": gl_bytes(p @ mv),
-            "u_normal_matrix": gl_bytes(normal_m),
-            "u_inv_view": gl_bytes(inv_v), "u_inv_proj": gl_bytes(inv_p),
-            "u_view_proj": gl_bytes(p @ v), "u_inv_view_proj": gl_bytes(inv_v @ inv_p),
-            "u_near": self.near, "u_far": self.far,
+            **self._scene_uniforms,
             "u_viewport": (float(w), float(h)), "u_pixel_size": (1.0 / w, 1.0 / h),
-            "u_eye_world": tuple(self.eye_world), "u_eye_obj": tuple(eye_obj),
-            "u_light_dir": tuple(light), "u_light_dir_obj": tuple(light_obj),
-            "u_light_color": tuple(float(c) for c in self.scene.light.color),
-            "u_ambient": float(self.scene.light.ambient),
             "u_time": float(self.time), "u_resolution": (float(w), float(h)),
             "u_has_uvs": int(self._mesh.mesh.has_uvs),
             "u_mesh_radius": float(self._mesh.mesh.radius()),
@@ -878,6 +933,27 @@ class Renderer:
         self._programs: dict[str, Any] = {}
         #: (texture name, samples asked for) -> the samples per pixel it really has
         self._true_samples: dict[tuple[int, int], int] = {}
+        #: scene_matrices of the last few (scene, size) keys: a frame whose camera, light and
+        #: model did not change (tuning a slider, an animated effect) computes none of them
+        self._scene_matrices: dict[tuple, SceneMatrices] = {}
+
+    #: scenes whose matrices are kept (the window's view, thumbnails, captures at other sizes)
+    SCENE_MATRICES_KEPT = 16
+
+    def scene_matrices(self, scene: Scene, size: tuple[int, int]) -> SceneMatrices:
+        """:func:`scene_matrices`, kept for the last :attr:`SCENE_MATRICES_KEPT` scenes (by
+        value: the camera's, light's and model's numbers and the size; treat the result as
+        read-only). A frame's matrices cost ~0.35 ms to compute, ~5 us to look up."""
+        key = _scene_key(scene, size)
+        if key is None:
+            return scene_matrices(scene, size)
+        kept = self._scene_matrices
+        m = kept.get(key)
+        if m is None:
+            m = kept[key] = scene_matrices(scene, size)
+            while len(kept) > self.SCENE_MATRICES_KEPT:
+                del kept[next(iter(kept))]
+        return m
 
     def forget_program(self, program: Any) -> None:
         for gm in self._meshes.values():

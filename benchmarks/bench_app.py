@@ -173,6 +173,18 @@ def overhead_worker(root: Path, frames: int, layout: str) -> dict[str, float]:
         return draw_gui(draw_data, *a, **k)
 
     renderer.render = counted_render
+    # the host's setup of each frame of the effect (camera matrices, standard uniforms): inside
+    # the effect's CPU time in the app's stats, timed here on its own
+    import shaderplay.renderer as rmod
+    setups: list[float] = []
+    frame_init = rmod.Frame.__init__
+
+    def timed_init(self: Any, *a: Any, **k: Any) -> None:
+        t = time.perf_counter()
+        frame_init(self, *a, **k)
+        setups.append(time.perf_counter() - t)
+
+    rmod.Frame.__init__ = timed_init
     p = app.panels
     if layout != "default":
         p.show_left = p.show_right = p.show_hud = p.show_help = True
@@ -192,6 +204,7 @@ def overhead_worker(root: Path, frames: int, layout: str) -> dict[str, float]:
     run(30, force=True)
     sub.clear()
     indices.clear()
+    setups.clear()
     per_frame: list[float] = []
     for _ in range(frames):
         n0 = len(sub)
@@ -203,6 +216,7 @@ def overhead_worker(root: Path, frames: int, layout: str) -> dict[str, float]:
     res["gui_draw_calls"] = statistics.median(per_frame)
     res["overhead_python"] = res["overhead"] - res["gui_draw_calls"]
     res["gui_indices"] = statistics.median(indices) if indices else 0.0
+    res["frame_setup"] = statistics.median(setups) * 1e3 if setups else 0.0
     app.shutdown()
     wnd.destroy()
     return res
@@ -392,11 +406,14 @@ def _print_overhead(names: list[str], ov: dict[str, dict[str, float]],
         ("- GUI draw-call submission", ov_def, "gui_draw_calls"),
         ("- GUI indices drawn a frame (count)", ov_def, "gui_indices"),
         ("effect CPU (Renderer.render submission), not overhead", ov, "effect"),
+        ("- of it the host's frame setup (Frame: camera matrices, standard uniforms)", ov,
+         "frame_setup"),
         ("effect GL time (ctx.finish), not overhead", ov, "gl"),
     ]
     for label, table, key in rows:
         vals = [table[n][key] for n in names]
-        cells = " | ".join(f"{v:.0f}" if key == "gui_indices" else f"{v:.2f}" for v in vals)
+        cells = " | ".join(f"{v:.0f}" if key == "gui_indices" else f"{v:.3f}" if key == "frame_setup"
+                          else f"{v:.2f}" for v in vals)
         ratio = f" {_ratio(vals[-1], vals[0])} |" if len(names) > 1 else ""
         print(f"| {label} | {cells} |{ratio}")
 

@@ -278,3 +278,106 @@ def test_gl_objects_unchanged_after_100_reloads_mesh_changes_and_switches(fx, tm
         snap.release()
         live.close()
     assert after == before
+
+
+# --- the scene's matrices: computed once per camera, light, model and size -----------------
+def _reference_look_at(eye, target, up=(0.0, 1.0, 0.0)):
+    """The textbook construction with numpy (what scene.look_at computed before it was
+    written in floats)."""
+    f = np.asarray(target, float) - eye
+    f = f / np.linalg.norm(f)
+    s = np.cross(f, up)
+    if np.linalg.norm(s) < 1e-9:
+        s = np.cross(f, (0.0, 0.0, -1.0))
+    s = s / np.linalg.norm(s)
+    u = np.cross(s, f)
+    m = np.eye(4)
+    m[0, :3], m[1, :3], m[2, :3] = s, u, -f
+    m[:3, 3] = -m[:3, :3] @ eye
+    return m
+
+
+def test_look_at_is_the_textbook_view_matrix():
+    from shaderplay.scene import look_at
+
+    rng = np.random.default_rng(7)
+    for i in range(500):
+        eye = rng.normal(size=3) * [0.1, 1.0, 10.0][i % 3]
+        target = eye + [0.0, 2.0 * (-1) ** i, 0.0] if i % 7 == 0 else rng.normal(size=3)
+        up = (0.0, 1.0, 0.0) if i % 2 else tuple(rng.normal(size=3))
+        v = look_at(eye, target, up)
+        assert np.allclose(v, _reference_look_at(eye, target, up), rtol=0, atol=1e-12)
+        r = v[:3, :3]
+        assert np.allclose(r @ r.T, np.eye(3), atol=1e-12)            # a rotation
+        assert np.allclose((v @ np.append(eye, 1.0))[:3], 0, atol=1e-9)  # the eye at the origin
+        d = (v @ np.append(target, 1.0))[:3]
+        assert d[2] < 0 and np.allclose(d[:2], 0, atol=1e-9)          # the target straight ahead
+
+
+def test_scene_matrices_are_kept_per_camera_and_a_frame_owns_its_copies(fx):
+    from shaderplay.renderer import Frame, scene_matrices
+    from shaderplay.scene import Light
+
+    fx.render_array("apiprobe", {"case": "arrays"}, size=(40, 20))
+    rt = fx.runtime("apiprobe")
+    r = fx.renderer
+    mesh = r.gpu_mesh(fx.mesh("plane"))
+    out = r.output_target((40, 20))
+    scene = Scene(camera=Camera(yaw=10.0, pitch=5.0, distance=4.0))
+
+    def frame(sc, size=(40, 20), time=0.0):
+        return Frame(r, rt, rt.schema.defaults(), mesh, sc, size, time, out)
+
+    a = frame(scene)
+    assert r.scene_matrices(scene, (40, 20)) is r.scene_matrices(scene, (40, 20))
+    fresh = scene_matrices(scene, (40, 20))  # uncached: the same numbers
+    assert np.array_equal(a.view, fresh.view) and np.array_equal(a.proj, fresh.proj)
+    assert a._std["u_mvp"] == fresh.uniforms["u_mvp"]
+    # an effect that changes its frame's matrix in place changes nothing for the next frame
+    a.view[:] = 0.0
+    assert np.array_equal(frame(scene).view, fresh.view)
+    # time changes only u_time
+    b = frame(scene, time=2.5)
+    assert b._std["u_time"] == 2.5 and b._std["u_view"] == a._std["u_view"]
+    # every input of the matrices is part of the key
+    changes = [lambda s: setattr(s.camera, "yaw", 11.0),
+               lambda s: setattr(s.camera, "pitch", 6.0),
+               lambda s: setattr(s.camera, "distance", 4.5),
+               lambda s: setattr(s.camera, "target", (0.1, 0.0, 0.0)),
+               lambda s: setattr(s.camera, "fov", 50.0),
+               lambda s: setattr(s.camera, "near", 0.2),
+               lambda s: setattr(s.camera, "far", 7.0),
+               lambda s: setattr(s.light, "direction", (0.0, 1.0, 0.0)),
+               lambda s: setattr(s.light, "color", (1.0, 0.5, 0.5)),
+               lambda s: setattr(s.light, "ambient", 0.3),
+               lambda s: setattr(s, "headlight", True),
+               lambda s: s.model.__setitem__((0, 0), 2.0)]
+    for change in changes:
+        sc = Scene(camera=Camera(yaw=10.0, pitch=5.0, distance=4.0), light=Light())
+        sc.model = np.eye(4)
+        change(sc)
+        got, want = frame(sc)._std, scene_matrices(sc, (40, 20)).uniforms
+        assert {k: got[k] for k in want} == want
+        assert got != frame(scene)._std
+    assert frame(scene, size=(20, 40))._std["u_proj"] != a._std["u_proj"]
+    assert len(r._scene_matrices) <= r.SCENE_MATRICES_KEPT
+
+
+def test_a_camera_subclass_computes_its_own_view_every_frame(fx):
+    from shaderplay.renderer import Frame
+
+    class Shaky(Camera):
+        calls = 0
+
+        def view(self):
+            Shaky.calls += 1
+            return super().view() @ np.diag([1.0, 1.0, 1.0, 1.0 + Shaky.calls])
+
+    fx.render_array("apiprobe", {"case": "arrays"}, size=(40, 20))
+    rt = fx.runtime("apiprobe")
+    mesh = fx.renderer.gpu_mesh(fx.mesh("plane"))
+    out = fx.renderer.output_target((40, 20))
+    scene = Scene(camera=Shaky())
+    views = [Frame(fx.renderer, rt, rt.schema.defaults(), mesh, scene, (40, 20), 0.0, out).view
+             for _ in range(2)]
+    assert views[0][3, 3] != views[1][3, 3]
