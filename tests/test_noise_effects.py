@@ -93,6 +93,26 @@ def test_explorer_slice_equals_reference(session, type_, dim, octaves):
     assert ref.std() > 0.05   # a real image, not a constant
 
 
+def test_explorer_builds_one_program_per_dimension_and_type_when_drawn():
+    """Each (view, dimension, noise type) is its own program, compiled when first drawn: a
+    frame compiles one noise function, not all three (llvmpipe JIT-compiles every branch of a
+    uniform type switch: compile and first draw -27%, each later frame -40% at 256x256)."""
+    from shaderplay.headless import Session
+    from shaderplay.registry import discover
+
+    fresh = Session(discover(entry_points=False))
+    fresh.render_array("noise", {}, size=(32, 32))
+    rt = fresh.runtime("noise")
+    assert set(rt.programs) == {"view2_gradient-quintic"}
+    fresh.render_array("noise", {"noise_type": "value", "dimension": 3}, size=(32, 32))
+    fresh.render_array("noise", {"view": "mesh", "noise_type": "simplex"}, size=(32, 32))
+    assert set(rt.programs) == {"view2_gradient-quintic", "view3_value", "solid2_simplex"}
+    assert len(rt.effect.programs) == 3 * 4 * len(TYPES)
+    # the dimension and the type are fixed at compile time (SP_NOISE_TYPE: fbm.glsl)
+    assert dict(rt.effect.programs["view3_value"].defines) == {"EXPLORER_DIM": 3,
+                                                                "SP_NOISE_TYPE": 0}
+
+
 def test_explorer_solo_octave_is_that_octave(session):
     w, h = 48, 48
     vals = {"noise_type": "simplex", "octaves": 3, "solo_octave": 2, "frequency": 2.0}

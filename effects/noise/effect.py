@@ -17,7 +17,7 @@ class NoiseExplorer(Effect):
         Enum("view", "slice", VIEWS, group="View", extra={"host_only": True},
              help="slice: a full-screen 2D slice (grey = 0.5 + 0.5 n, linear); graph: the curve "
                   "n(x) along y = 0 over the lattice grid; mesh: a solid texture on the mesh."),
-        Enum("noise_type", "gradient-quintic", TYPES, group="Noise",
+        Enum("noise_type", "gradient-quintic", TYPES, group="Noise", extra={"host_only": True},
              help="value (Catmull-Rom), gradient with cubic or quintic blending, simplex."),
         Int("dimension", 2, min=1, max=4, group="Noise", extra={"host_only": True},
             help="Noise dimension: 1D x, 2D (x, y), 3D (x, y, z), 4D (x, y, z, time)."),
@@ -40,27 +40,30 @@ class NoiseExplorer(Effect):
         Float("speed", 0.25, min=0.0, max=10.0, soft_max=2.0, group="Time",
               help="t = time_offset + speed * u_time (seconds): the animation."),
     ]
-    # one program per dimension (EXPLORER_DIM): each holds only its dimension's noise
-    # functions, a quarter of the code llvmpipe compiles (and runs) with a uniform dimension;
-    # and per full-screen view (EXPLORER_GRAPH): the slice's program holds no graph code (the
+    # one program per dimension (EXPLORER_DIM) and noise type (SP_NOISE_TYPE), each built when
+    # first drawn: each holds only its dimension's and type's noise function. With a uniform
+    # dimension llvmpipe compiled (and ran) all four dimensions' functions; with a uniform type
+    # all three noise functions (the default frame on llvmpipe, CPU: link 52 -> 30 ms, first
+    # draw 324 -> 246, each later frame 20 -> 12 ms at 256x256).
+    # And per full-screen view (EXPLORER_GRAPH): the slice's program holds no graph code (the
     # default frame's first draw 518 -> 281 ms on llvmpipe: the graph inlines the noise again)
     programs = {
-        **{f"view{d}": Program("fullscreen.vert", "view.frag", defines={"EXPLORER_DIM": d})
-           for d in range(1, 5)},
-        **{f"graph{d}": Program("fullscreen.vert", "view.frag",
-                                defines={"EXPLORER_DIM": d, "EXPLORER_GRAPH": 1})
-           for d in range(1, 5)},
-        **{f"solid{d}": Program("mesh.vert", "solid.frag", defines={"EXPLORER_DIM": d})
-           for d in range(1, 5)},
+        f"{view}{d}_{t}": Program(vert, frag, defines={"EXPLORER_DIM": d, "SP_NOISE_TYPE": i,
+                                                       **extra})
+        for view, vert, frag, extra in (
+            ("view", "fullscreen.vert", "view.frag", {}),
+            ("graph", "fullscreen.vert", "view.frag", {"EXPLORER_GRAPH": 1}),
+            ("solid", "mesh.vert", "solid.frag", {}))
+        for d in range(1, 5) for i, t in enumerate(TYPES)
     }
 
     def render(self, frame: Frame) -> None:
         """Slice and graph are full-screen passes; mesh draws the solid texture."""
         frame.clear()
-        dim = int(frame.values["dimension"])
+        variant = f"{int(frame.values['dimension'])}_{frame.values['noise_type']}"
         if frame.values["view"] == "mesh":
-            frame.draw_mesh(f"solid{dim}")
+            frame.draw_mesh(f"solid{variant}")
         elif frame.values["view"] == "graph":
-            frame.draw_fullscreen(f"graph{dim}")
+            frame.draw_fullscreen(f"graph{variant}")
         else:
-            frame.draw_fullscreen(f"view{dim}")
+            frame.draw_fullscreen(f"view{variant}")

@@ -8,7 +8,14 @@
 //   1D: x f + t      2D: (x f + t, y f)      3D: (x f, y f, z f + t)      4D: (x f, y f, z f, t)
 #include "fbm.glsl"
 
-uniform int u_noise_type;      // 0 value, 1 gradient cubic, 2 gradient quintic, 3 simplex
+// The noise type is a compile-time variant too, SP_NOISE_TYPE (fbm.glsl: 0 value, 1 gradient
+// cubic, 2 gradient quintic, 3 simplex); without it, the uniform u_noise_type picks the type.
+#ifndef SP_NOISE_TYPE
+uniform int u_noise_type;
+#define EXPLORER_TYPE u_noise_type
+#else
+#define EXPLORER_TYPE SP_NOISE_TYPE
+#endif
 // The dimension (1..4) is a compile-time variant, EXPLORER_DIM (effect.py builds one program per
 // dimension): as a uniform, every program held all four dimensions' noise functions, and
 // llvmpipe JIT-compiled (and ran) them all.
@@ -27,13 +34,13 @@ uniform float u_time;
 // one octave of the selected noise (1D simplex is the 2D simplex along y = 0)
 float explorer_base(vec4 p) {
     if (EXPLORER_DIM <= 1) {
-        if (u_noise_type == 0) return value_noise(p.x);
-        if (u_noise_type == 3) return simplex_noise(vec2(p.x, 0.0));
-        return gradient_noise(p.x, u_noise_type - 1);
+        if (EXPLORER_TYPE == 0) return value_noise(p.x);
+        if (EXPLORER_TYPE == 3) return simplex_noise(vec2(p.x, 0.0));
+        return gradient_noise(p.x, EXPLORER_TYPE - 1);
     }
-    if (EXPLORER_DIM == 2) return noise_by_type(p.xy, u_noise_type);
-    if (EXPLORER_DIM == 3) return noise_by_type(p.xyz, u_noise_type);
-    return noise_by_type(p, u_noise_type);
+    if (EXPLORER_DIM == 2) return noise_by_type(p.xy, EXPLORER_TYPE);
+    if (EXPLORER_DIM == 3) return noise_by_type(p.xyz, EXPLORER_TYPE);
+    return noise_by_type(p, EXPLORER_TYPE);
 }
 
 vec4 explorer_point(vec3 q) {
