@@ -153,6 +153,9 @@ def _save_killed_at(path: Path, values: dict, k: int) -> bool:
 
 @pytest.mark.skipif(not hasattr(os, "fork"), reason="needs fork")
 def test_a_save_killed_anywhere_leaves_old_or_new_and_no_temporary(tmp_path):
+    """A save SIGKILLed after each of its C calls in turn leaves the old preset or the new one,
+    never a torn file, and the next save clears the temporary. Slow on purpose (2-6 s): one
+    forked test process per C call of the save, hundreds of them."""
     path = tmp_path / "mine.json"
     old = {**SCHEMA.defaults(), "octaves": 3, "kind": "gradient"}
     new = {**SCHEMA.defaults(), "octaves": 7, "brick_color": (0.1, 0.2, 0.3)}
