@@ -38,6 +38,9 @@ CASES = [
     ("hedgehog (sphere)", "hedgehog", None, {}),
     ("hedgehog (bunny)", "hedgehog", "stanford-bunny.obj", {}),
     ("shrink (plane)", "shrink", None, {}),
+    # many small triangles: llvmpipe's multisampled triangle setup is their frame's cost
+    ("fur (sphere, 16 shells)", "fur", None, {}),
+    ("displacement (default)", "displacement", None, {}),
 ]
 
 

@@ -1,7 +1,7 @@
 """Hot-reload latency of every shipped effect, beside the driver's floor for the same sources.
 
     python benchmarks/bench_reload.py [--edits 5] [--size 256x256] [--effects brick,noise]
-                                      [--no-watch] [--program shells]
+                                      [--no-watch] [--program shells] [--msaa 0]
 
 For each built-in effect (a temporary copy of its folder), the file edited is the effect's own
 shader of a program its default frame draws (the fragment shader, else the geometry shader):
@@ -164,7 +164,7 @@ class Floor:
 
 # --- in process ------------------------------------------------------------------------------
 def in_process(name: str, src_folder: Path, base: Path, edits: int, size: tuple[int, int],
-               fps: float = 60.0, program: str | None = None) -> dict:
+               fps: float = 60.0, program: str | None = None, msaa: int | None = None) -> dict:
     from shaderplay.headless import get_renderer
     from shaderplay.meshes import get_mesh
     from shaderplay.reload import LiveEffect
@@ -173,6 +173,8 @@ def in_process(name: str, src_folder: Path, base: Path, edits: int, size: tuple[
     d = base / "inproc" / name
     shutil.copytree(src_folder, d)
     renderer = get_renderer()
+    if msaa is not None:
+        renderer.msaa = msaa
     ctx = renderer.ctx
     live = LiveEffect(renderer, name, d)
     rb = ctx.renderbuffer(size, 4)
@@ -246,13 +248,15 @@ def in_process(name: str, src_folder: Path, base: Path, edits: int, size: tuple[
 
 # --- shaderplay watch ------------------------------------------------------------------------
 def external(name: str, src_folder: Path, base: Path, rel_file: str, edits: int,
-             size: tuple[int, int]) -> list[float]:
+             size: tuple[int, int], msaa: int | None = None) -> list[float]:
     fx = base / f"watch-{name}"
     d = fx / f"bench-{name}"
     shutil.copytree(src_folder, d)
     out = base / f"{name}.png"
     cmd = [sys.executable, "-m", "shaderplay.cli", "watch", f"bench-{name}", "--effects-dir",
            str(fx), "--out", str(out), "--size", f"{size[0]}x{size[1]}"]
+    if msaa is not None:
+        cmd += ["--msaa", str(msaa)]
     proc = subprocess.Popen(cmd, cwd=ROOT, stdout=subprocess.PIPE, text=True)
     lines: list[str] = []
     cv = threading.Condition()
@@ -306,6 +310,8 @@ def main() -> int:
     ap.add_argument("--no-watch", action="store_true", help="skip the shaderplay watch column")
     ap.add_argument("--program", default=None,
                     help="edit this drawn program's own shader (default: the first by name)")
+    ap.add_argument("--msaa", type=int, default=None,
+                    help="samples per pixel of the output (default: the renderer's, 4; 0: off)")
     a = ap.parse_args()
     size = tuple(int(x) for x in a.size.split("x"))
     from shaderplay.headless import get_context
@@ -316,7 +322,8 @@ def main() -> int:
         else a.effects.split(",")
     base = Path(tempfile.mkdtemp(prefix="shaderplay-bench-"))
     print(f"renderer: {get_context().info['GL_RENDERER']}; {os.cpu_count()} CPUs; load "
-          f"{os.getloadavg()[0]:.1f}; {a.edits} edits per effect at {size[0]}x{size[1]}, "
+          f"{os.getloadavg()[0]:.1f}; {a.edits} edits per effect at {size[0]}x{size[1]}"
+          f"{'' if a.msaa is None else f', --msaa {a.msaa}'}, "
           "every compile cold; medians in ms\n")
     head = (f"{'effect':<13} {'file edited':<30} {'ours':>6} {'floor':>6} {'o-f':>5} {'host':>5} "
             f"{'frame':>6} {'longest':>8} {'watch':>6} {'w p95':>6}   {'CPU: ours':>9} "
@@ -327,11 +334,12 @@ def main() -> int:
     for name in names:
         folder = reg.entry(name).folder
         try:
-            r = in_process(name, folder, base, a.edits, size, program=a.program)
+            r = in_process(name, folder, base, a.edits, size, program=a.program, msaa=a.msaa)
         except Exception as e:  # one effect's problem must not hide the others' rows
             print(f"{name:<13} failed: {e}")
             continue
-        w = [] if a.no_watch else external(name, folder, base, r["file"], a.edits, size)
+        w = [] if a.no_watch else external(name, folder, base, r["file"], a.edits, size,
+                                           a.msaa)
         host = statistics.median(x - f for x, f in zip(r["lat"], r["floor"], strict=True))
         # what the host adds beyond the driver's floor and the one frame the latency includes
         # (the frame's other passes, present, MSAA resolve): ours - floor - frame
