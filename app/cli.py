@@ -97,8 +97,9 @@ def build_parser(command: str = "") -> argparse.ArgumentParser:
     p.add_argument("--screenshot", type=Path, help="with --frames: save the window to this PNG")
     p.add_argument("--render-scale", default="1", metavar="S",
                    help="draw the effect at a share of the viewport's pixels per axis: 1 "
-                        "(default), 1/2, 1/3, 1/4, or auto (coarser while frames take over "
-                        "40 ms, finer again when they are fast, sharp when the image is still)")
+                        "(default), 1/2, 1/3, 1/4, or auto (coarser and without MSAA while "
+                        "frames take over 40 ms, finer again when they are fast, sharp when the "
+                        "image is still)")
     p.add_argument("--sync-reload", action="store_true",
                    help="compile a saved shader on the window's thread (it freezes meanwhile) "
                         "instead of in a helper process first")

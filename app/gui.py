@@ -908,8 +908,9 @@ class Panels:
         if imgui.is_item_hovered():
             imgui.set_tooltip("Draw the effect at a share of the viewport's pixels per axis, each "
                               "shown as a block (--render-scale): for heavy shaders on a slow "
-                              "GPU. auto: coarser while frames take over 40 ms, finer again "
-                              "when they are under 30 ms, and sharp once the image is still. "
+                              "GPU. auto: coarser while frames take over 40 ms (a coarse "
+                              "frame without MSAA), finer again when they are under 30 ms, and "
+                              "sharp once the image is still. "
                               "Render captures (F12) and shaderplay render always draw every "
                               "pixel; a window capture saves what the window shows.")
         self.rects["render_scale.combo"] = _rect()

@@ -16,7 +16,9 @@ swap; not a frame that reloaded, compiled, captured or rendered a thumbnail) and
 
 Measured, not predicted: most of a small frame's time on llvmpipe (the swap, the GUI's
 rasterisation) does not shrink with the effect's pixels, so a prediction alone would never
-step back. A new effect or mesh starts again at full size. With ``auto``, a still image is
+step back. A new effect or mesh starts again at full size. With ``auto``, a coarse frame is
+drawn without multisampling (on llvmpipe MSAA's cost is per triangle, not per pixel: a mesh-heavy
+effect would not get faster at 1/N otherwise) and a still image is
 drawn again at full size once the window has been idle a moment (the window does that, :meth:`ShaderplayApp._draw_effect`). Render captures (F12),
 ``shaderplay render``, ``watch`` and sweeps always draw every pixel; a window capture
 (Shift+F12, ``run --screenshot``) saves what the window shows.

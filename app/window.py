@@ -709,10 +709,19 @@ class ShaderplayApp(mglw.WindowConfig):
             divisor == self.render_divisor()
         self._last_draw = now
         size = scaled_size((vp[2], vp[3]), divisor)
-        ok = self.live.render(fbo, st.mesh, st.scene, size, st.clock.time, vp, divisor)
-        if ok and st.wireframe:
-            self.wire.draw(self.renderer, st.mesh, st.scene, size, st.wire_color)
-            self.renderer.present_to(fbo, vp, divisor)
+        # auto: a coarse frame is drawn without multisampling, the sharp one with the chosen
+        # samples. llvmpipe's multisampled triangle setup costs ~3x the plain one per triangle
+        # whatever the size (benchmarks/bench_msaa.py), so a coarse frame of a mesh-heavy effect
+        # (fur's shells, displacement's prisms) stayed as slow; its edges are N x N blocks anyway
+        coarse = st.render_scale == AUTO and divisor > 1
+        self.renderer.msaa = 0 if coarse else st.msaa
+        try:
+            ok = self.live.render(fbo, st.mesh, st.scene, size, st.clock.time, vp, divisor)
+            if ok and st.wireframe:
+                self.wire.draw(self.renderer, st.mesh, st.scene, size, st.wire_color)
+                self.renderer.present_to(fbo, vp, divisor)
+        finally:
+            self.renderer.msaa = st.msaa  # captures and thumbnails draw with the chosen samples
         if not ok:
             fbo.use()
         self.drawn_divisor = divisor

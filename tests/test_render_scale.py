@@ -189,3 +189,44 @@ def test_auto_counts_a_frames_work_not_the_wait_and_skips_frames_that_do_more(ap
     app.capture_render(tmp_path / "x.png")  # not the capture folder: that is the cwd
     frames(app, 2)
     assert len(seen) == 3  # the capture's frame skipped, the next one counted
+
+
+def test_auto_draws_a_coarse_frame_without_multisampling_and_the_sharp_one_with_it(
+        tmp_path, monkeypatch):
+    """llvmpipe's multisampled triangle setup costs ~3x the plain one per triangle at any size,
+    so at 1/N a mesh-heavy effect stayed slow: a coarse frame is drawn without MSAA (its edges
+    are N x N blocks anyway); the sharp still image and a render capture keep the 4 samples.
+    Seen on a white cube over black: multisampled edges have grey pixels, plain ones none."""
+    import shaderplay.window as window
+    from PIL import Image
+
+    fixtures = Path(__file__).resolve().parent / "fixtures" / "effects"
+    app, wnd = headless_app(fixtures, (700, 460), effect="flatfill", watch=False, msaa=4)
+    try:
+        app.panels.show_hud = False
+        monkeypatch.setattr(rs, "SLOW_S", 1e9)  # no real frame counts as slow or fast
+        monkeypatch.setattr(rs, "FAST_S", 0.0)
+        app.state.render_scale = rs.AUTO
+        frames(app, 2)
+
+        def greys() -> int:
+            v = viewport(app).astype(int)
+            return int(((v > 8) & (v < 247)).any(axis=2).sum())
+
+        assert app.drawn_divisor == 1 and greys() > 50     # sharp: multisampled edges
+        app.auto_scale.divisor = 2
+        app.state.scene.camera.yaw += 15.0                  # interaction: coarse
+        frames(app, 1)
+        assert app.drawn_divisor == 2 and greys() == 0      # no sample blended in
+        assert app.state.msaa == 4 and app.renderer.msaa == 4  # the user's choice is kept
+        app.capture_render(tmp_path / "cap.png")             # a capture: every pixel, 4x
+        frames(app, 1)
+        cap = np.asarray(Image.open(tmp_path / "cap.png").convert("RGB")).astype(int)
+        assert ((cap > 8) & (cap < 247)).any(axis=2).sum() > 50
+        monkeypatch.setattr(window, "IDLE_AFTER", 0.0)
+        app._last_input = app._last_draw = -1e9               # idle: the still image, sharp
+        frames(app, 2)
+        assert app.drawn_divisor == 1 and greys() > 50
+    finally:
+        app.shutdown()
+        wnd.destroy()
