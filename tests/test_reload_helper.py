@@ -158,7 +158,8 @@ def test_the_cli_turns_the_helper_on_and_sync_reload_off(tmp_path):
 
 def test_a_composed_effect_reloads_through_the_helper(tmp_path):
     """silhouette drawn over brick (Frame.draw_effect): the helper finds brick in its registry,
-    so the job warms (it does not fail and leave the compile to the window)."""
+    so the job warms (it does not fail and leave the compile to the window). Slow on purpose
+    (3-6 s): a real helper process starts and compiles two effects' programs cold."""
     root = Path(__file__).resolve().parents[1]
     shutil.copytree(root / "effects" / "silhouette", tmp_path / "silcopy")
     a, wnd = _make_app(tmp_path, effect="silcopy", values={"base": "brick"})
