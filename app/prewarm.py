@@ -245,8 +245,17 @@ class _Helper:
             rt.release()
 
     def job(self, job: dict[str, Any]) -> None:
-        self.render(job["name"], Path(job["folder"]), job.get("class_name"),
-                    job.get("values") or {}, float(job.get("time", 0.0)), job.get("mesh"))
+        args = (job["name"], Path(job["folder"]), job.get("class_name"),
+                job.get("values") or {}, float(job.get("time", 0.0)), job.get("mesh"))
+        # the samples per pixel the window will draw with (render scale auto: a coarse frame
+        # has none): each its own shader variants on llvmpipe; default, the helper's own
+        msaa = self.renderer.msaa
+        try:
+            for samples in job.get("msaa_passes") or (msaa,):
+                self.renderer.msaa = int(samples)
+                self.render(*args)
+        finally:
+            self.renderer.msaa = msaa
 
 
 def main(argv: list[str] | None = None) -> int:

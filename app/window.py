@@ -410,10 +410,15 @@ class ShaderplayApp(mglw.WindowConfig):
         return self._prewarmer
 
     def _warm_context(self) -> dict[str, Any]:
-        """What the reload helper renders with: this window's mesh, MSAA and time."""
+        """What the reload helper renders with: this window's mesh, MSAA and time. With render
+        scale auto drawing coarse frames (no MSAA) the helper renders without MSAA, and also
+        with it for a still effect (its image is drawn sharp once the window is idle)."""
         st = self.state
-        return {"mesh": st.mesh_name, "msaa": st.msaa, "time": st.clock.time,
-                "effects_dirs": [str(d) for d in self.opts.effects_dirs]}
+        ctx: dict[str, Any] = {"mesh": st.mesh_name, "msaa": st.msaa, "time": st.clock.time,
+                               "effects_dirs": [str(d) for d in self.opts.effects_dirs]}
+        if st.render_scale == AUTO and st.msaa > 1 and self.render_divisor() > 1:
+            ctx["msaa_passes"] = [0] if self.effect_animated() else [0, st.msaa]
+        return ctx
 
     def reload_now(self) -> None:
         """F5: rebuild every program and re-import effect.py (and look for plugins again)."""

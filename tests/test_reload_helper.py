@@ -237,3 +237,31 @@ def test_a_composed_base_effects_shader_reloads_too(tmp_path, helper):
     finally:
         a.shutdown()
         wnd.destroy()
+
+
+def test_with_auto_scale_the_helper_renders_the_samples_the_window_will_draw(app, monkeypatch):
+    """Render scale auto draws its coarse frames without MSAA: other shader variants on
+    llvmpipe, which the helper then compiles too (else the first coarse frame after the swap
+    compiled them on the window's thread). Coarse and still: no MSAA and the sharp 4x; coarse
+    and animated: no MSAA only; every pixel: as before, the window's samples."""
+    from shaderplay import prewarm
+    from shaderplay import render_scale as rs
+
+    assert "msaa_passes" not in app._warm_context()
+    app.state.msaa = 4
+    app.state.render_scale = rs.AUTO
+    assert "msaa_passes" not in app._warm_context()  # auto, at full size
+    app.auto_scale.divisor = 2
+    assert app._warm_context()["msaa_passes"] == [0, 4]
+    monkeypatch.setattr(type(app.live.effect), "animated", True, raising=False)
+    assert app._warm_context()["msaa_passes"] == [0]
+
+    seen: list[int] = []
+    helper = prewarm._Helper.__new__(prewarm._Helper)  # the job's logic, not a process
+    helper.renderer = type("R", (), {"msaa": 4})()
+    monkeypatch.setattr(prewarm._Helper, "render",
+                        lambda self, *a: seen.append(self.renderer.msaa))
+    job = {"name": "x", "folder": ".", "values": {}}
+    helper.job(job)
+    helper.job({**job, "msaa_passes": [0, 4]})
+    assert seen == [4, 0, 4] and helper.renderer.msaa == 4
