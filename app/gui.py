@@ -1102,7 +1102,9 @@ class Panels:
                 d = getattr(h, "drawn_divisor", 1)
                 scale = (f"  drawn at {render_scale.label(d)}: "
                          f"{'x'.join(map(str, render_scale.scaled_size((vw, vh), d)))}"
-                         if d > 1 else "")
+                         # (auto's coarse frames have no multisampling: see render_scale)
+                         + (", no MSAA" if st.render_scale == render_scale.AUTO and st.msaa > 1
+                            else "") if d > 1 else "")
                 # a mesh file by its name, not its whole path (a long path widened the HUD
                 # over the side panel)
                 imgui.text_colored(DIM, f"{Path(st.mesh_name).name}  {vw}x{vh}{scale}")

@@ -296,7 +296,8 @@ def test_spot_silhouette_grows(session) -> None:
 
 def test_self_shadow_matches_a_cpu_shadow_march(session) -> None:
     """Self-shadowing on the sine plane under a low light: the pixels the shader darkens are
-    those whose hit point a CPU march towards the light finds under the height field."""
+    those whose hit point a CPU march towards the light finds under the height field. Slow on
+    purpose (3-5 s): two renders of 64-step prisms and a 400-step CPU march for every pixel."""
     from shaderplay.scene import Light
 
     big_h, k = 0.2, (3.0, 3.0)
