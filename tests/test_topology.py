@@ -463,7 +463,7 @@ def test_fandisk_creases() -> None:
 )
 def test_models_silhouette_vs_brute_force(name: str) -> None:
     """The silhouette edges of a real mesh from one eye equal a brute-force pass over every
-    face pair. Slow on purpose (2-5 s for fandisk): the brute force is plain Python over all of
+    edge's faces. Slow on purpose (2-5 s for fandisk): the brute force is plain Python over all of
     the mesh's edges."""
     pos, faces = load(name)
     centre = (pos.min(0) + pos.max(0)) / 2
