@@ -943,7 +943,7 @@ class Renderer:
     def scene_matrices(self, scene: Scene, size: tuple[int, int]) -> SceneMatrices:
         """:func:`scene_matrices`, kept for the last :attr:`SCENE_MATRICES_KEPT` scenes (by
         value: the camera's, light's and model's numbers and the size; treat the result as
-        read-only). A frame's matrices cost ~0.35 ms to compute, ~5 us to look up."""
+        read-only): a frame whose camera, light and model did not change computes none of them."""
         key = _scene_key(scene, size)
         if key is None:
             return scene_matrices(scene, size)

@@ -174,12 +174,6 @@ class FrameStats:
         f = self.mean("frame", 60)
         return 1000.0 / f if f > 0 else 0.0
 
-    def series(self) -> tuple[np.ndarray, dict[str, np.ndarray]]:
-        """(frame numbers, {key: ms}) of the frames in the buffer, oldest first."""
-        m = min(self.count, self.n)
-        xs = np.arange(self.count - m, self.count, dtype=np.float64)
-        return xs, {k: np.ascontiguousarray(self._recent(k, m)) for k in self.KEYS}
-
     def peaks(self, keys: tuple[str, ...], k: int) -> tuple[np.ndarray, np.ndarray]:
         """The frames in the buffer in buckets of ``k``, the slowest frame of each: (x, values)
         with x the bucket's middle frame number (clipped to the frames there are) and values
@@ -201,18 +195,6 @@ class FrameStats:
         xs = np.arange(buckets, dtype=np.float64) * k + (lo + (k - 1) / 2.0)
         xs[0], xs[-1] = max(xs[0], first), min(xs[-1], self.count - 1)
         return xs, out
-
-    def ring(self, key: str) -> tuple[np.ndarray, int, int]:
-        """(values, frame number of the oldest, its index) of ``key``, without a copy.
-
-        ``values[(offset + i) % len(values)]`` is frame ``first + i``: what implot's
-        ``Spec.offset`` plots.
-        """
-        m = min(self.count, self.n)
-        row = self.data[key]
-        if m < self.n:  # not wrapped yet
-            return row[:m], 0, 0
-        return row, self.count - m, self.count % self.n
 
 
 class WireOverlay:
@@ -715,9 +697,9 @@ class ShaderplayApp(mglw.WindowConfig):
         self._last_draw = now
         size = scaled_size((vp[2], vp[3]), divisor)
         # auto: a coarse frame is drawn without multisampling, the sharp one with the chosen
-        # samples. llvmpipe's multisampled triangle setup costs ~3x the plain one per triangle
-        # whatever the size (benchmarks/bench_msaa.py), so a coarse frame of a mesh-heavy effect
-        # (fur's shells, displacement's prisms) stayed as slow; its edges are N x N blocks anyway
+        # samples. On llvmpipe multisampling costs per triangle, not per pixel (bench_msaa.py:
+        # fur's frame doubles), so a coarse frame of a mesh-heavy effect (fur's shells,
+        # displacement's prisms) stayed as slow; its edges are N x N blocks anyway
         coarse = st.render_scale == AUTO and divisor > 1
         self.renderer.msaa = 0 if coarse else st.msaa
         try:

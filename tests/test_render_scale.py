@@ -193,8 +193,8 @@ def test_auto_counts_a_frames_work_not_the_wait_and_skips_frames_that_do_more(ap
 
 def test_auto_draws_a_coarse_frame_without_multisampling_and_the_sharp_one_with_it(
         tmp_path, monkeypatch):
-    """llvmpipe's multisampled triangle setup costs ~3x the plain one per triangle at any size,
-    so at 1/N a mesh-heavy effect stayed slow: a coarse frame is drawn without MSAA (its edges
+    """On llvmpipe multisampling costs per triangle, not per pixel, so at 1/N a mesh-heavy
+    effect stayed slow: a coarse frame is drawn without MSAA (its edges
     are N x N blocks anyway); the sharp still image and a render capture keep the 4 samples.
     Seen on a white cube over black: multisampled edges have grey pixels, plain ones none."""
     import shaderplay.window as window
