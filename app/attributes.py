@@ -13,8 +13,8 @@ from __future__ import annotations
 import hashlib
 from typing import Any
 
-import numpy as np
 from shaderplay.errors import EffectError
+from shaderplay.lazynp import np
 from shaderplay.meshes import Mesh
 
 _BUILTIN = ("in_position", "in_normal", "in_uv")

@@ -31,9 +31,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-import numpy as np
 from shaderplay.effect import Bake
 from shaderplay.errors import EffectError
+from shaderplay.lazynp import np
 
 #: format of the cache files (bump when the file layout changes)
 CACHE_FORMAT = 1

@@ -61,21 +61,31 @@ class _Parser(argparse.ArgumentParser):
 
 
 def build_parser(command: str = "") -> argparse.ArgumentParser:
-    """The whole command line; ``command``: the one being run, when known, so the others'
-    heavier argument tables are left out (a ``render`` does not import sweep and gallery)."""
+    """The whole command line; ``command``: the one being run, when known, so only its own
+    argument table is built (the others as their names and help: a ``render`` builds a quarter
+    of the arguments, ~5 ms of argparse, and does not import sweep and gallery)."""
     ap = _Parser(prog="shaderplay", description=(
         "An interactive shader playground. With no command, opens the window on the default "
         "effect."))
     ap.add_argument("--verbose", "-v", action="store_true", help="log warnings and details")
     sub = ap.add_subparsers(dest="command", metavar="COMMAND")
+    for name, (help_text, add) in _SUBCOMMANDS.items():
+        p = sub.add_parser(name, help=help_text)
+        if not command or command == name:
+            add(p)
+    return ap
 
-    p = sub.add_parser("list", help="list the effects")
+
+def _add_list(p: argparse.ArgumentParser) -> None:
     p.add_argument("--json", action="store_true", help="effects with their full parameter schemas")
     p.add_argument("--effects-dir", action="append", default=[], type=Path, metavar="DIR")
 
-    sub.add_parser("info", help="versions, GL renderer, and which window/headless paths work")
 
-    p = sub.add_parser("render", help="render an effect headless to a PNG")
+def _add_info(p: argparse.ArgumentParser) -> None:
+    pass
+
+
+def _add_render(p: argparse.ArgumentParser) -> None:
     p.add_argument("effect", nargs="?", default=None,
                    help="the effect (optional with --from)")
     _add_scene_args(p)
@@ -86,7 +96,8 @@ def build_parser(command: str = "") -> argparse.ArgumentParser:
     # unset (None) unless given, so --from can tell what to take from the PNG
     p.set_defaults(size=None, time=None, msaa=None)
 
-    p = sub.add_parser("run", help="open the interactive window")
+
+def _add_run(p: argparse.ArgumentParser) -> None:
     p.add_argument("effect", nargs="?", default=None)
     _add_scene_args(p)
     p.add_argument("--window", default=None,
@@ -104,15 +115,13 @@ def build_parser(command: str = "") -> argparse.ArgumentParser:
                    help="compile a saved shader on the window's thread (it freezes meanwhile) "
                         "instead of in a helper process first")
 
-    p = sub.add_parser("watch", help="re-render a PNG every time the effect's files change")
+
+def _add_watch(p: argparse.ArgumentParser) -> None:
     p.add_argument("effect")
     _add_scene_args(p)
     _add_render_args(p)
     p.add_argument("--poll", action="store_true", help="poll files instead of OS events")
     p.add_argument("--max-reloads", type=int, default=0, help=argparse.SUPPRESS)
-
-    _add_sweep_parsers(sub, full=command in ("", "sweep", "gallery"))
-    return ap
 
 
 _SWEEP_HELP = ("render a grid over one or two parameters as a contact sheet (--param "
@@ -120,25 +129,31 @@ _SWEEP_HELP = ("render a grid over one or two parameters as a contact sheet (--p
 _GALLERY_HELP = "every effect x preset as PNGs, a contact sheet per effect and an index.html"
 
 
-def _add_sweep_parsers(sub, full: bool = True) -> None:
-    """``sweep`` and ``gallery`` (their logic lives in sweep.py and gallery.py); not ``full``:
-    their names and help only (another command runs: ~15 ms of imports saved)."""
-    if not full:
-        sub.add_parser("sweep", help=_SWEEP_HELP)
-        sub.add_parser("gallery", help=_GALLERY_HELP)
-        return
-    from shaderplay.sweep import add_arguments
+def _add_sweep(p: argparse.ArgumentParser) -> None:
+    from shaderplay.sweep import add_arguments  # its logic lives in sweep.py
 
-    p = sub.add_parser("sweep", help=_SWEEP_HELP)
     p.add_argument("effect")
     _add_scene_args(p)
     _add_render_args(p)
     add_arguments(p)
 
-    from shaderplay.gallery import add_arguments as add_gallery_arguments
 
-    p = sub.add_parser("gallery", help=_GALLERY_HELP)
-    add_gallery_arguments(p)
+def _add_gallery(p: argparse.ArgumentParser) -> None:
+    from shaderplay.gallery import add_arguments
+
+    add_arguments(p)
+
+
+#: each command's help and the function that adds its arguments, in the order help lists them
+_SUBCOMMANDS = {
+    "list": ("list the effects", _add_list),
+    "info": ("versions, GL renderer, and which window/headless paths work", _add_info),
+    "render": ("render an effect headless to a PNG", _add_render),
+    "run": ("open the interactive window", _add_run),
+    "watch": ("re-render a PNG every time the effect's files change", _add_watch),
+    "sweep": (_SWEEP_HELP, _add_sweep),
+    "gallery": (_GALLERY_HELP, _add_gallery),
+}
 
 
 def _declarations(cls) -> dict:
@@ -236,7 +251,8 @@ def cmd_render(args) -> int:
     rt = session.runtime(effect)
     mesh = session.mesh_for(rt.effect, mesh)
     scene = scene or Scene(camera=Camera.of(rt.effect, session.mesh(mesh)))
-    img = session.render_request(RenderRequest(effect, values, mesh, scene, size, time_s, msaa))
+    img = session.render_request(RenderRequest(effect, values, mesh, scene, size, time_s, msaa),
+                                 pixels=True)
     meta = render_metadata(effect, args.preset if source is None else source.get("preset"),
                            mesh, time_s, rt.schema, values, size, scene, msaa)
     save_png(img, out, meta)
@@ -314,7 +330,7 @@ def main(argv: list[str] | None = None) -> int:
         raise
 
 
-_COMMANDS = ("list", "render", "info", "run", "watch", "sweep", "gallery")
+_COMMANDS = tuple(_SUBCOMMANDS)
 
 
 def _dispatch(args) -> int:

@@ -7,7 +7,7 @@ present_ms.frag for a multisampled output, resolving it in the same pass).
 
 from __future__ import annotations
 
-import numpy as np
+from shaderplay.lazynp import np
 
 
 def srgb_to_linear(c: float) -> float:

@@ -154,10 +154,9 @@ class Session:
 
     def _render_array(self, effect: str, values: dict[str, Any] | None, mesh: str | None,
                       scene: Scene | None, size: tuple[int, int], time: float,
-                      srgb: bool, linear: bool) -> tuple[Any, Any]:
-        """(sRGB uint8 or None, linear float32 or None) of one frame."""
-        import numpy as np
-
+                      srgb: bool, linear: bool, pixels: bool = False) -> tuple[Any, Any]:
+        """(sRGB uint8 or None, linear float32 or None) of one frame; with ``pixels``, the
+        sRGB image as :class:`shaderplay.png.Pixels` (no numpy import)."""
         rt = self.runtime(effect)
         vals = rt.schema.defaults()
         vals.update(values or {})
@@ -194,12 +193,21 @@ class Session:
             raise EffectError(text) from None
         lin = out = None
         if linear:
+            import numpy as np
+
             data = self._renderer.output_texture().read()
             a = np.frombuffer(data, dtype=np.float16).reshape(size[1], size[0], 4)
             lin = a[::-1, :, :3].astype(np.float32)
         if srgb:
             raw = dest.read(components=3, alignment=1)
-            out = np.frombuffer(raw, dtype=np.uint8).reshape(size[1], size[0], 3)[::-1]
+            if pixels:
+                from shaderplay.png import Pixels
+
+                out = Pixels.bottom_up(size[0], size[1], 3, raw)
+            else:
+                import numpy as np
+
+                out = np.frombuffer(raw, dtype=np.uint8).reshape(size[1], size[0], 3)[::-1]
         return out, lin
 
     def _dest(self, size: tuple[int, int]) -> Any:
@@ -209,10 +217,15 @@ class Session:
             fbo = self._dests[size] = ctx.framebuffer(color_attachments=[ctx.renderbuffer(size, 4)])
         return fbo
 
-    def render_request(self, req: RenderRequest) -> Any:
-        """The sRGB pixels of one request (``render_array``'s)."""
-        return self.render_array(req.effect, req.values, req.mesh, req.scene, req.size,
-                                 req.time, msaa=req.msaa)
+    def render_request(self, req: RenderRequest, pixels: bool = False) -> Any:
+        """The sRGB pixels of one request (``render_array``'s); with ``pixels``, as
+        :class:`shaderplay.png.Pixels` (what ``save_png`` writes without numpy)."""
+        if not pixels:
+            return self.render_array(req.effect, req.values, req.mesh, req.scene, req.size,
+                                     req.time, msaa=req.msaa)
+        self._use(req.msaa)
+        return self._render_array(req.effect, req.values, req.mesh, req.scene, req.size,
+                                  req.time, srgb=True, linear=False, pixels=True)[0]
 
     def render_image(self, req: RenderRequest) -> Any:
         """The request's render as a Pillow image."""
@@ -231,7 +244,8 @@ def _check_uvs(rt: Any, mesh: Any) -> None:
 
 def save_png(image: Any, path: Path, text: dict[str, str] | None = None) -> None:
     """Write a PNG atomically (temporary file + rename), with text metadata. ``image``: a uint8
-    ``(height, width[, channels])`` array, row 0 at the top, or a Pillow image."""
+    ``(height, width[, channels])`` array, row 0 at the top, :class:`shaderplay.png.Pixels`, or a
+    Pillow image."""
     from shaderplay.png import encode, pixels_of
 
     path = Path(path)

@@ -6,7 +6,9 @@ built-in mesh. Each ``shaderplay render --mesh FILE``, each gallery or sweep job
 start on a mesh file and every process of the reload helper paid it again for the same file.
 After the first load, the finished mesh (normalised positions, normals, faces, UVs: what
 :func:`shaderplay.meshes.load_mesh` returns) is kept in ``$XDG_CACHE_HOME/shaderplay/meshes``
-(``~/.cache`` by default) and read back with numpy alone.
+(``~/.cache`` by default) and read back without importing numpy either (the arrays as raw bytes, made into numpy arrays
+only when something reads them). Built-in meshes are kept too (``builtin_key``): made once
+with numpy, then read back.
 
 An entry is keyed by the file's bytes (not its name or time stamp; the mesh is parsed from
 those very bytes, so a file saved again meanwhile cannot be filed under the old key), by the
@@ -20,7 +22,7 @@ that fails to load (its message comes from trimesh each time).
 
 Entries are written atomically (a unique temporary file + rename), an unreadable or inconsistent
 entry is loaded again from the file, an unwritable cache logs once. The folder is kept under
-``SHADERPLAY_MESH_CACHE_MB`` (default 256; 0 turns the cache off), least recently used out.
+``SHADERPLAY_MESH_CACHE_MB`` (default 256; 0 turns the cache off, for built-in meshes too), least recently used out.
 """
 
 from __future__ import annotations
@@ -28,15 +30,23 @@ from __future__ import annotations
 import hashlib
 import logging
 import os
+import struct
 from pathlib import Path
+from typing import NamedTuple
 
-import numpy as np
 from shaderplay import diskcache
+from shaderplay.lazynp import np
 
 log = logging.getLogger("shaderplay")
 
 #: layout of the entries (bump when the key or the arrays change)
-FORMAT = 1
+FORMAT = 2
+SUFFIX = ".mesh"
+#: an entry: magic, vertex count, face count, flags (1: UVs), bounding radius, bounding box
+#: (low corner, high corner), blake2b-128 of the arrays that follow (positions, normals, faces,
+#: UVs)
+_MAGIC = b"SPMESH2\0"
+_HEAD = struct.Struct("<8sIIId6d16s")
 DEFAULT_LIMIT_MB = 256
 LIMIT_ENV = "SHADERPLAY_MESH_CACHE_MB"
 #: formats that are a single file (what the key can describe)
@@ -94,48 +104,96 @@ def key_for(path: Path, data: bytes) -> str | None:
     return h.hexdigest()
 
 
+def builtin_key(name: str) -> str | None:
+    """The entry's key for the built-in mesh ``name`` (made by numpy in meshes.py: keyed by
+    that source and numpy's version); None when the cache is off."""
+    if limit_bytes() <= 0:
+        return None
+    global _builtin_digest
+    if _builtin_digest is None:
+        h = hashlib.blake2b(digest_size=16)
+        h.update(f"format {FORMAT}\n".encode())
+        h.update((Path(__file__).resolve().parent / "meshes.py").read_bytes())
+        h.update(diskcache.library("numpy", "numpy").encode())
+        _builtin_digest = h.hexdigest()
+    return hashlib.blake2b(f"built-in {name} {_builtin_digest}".encode(),
+                           digest_size=20).hexdigest()
+
+
+_builtin_digest: str | None = None
+
+
 def _entry(key: str) -> Path:
-    return cache_dir() / f"{key}.npz"
+    return cache_dir() / f"{key}{SUFFIX}"
 
 
-def load(key: str) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray | None] | None:
-    """(positions, normals, faces, uvs or None) of the entry, or None (missing, unreadable or
-    inconsistent: loaded again from the file)."""
+class Entry(NamedTuple):
+    """A cached mesh as stored: little-endian float32 positions and normals (3 a vertex),
+    uint32 faces (3 a face), float32 UVs (2 a vertex) or None, and the bounding radius."""
+
+    vertices: int
+    faces: int
+    positions: bytes
+    normals: bytes
+    indices: bytes
+    uvs: bytes | None
+    radius: float
+    bounds: tuple[tuple[float, float, float], tuple[float, float, float]]
+
+
+def load(key: str) -> Entry | None:
+    """The entry, or None (missing, unreadable or inconsistent: loaded again from the file).
+    Read without numpy: the bytes go to the GPU as they are."""
     path = _entry(key)
     try:
-        with np.load(path, allow_pickle=False) as z:
-            p, n, f = z["positions"], z["normals"], z["faces"]
-            uv = z["uvs"] if "uvs" in z.files else None
-    except (OSError, ValueError, KeyError, EOFError):
+        data = path.read_bytes()
+    except OSError:
         return None
-    except Exception:  # a truncated zip raises zipfile.BadZipFile and others
+    if len(data) < _HEAD.size or not data.startswith(_MAGIC):
         return None
-    ok = (p.dtype == np.float32 and p.ndim == 2 and p.shape[1] == 3 and len(p) > 0
-          and n.dtype == np.float32 and n.shape == p.shape
-          and f.dtype == np.uint32 and f.ndim == 2 and f.shape[1] == 3 and len(f) > 0
-          and int(f.max()) < len(p)
-          and (uv is None or (uv.dtype == np.float32 and uv.shape == (len(p), 2))))
-    if not ok:
-        return None
+    _, n, m, flags, radius, *box, digest = _HEAD.unpack_from(data)
+    body = memoryview(data)[_HEAD.size:]
+    has_uvs = bool(flags & 1)
+    sizes = (12 * n, 12 * n, 12 * m, 8 * n if has_uvs else 0)
+    if n <= 0 or m <= 0 or len(body) != sum(sizes) or \
+            hashlib.blake2b(body, digest_size=16).digest() != digest:
+        return None  # truncated, overwritten or written by something else
+    parts, at = [], 0
+    for size in sizes:
+        parts.append(bytes(body[at:at + size]))
+        at += size
     diskcache.touch(path)
-    return p, n, f, uv
+    return Entry(n, m, parts[0], parts[1], parts[2], parts[3] if has_uvs else None, radius,
+                 (tuple(box[:3]), tuple(box[3:])))
 
 
 def save(key: str, positions: np.ndarray, normals: np.ndarray, faces: np.ndarray,
-         uvs: np.ndarray | None) -> None:
-    """Write the entry atomically; an unwritable cache logs once and is otherwise ignored."""
+         uvs: np.ndarray | None, radius: float,
+         bounds: tuple[tuple[float, float, float], tuple[float, float, float]]) -> None:
+    """Write the entry atomically; an unwritable cache logs once and is otherwise ignored.
+    The arrays must fit together (as :func:`shaderplay.meshes.Mesh` holds them): faces index
+    the vertices, normals and UVs have a row a vertex."""
     global _warned_unwritable
-    arrays = {"positions": positions, "normals": normals, "faces": faces}
-    if uvs is not None:
-        arrays["uvs"] = uvs
-    limit = limit_bytes()
-    if sum(a.nbytes for a in arrays.values()) > limit:
+    n, m = len(positions), len(faces)
+    if not (n > 0 and m > 0 and normals.shape == (n, 3) and faces.shape == (m, 3)
+            and int(faces.max()) < n and (uvs is None or uvs.shape == (n, 2))):
         return
+    arrays = [np.ascontiguousarray(positions, "<f4"), np.ascontiguousarray(normals, "<f4"),
+              np.ascontiguousarray(faces, "<u4")]
+    if uvs is not None:
+        arrays.append(np.ascontiguousarray(uvs, "<f4"))
+    body = b"".join(a.tobytes() for a in arrays)
+    limit = limit_bytes()
+    if len(body) > limit:
+        return
+    head = _HEAD.pack(_MAGIC, n, m, 1 if uvs is not None else 0, float(radius),
+                      *map(float, (*bounds[0], *bounds[1])),
+                      hashlib.blake2b(body, digest_size=16).digest())
     path = _entry(key)
-    err = diskcache.write_atomic(path, lambda fh: np.savez(fh, **arrays))
+    err = diskcache.write_atomic(path, lambda fh: fh.write(head + body))
     if err is not None:
         if not _warned_unwritable:
             _warned_unwritable = True
             log.warning("mesh cache %s not written: %s", path.parent, err.strerror or err)
         return
-    diskcache.prune(cache_dir(), ".npz", limit)
+    diskcache.prune(cache_dir(), SUFFIX, limit)

@@ -9,15 +9,55 @@ Positions stay in object space: procedural textures (brick, noise) are functions
 from __future__ import annotations
 
 import math
+from array import array
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any, NamedTuple
 
-import numpy as np
 from shaderplay import meshcache
 from shaderplay.errors import MeshError, interrupt_count, reraise_swallowed_interrupt
+from shaderplay.lazynp import np
 from shaderplay.paths import ASSETS_DIR
 
 MESH_SUFFIXES = (".obj", ".ply", ".stl", ".off", ".glb", ".gltf")
+
+
+class _Packed(NamedTuple):
+    """An array as raw little-endian bytes (from the mesh cache): ``dtype`` and columns."""
+
+    data: bytes
+    dtype: str
+    width: int
+
+
+class _MeshArray:
+    """A :class:`Mesh` array: a numpy array, or :class:`_Packed` bytes made into one the first
+    time it is read (a render that only uploads the bytes never imports numpy)."""
+
+    def __init__(self, optional: bool = False) -> None:
+        self.optional = optional
+
+    def __set_name__(self, owner: type, name: str) -> None:
+        self.slot = "_" + name
+
+    def __get__(self, obj: Any, owner: type | None = None) -> Any:
+        if obj is None:
+            if self.optional:
+                return None  # the dataclass field's default
+            raise AttributeError(self.slot[1:])  # a required field: no default
+        v = obj.__dict__[self.slot]
+        if type(v) is _Packed:
+            v = obj.__dict__[self.slot] = \
+                np.frombuffer(v.data, v.dtype).reshape(-1, v.width).copy()
+        return v
+
+    def __set__(self, obj: Any, value: Any) -> None:
+        obj.__dict__[self.slot] = value
+
+
+#: each array's dtype and columns as uploaded and cached
+_LAYOUT = {"positions": ("<f4", 3), "normals": ("<f4", 3), "faces": ("<u4", 3),
+           "uvs": ("<f4", 2)}
 
 
 @dataclass
@@ -25,32 +65,69 @@ class Mesh:
     """Indexed triangles: float32 positions/normals (N,3), uvs (N,2) or None, uint32 faces (M,3)."""
 
     name: str
-    positions: np.ndarray
-    normals: np.ndarray
-    faces: np.ndarray
-    uvs: np.ndarray | None = None
+    positions: np.ndarray = _MeshArray()
+    normals: np.ndarray = _MeshArray()
+    faces: np.ndarray = _MeshArray()
+    uvs: np.ndarray | None = _MeshArray(optional=True)
     source: str = "built-in"
     _cache: dict = field(default_factory=dict, repr=False)
 
+    @classmethod
+    def from_entry(cls, name: str, e: meshcache.Entry, source: str = "built-in") -> Mesh:
+        """A mesh of a mesh-cache entry, its arrays kept as bytes until read."""
+        uvs = _Packed(e.uvs, "<f4", 2) if e.uvs is not None else None
+        return cls(name, _Packed(e.positions, "<f4", 3), _Packed(e.normals, "<f4", 3),
+                   _Packed(e.indices, "<u4", 3), uvs, source,
+                   {"radius": e.radius, "bounds": e.bounds})
+
+    def raw(self, name: str) -> bytes | None:
+        """The bytes of array ``name`` as the GPU takes them (float32; faces uint32), without
+        numpy for a mesh read from the cache; None for the UVs of a mesh without them."""
+        v = self.__dict__["_" + name]
+        if v is None or type(v) is _Packed:
+            return None if v is None else v.data
+        return np.ascontiguousarray(v, _LAYOUT[name][0]).tobytes()
+
+    def _rows(self, name: str) -> int:
+        v = self.__dict__["_" + name]
+        return len(v.data) // (4 * v.width) if type(v) is _Packed else len(v)
+
     @property
     def has_uvs(self) -> bool:
-        return self.uvs is not None
+        return self.__dict__["_uvs"] is not None
 
     @property
     def vertex_count(self) -> int:
-        return len(self.positions)
+        return self._rows("positions")
 
     @property
     def face_count(self) -> int:
-        return len(self.faces)
+        return self._rows("faces")
 
     def radius(self) -> float:
         """Bounding-sphere radius around the origin (for framing the camera); computed once."""
         r = self._cache.get("radius")
         if r is None:
-            r = self._cache["radius"] = float(
-                np.sqrt((self.positions.astype(np.float64) ** 2).sum(1).max()))
+            r = self._cache["radius"] = _radius(self.positions)
         return r
+
+    def position_triples(self) -> Any:
+        """The positions as (x, y, z) tuples of floats (without numpy for a mesh read from the
+        cache)."""
+        v = self.__dict__["_positions"]
+        if type(v) is not _Packed:
+            return map(tuple, np.asarray(v, np.float64).tolist())
+        a = array("f", v.data)
+        return zip(a[0::3], a[1::3], a[2::3], strict=True)
+
+    def bounds(self) -> tuple[tuple[float, float, float], tuple[float, float, float]]:
+        """The bounding box's low and high corners; computed once."""
+        b = self._cache.get("bounds")
+        if b is None:
+            p = self.positions
+            b = self._cache["bounds"] = (tuple(float(x) for x in p.min(0)),
+                                         tuple(float(x) for x in p.max(0)))
+        return b
 
     def adjacency(self) -> np.ndarray:
         """GL_TRIANGLES_ADJACENCY indices (M, 6), built once per mesh and cached."""
@@ -58,6 +135,10 @@ class Mesh:
             from shaderplay.topology import adjacency_indices
             self._cache["adjacency"] = adjacency_indices(self.faces, self.positions)
         return self._cache["adjacency"]
+
+
+def _radius(positions: np.ndarray) -> float:
+    return float(np.sqrt((positions.astype(np.float64) ** 2).sum(1).max()))
 
 
 def _finish(name: str, positions, faces, normals=None, uvs=None, source="built-in",
@@ -283,11 +364,25 @@ def mesh_names() -> list[str]:
     return [*BUILTIN_MESHES, *asset_meshes()]
 
 
+def builtin_mesh(name: str) -> Mesh:
+    """A built-in mesh, read back from the mesh cache after its first making (no numpy import
+    for a process that only draws it)."""
+    key = meshcache.builtin_key(name)
+    hit = meshcache.load(key) if key is not None else None
+    if hit is not None:
+        return Mesh.from_entry(name, hit)
+    mesh = BUILTIN_MESHES[name]()
+    if key is not None:
+        meshcache.save(key, mesh.positions, mesh.normals, mesh.faces, mesh.uvs, mesh.radius(),
+                       mesh.bounds())
+    return mesh
+
+
 def get_mesh(name_or_path: str | Path) -> Mesh:
     """A built-in by name, an asset mesh by name, or any file trimesh reads."""
     s = str(name_or_path)
     if s in BUILTIN_MESHES:
-        return BUILTIN_MESHES[s]()
+        return builtin_mesh(s)
     assets = asset_meshes()
     if s in assets:
         return load_mesh(assets[s])
@@ -321,11 +416,12 @@ def load_mesh(path: Path) -> Mesh:
     key = meshcache.key_for(path, data) if data is not None else None
     hit = meshcache.load(key) if key is not None else None
     if hit is not None:
-        return Mesh(path.stem, *hit, source=str(path))
+        return Mesh.from_entry(path.stem, hit, source=str(path))
     # parsed from the bytes the key was made of (a save meanwhile cannot be filed under it)
     mesh = _load_with_trimesh(path, data if key is not None else None)
     if key is not None:
-        meshcache.save(key, mesh.positions, mesh.normals, mesh.faces, mesh.uvs)
+        meshcache.save(key, mesh.positions, mesh.normals, mesh.faces, mesh.uvs, mesh.radius(),
+                       mesh.bounds())
     return mesh
 
 

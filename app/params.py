@@ -408,7 +408,9 @@ class Schema:
 
     def unknown_message(self, pid: str) -> str:
         known = ", ".join(self.params) or "(none)"
-        return f"{self.owner} has no parameter '{pid}'; its parameters are: {known}."
+        # repr for a name a user cannot see (a newline or tab in a --param): one line, named
+        name = f"'{pid}'" if pid.isprintable() else repr(pid)
+        return f"{self.owner} has no parameter {name}; its parameters are: {known}."
 
     def defaults(self) -> dict[str, Value]:
         return {p.id: p.default for p in self}

@@ -40,9 +40,44 @@ def text_chunk(key: str, value: str) -> bytes:
         return _chunk(b"iTXt", k + b"\0\0\0\0\0" + value.encode("utf-8"))
 
 
+class Pixels:
+    """An 8-bit image as bytes, row 0 at the top, ``channels`` bytes a pixel: what a render
+    reads back, encoded without numpy (``np.asarray`` makes it a ``(height, width, channels)``
+    array)."""
+
+    __slots__ = ("width", "height", "channels", "data")
+
+    def __init__(self, width: int, height: int, channels: int, data: bytes) -> None:
+        if len(data) != width * height * channels:
+            raise ValueError(f"{len(data)} bytes are not a {width}x{height} image of "
+                             f"{channels} channels.")
+        self.width, self.height, self.channels, self.data = width, height, channels, data
+
+    @classmethod
+    def bottom_up(cls, width: int, height: int, channels: int, data: bytes) -> Pixels:
+        """From rows bottom first (as OpenGL reads a framebuffer back), tightly packed."""
+        stride = width * channels
+        return cls(width, height, channels, b"".join(
+            data[i * stride:(i + 1) * stride] for i in range(height - 1, -1, -1)))
+
+    @property
+    def shape(self) -> tuple[int, int, int]:
+        return (self.height, self.width, self.channels)
+
+    def __array__(self, dtype: Any = None, copy: Any = None) -> Any:
+        import numpy as np
+
+        a = np.frombuffer(self.data, np.uint8).reshape(self.shape)
+        return a.astype(dtype) if dtype is not None else a.copy()
+
+
 def encode(pixels: Any, text: dict[str, str] | None = None, level: int = 1) -> bytes:
-    """The PNG file of an 8-bit image: a ``(height, width)`` or ``(height, width, channels)``
-    uint8 array, row 0 at the top, 1-4 channels (grey, grey+alpha, RGB, RGBA)."""
+    """The PNG file of an 8-bit image: :class:`Pixels`, or a ``(height, width)`` or ``(height,
+    width, channels)`` uint8 array, row 0 at the top, 1-4 channels (grey, grey+alpha, RGB,
+    RGBA)."""
+    if isinstance(pixels, Pixels):
+        return _encode_rows(pixels.width, pixels.height, pixels.channels, pixels.data, text,
+                            level)
     import numpy as np
 
     a = np.asarray(pixels)
@@ -53,18 +88,26 @@ def encode(pixels: Any, text: dict[str, str] | None = None, level: int = 1) -> b
     if a.ndim != 3 or a.shape[2] not in _COLOUR_TYPE or 0 in a.shape:
         raise ValueError(f"cannot write an image of shape {a.shape} as a PNG.")
     h, w, c = a.shape
-    rows = np.empty((h, 1 + w * c), np.uint8)
-    rows[:, 0] = 0  # filter type None on every row
-    rows[:, 1:] = a.reshape(h, w * c)
+    return _encode_rows(w, h, c, np.ascontiguousarray(a).tobytes(), text, level)
+
+
+def _encode_rows(w: int, h: int, c: int, data: bytes, text: dict[str, str] | None,
+                 level: int) -> bytes:
+    if c not in _COLOUR_TYPE or 0 in (w, h):
+        raise ValueError(f"cannot write an image of shape {(h, w, c)} as a PNG.")
+    stride = w * c  # filter type None (a zero byte) before every row
+    rows = b"\0" + b"\0".join(data[i * stride:(i + 1) * stride] for i in range(h))
     head = _chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 8, _COLOUR_TYPE[c], 0, 0, 0))
     meta = b"".join(text_chunk(k, v) for k, v in (text or {}).items())
-    return b"".join((SIGNATURE, head, meta, _chunk(b"IDAT", zlib.compress(rows.data, level)),
+    return b"".join((SIGNATURE, head, meta, _chunk(b"IDAT", zlib.compress(rows, level)),
                      _chunk(b"IEND", b"")))
 
 
 def pixels_of(image: Any) -> Any:
     """The uint8 array :func:`encode` takes, from an array or a Pillow image (converted to RGB
     unless it is grey, grey+alpha, RGB or RGBA already)."""
+    if isinstance(image, Pixels):
+        return image
     import numpy as np
 
     if isinstance(image, np.ndarray):

@@ -20,15 +20,25 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, NamedTuple, Union
 
-import numpy as np
 from shaderplay import drawstate
 from shaderplay.attributes import AttributeStore, MeshData, mesh_key
 from shaderplay.effect import Effect, Target
 from shaderplay.errors import EffectError
+from shaderplay.lazynp import np
 from shaderplay.meshes import Mesh
 from shaderplay.params import Schema
 from shaderplay.resources import ResourceCache, Sampler
-from shaderplay.scene import Camera, Light, Scene
+from shaderplay.scene import (
+    Camera,
+    Light,
+    Rows,
+    Scene,
+    column_major_f32,
+    mat_inverse,
+    mat_mul,
+    model_rows,
+    rows_of,
+)
 from shaderplay.shaders import (
     GLSL_DIR,
     ProgramBuild,
@@ -58,13 +68,13 @@ class GpuMesh:
 
     def __init__(self, ctx: Any, mesh: Mesh) -> None:
         self.ctx, self.mesh = ctx, mesh
-        self.vbos = {
-            "in_position": ctx.buffer(mesh.positions.tobytes()),
-            "in_normal": ctx.buffer(mesh.normals.tobytes()),
-            "in_uv": ctx.buffer((mesh.uvs if mesh.uvs is not None else
-                                 np.zeros((mesh.vertex_count, 2), np.float32)).tobytes()),
+        self.vbos = {  # the bytes as cached: a mesh read from the mesh cache needs no numpy
+            "in_position": ctx.buffer(mesh.raw("positions")),
+            "in_normal": ctx.buffer(mesh.raw("normals")),
+            "in_uv": ctx.buffer(mesh.raw("uvs") if mesh.has_uvs else
+                                bytes(8 * mesh.vertex_count)),
         }
-        self.ibo = ctx.buffer(mesh.faces.astype(np.uint32).tobytes())
+        self.ibo = ctx.buffer(mesh.raw("faces"))
         self.ibo_adj = None
         self._vaos: dict[tuple[int, str], Any] = {}
 
@@ -439,11 +449,12 @@ _GL_TYPE_NAMES = {0x1406: "float", 0x8B50: "vec2", 0x8B51: "vec3", 0x8B52: "vec4
 
 
 class SceneMatrices(NamedTuple):
-    """A scene's matrices at a viewport size, and the standard uniforms made of them."""
+    """A scene's matrices at a viewport size (plain float rows), and the standard uniforms made
+    of them."""
 
-    view: np.ndarray
-    proj: np.ndarray
-    eye: np.ndarray
+    view: Rows
+    proj: Rows
+    eye: tuple[float, float, float]
     near: float
     far: float
     uniforms: dict[str, Any]
@@ -451,33 +462,41 @@ class SceneMatrices(NamedTuple):
 
 def scene_matrices(scene: Scene, size: tuple[int, int]) -> SceneMatrices:
     """The camera's view and projection at ``size``, and every standard uniform that follows from
-    them, the model matrix and the light (inverses, products, the light in object space)."""
-    cam = scene.camera
-    m = np.asarray(scene.model, dtype=np.float64)
-    v, p = cam.view(), cam.projection(size[0] / size[1])
-    eye = np.asarray(cam.eye(), dtype=np.float64)
+    them, the model matrix and the light (inverses, products, the light in object space).
+
+    In plain floats (float64, as numpy's): no numpy import for a process that renders one PNG,
+    and 4x4 products in Python are quicker than numpy's calls on such small arrays."""
+    cam, aspect = scene.camera, size[0] / size[1]
+    if type(cam) is Camera:
+        v, p, eye = cam.view_rows(), cam.projection_rows(aspect), cam.eye_tuple()
+    else:  # a subclass may compute its matrices its own way (numpy arrays)
+        v, p = rows_of(cam.view()), rows_of(cam.projection(aspect))
+        eye = tuple(float(x) for x in cam.eye())
     near, far = float(cam.near), float(cam.far_plane())
-    mv = v @ m
-    inv_m, normal_m = _model_inverses(m.tobytes(), m.shape)
-    inv_v, inv_p = np.linalg.inv(np.stack((v, p)))  # one call: ~15 us each
-    eye_obj = inv_m[:3, :3] @ eye + inv_m[:3, 3]
+    m = model_rows(scene)
+    mv = mat_mul(v, m)
+    inv_m, normal_m = _model_inverses(m)
+    inv_v, inv_p = mat_inverse(v), mat_inverse(p)
+    eye_obj = tuple(r[0] * eye[0] + r[1] * eye[1] + r[2] * eye[2] + r[3] for r in inv_m[:3])
     if scene.headlight:
-        light = inv_v[:3, 2].copy()  # the view's +z (towards the eye) in world space
+        light = (inv_v[0][2], inv_v[1][2], inv_v[2][2])  # the view's +z (towards the eye)
+    elif type(scene.light) is Light:
+        light = scene.light.dir_tuple()
     else:
-        light = scene.light.dir_normalised()
-    light_obj = inv_m[:3, :3] @ light
-    light_obj = light_obj / max(math.sqrt(float(light_obj @ light_obj)), 1e-12)
-    names = ("u_model", "u_view", "u_proj", "u_model_view", "u_mvp", "u_normal_matrix",
-             "u_inv_view", "u_inv_proj", "u_view_proj", "u_inv_view_proj")
-    mats = np.stack((m, v, p, mv, p @ mv, normal_m, inv_v, inv_p, p @ v, inv_v @ inv_p))
-    # column-major float32, as GLSL reads a mat4 (gl_bytes), all ten in one conversion
-    cols = np.ascontiguousarray(mats.astype(np.float32).transpose(0, 2, 1))
-    uniforms: dict[str, Any] = {name: cols[i].tobytes() for i, name in enumerate(names)}
-    uniforms["u_normal_matrix"] = cols[5, :3, :3].tobytes()  # a mat3
+        light = tuple(float(x) for x in scene.light.dir_normalised())
+    lo = tuple(r[0] * light[0] + r[1] * light[1] + r[2] * light[2] for r in inv_m[:3])
+    n = max(math.sqrt(lo[0] * lo[0] + lo[1] * lo[1] + lo[2] * lo[2]), 1e-12)
+    light_obj = (lo[0] / n, lo[1] / n, lo[2] / n)
+    mats = {"u_model": m, "u_view": v, "u_proj": p, "u_model_view": mv,
+            "u_mvp": mat_mul(p, mv), "u_inv_view": inv_v, "u_inv_proj": inv_p,
+            "u_view_proj": mat_mul(p, v), "u_inv_view_proj": mat_mul(inv_v, inv_p)}
+    # column-major float32, as GLSL reads a mat4 (gl_bytes)
+    uniforms: dict[str, Any] = {name: column_major_f32(x) for name, x in mats.items()}
+    uniforms["u_normal_matrix"] = column_major_f32(normal_m)  # a mat3
     uniforms.update({
         "u_near": near, "u_far": far,
-        "u_eye_world": tuple(eye.tolist()), "u_eye_obj": tuple(eye_obj.tolist()),
-        "u_light_dir": tuple(light.tolist()), "u_light_dir_obj": tuple(light_obj.tolist()),
+        "u_eye_world": eye, "u_eye_obj": eye_obj,
+        "u_light_dir": light, "u_light_dir_obj": light_obj,
         "u_light_color": tuple(float(c) for c in scene.light.color),
         "u_ambient": float(scene.light.ambient),
     })
@@ -485,15 +504,11 @@ def scene_matrices(scene: Scene, size: tuple[int, int]) -> SceneMatrices:
 
 
 @functools.lru_cache(maxsize=8)
-def _model_inverses(model: bytes, shape: tuple[int, ...]) -> tuple[np.ndarray, np.ndarray]:
-    """The model matrix's inverse and its normal matrix (inverse transpose of the upper 3x3, in
-    a 4x4), by the matrix's bytes: it hardly ever changes (read-only results)."""
-    m = np.frombuffer(model, dtype=np.float64).reshape(shape)
-    normal_m = np.eye(4)
-    normal_m[:3, :3] = np.linalg.inv(m[:3, :3]).T
-    inv_m = np.linalg.inv(m)
-    inv_m.flags.writeable = normal_m.flags.writeable = False
-    return inv_m, normal_m
+def _model_inverses(model: Rows) -> tuple[Rows, Rows]:
+    """The model matrix's inverse and its normal matrix (the inverse transpose of the upper
+    3x3): it hardly ever changes."""
+    inv3 = mat_inverse(tuple(r[:3] for r in model[:3]))
+    return mat_inverse(model), tuple(zip(*inv3, strict=True))
 
 
 def _scene_key(scene: Scene, size: tuple[int, int]) -> tuple | None:
@@ -502,10 +517,32 @@ def _scene_key(scene: Scene, size: tuple[int, int]) -> tuple | None:
     cam, light = scene.camera, scene.light
     if type(scene) is not Scene or type(cam) is not Camera or type(light) is not Light:
         return None
-    model = np.asarray(scene.model, dtype=np.float64)
     return (cam.yaw, cam.pitch, cam.distance, tuple(cam.target), cam.fov, cam.near, cam.far,
             tuple(light.direction), tuple(light.color), light.ambient, bool(scene.headlight),
-            model.shape, model.tobytes(), tuple(size))
+            model_rows(scene), tuple(size))
+
+
+class _FrameArray:
+    """A matrix or vector of a :class:`Frame` as a numpy array of its own, made on first read
+    (from the renderer's plain floats); an effect may change or replace it."""
+
+    def __init__(self, make: Callable[[Frame], Any]) -> None:
+        self.make = make
+
+    def __set_name__(self, owner: type, name: str) -> None:
+        self.slot = "_" + name
+
+    def __get__(self, obj: Any, owner: type | None = None) -> Any:
+        if obj is None:
+            return self
+        d = obj.__dict__
+        v = d.get(self.slot)
+        if v is None:
+            v = d[self.slot] = self.make(obj)
+        return v
+
+    def __set__(self, obj: Any, value: Any) -> None:
+        obj.__dict__[self.slot] = value
 
 
 class Frame:
@@ -515,6 +552,13 @@ class Frame:
     Every draw takes its state as keywords (see :class:`~shaderplay.drawstate.DrawState`) and
     restores the default afterwards, so nothing one draw sets leaks into the next.
     """
+
+    #: the scene's matrices (numpy float64 arrays of the frame's own: an effect may change
+    #: them; the renderer's stay as computed) and the eye in world space
+    model = _FrameArray(lambda f: f.scene.model)
+    view = _FrameArray(lambda f: np.array(f._matrices.view))
+    proj = _FrameArray(lambda f: np.array(f._matrices.proj))
+    eye_world = _FrameArray(lambda f: np.array(f._matrices.eye))
 
     def __init__(self, renderer: Renderer, runtime: EffectRuntime, values: dict[str, Any],
                  mesh: GpuMesh, scene: Scene, size: tuple[int, int], time: float,
@@ -531,10 +575,7 @@ class Frame:
         #: :attr:`mesh_data`, composed an effect that did): ``render --mesh`` says when a
         #: full-screen effect's values draw no mesh at all
         self.mesh_used = False
-        self.model = scene.model
-        m = renderer.scene_matrices(scene, size)
-        # copies: an effect may change its frame's matrices; the renderer's stay as computed
-        self.view, self.proj, self.eye_world = m.view.copy(), m.proj.copy(), m.eye.copy()
+        m = self._matrices = renderer.scene_matrices(scene, size)
         self.near, self.far = m.near, m.far
         self._scene_uniforms = m.uniforms
         self._std = self._standard_uniforms()

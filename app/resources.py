@@ -16,15 +16,16 @@ from collections.abc import Callable, Hashable
 from dataclasses import dataclass
 from typing import Any
 
-import numpy as np
 from shaderplay.errors import EffectError
+from shaderplay.lazynp import np
 
 KINDS = ("2d", "2d_array", "3d", "cube")
-_DTYPES = {np.dtype(np.uint8): "f1", np.dtype(np.uint16): "nu2",
-           np.dtype(np.float16): "f2", np.dtype(np.float32): "f4"}
+#: by ``dtype.str`` (native little-endian; a byte-swapped array is refused, as before)
+_DTYPES = {"|u1": "f1", "<u2": "nu2", "<f2": "f2", "<f4": "f4"}
 _WRAPS = ("repeat", "clamp", "mirror")
 
-ArrayData = np.ndarray | Callable[[], np.ndarray]
+#: an array, or a function making it (called only when the resource is not cached)
+ArrayData = "np.ndarray | Callable[[], np.ndarray]"
 
 
 @dataclass(frozen=True)
@@ -101,7 +102,7 @@ def upload_texture(ctx: Any, data: np.ndarray, kind: str, sampler: Sampler,
     """A texture of ``kind`` from an array (see the module docstring for shapes and dtypes)."""
     if kind not in KINDS:
         raise EffectError(f"{what}: kind {kind!r} is not one of {', '.join(KINDS)}")
-    dt = _DTYPES.get(data.dtype)
+    dt = _DTYPES.get(data.dtype.str)
     if dt is None:
         raise EffectError(f"{what}: dtype {data.dtype} is not supported; use uint8, uint16 "
                           "(both normalised to [0, 1]), float16 or float32")

@@ -6,30 +6,41 @@ transposed-correctly by :func:`gl_bytes`.
 from __future__ import annotations
 
 import math
+import sys
+from array import array
 from dataclasses import dataclass, field
+from typing import Any
 
-import numpy as np
 from shaderplay.errors import UserError
+from shaderplay.lazynp import np
+
+#: a 4x4 matrix as plain floats, a tuple of rows (what :func:`scene_matrices` works in: no
+#: numpy for a process that renders one PNG, and faster than numpy's calls on 4x4 arrays)
+Rows = tuple[tuple[float, float, float, float], ...]
+
+IDENTITY: Rows = ((1.0, 0.0, 0.0, 0.0), (0.0, 1.0, 0.0, 0.0), (0.0, 0.0, 1.0, 0.0),
+                  (0.0, 0.0, 0.0, 1.0))
+
+
+def perspective_rows(fov_deg: float, aspect: float, near: float, far: float) -> Rows:
+    """:func:`perspective` as plain floats."""
+    f = 1.0 / math.tan(math.radians(fov_deg) / 2)
+    if aspect < 1.0:
+        f *= aspect
+    return ((f / aspect, 0.0, 0.0, 0.0), (0.0, f, 0.0, 0.0),
+            (0.0, 0.0, (far + near) / (near - far), 2 * far * near / (near - far)),
+            (0.0, 0.0, -1.0, 0.0))
 
 
 def perspective(fov_deg: float, aspect: float, near: float, far: float) -> np.ndarray:
     """``fov_deg`` spans the narrower side, so a tall viewport (a window with side panels)
     does not crop what a square one shows."""
-    f = 1.0 / math.tan(math.radians(fov_deg) / 2)
-    if aspect < 1.0:
-        f *= aspect
-    m = np.zeros((4, 4), dtype=np.float64)
-    m[0, 0], m[1, 1] = f / aspect, f
-    m[2, 2], m[2, 3] = (far + near) / (near - far), 2 * far * near / (near - far)
-    m[3, 2] = -1.0
-    return m
+    return np.array(perspective_rows(fov_deg, aspect, near, far))
 
 
-def look_at(eye: np.ndarray, target: np.ndarray, up=(0.0, 1.0, 0.0)) -> np.ndarray:
-    """The view matrix of a camera at ``eye`` looking at ``target`` (right-handed, -z forward).
-
-    Plain float arithmetic, then one array: numpy's cross and norm on 3-vectors cost ~180 us a
-    view (a frame's camera, every frame while it orbits); this is ~10 us, the same numbers."""
+def look_at_rows(eye, target, up=(0.0, 1.0, 0.0)) -> Rows:
+    """:func:`look_at` as plain floats: numpy's cross and norm on 3-vectors cost ~180 us a view
+    (a frame's camera, every frame while it orbits); this is ~10 us, the same numbers."""
     ex, ey, ez = float(eye[0]), float(eye[1]), float(eye[2])
     fx, fy, fz = float(target[0]) - ex, float(target[1]) - ey, float(target[2]) - ez
     n = math.sqrt(fx * fx + fy * fy + fz * fz)
@@ -41,11 +52,54 @@ def look_at(eye: np.ndarray, target: np.ndarray, up=(0.0, 1.0, 0.0)) -> np.ndarr
     n = math.sqrt(sx * sx + sy * sy + sz * sz)
     sx, sy, sz = sx / n, sy / n, sz / n
     ux, uy, uz = sy * fz - sz * fy, sz * fx - sx * fz, sx * fy - sy * fx
-    return np.array([
-        [sx, sy, sz, -(sx * ex + sy * ey + sz * ez)],
-        [ux, uy, uz, -(ux * ex + uy * ey + uz * ez)],
-        [-fx, -fy, -fz, fx * ex + fy * ey + fz * ez],
-        [0.0, 0.0, 0.0, 1.0]])
+    return ((sx, sy, sz, -(sx * ex + sy * ey + sz * ez)),
+            (ux, uy, uz, -(ux * ex + uy * ey + uz * ez)),
+            (-fx, -fy, -fz, fx * ex + fy * ey + fz * ez),
+            (0.0, 0.0, 0.0, 1.0))
+
+
+def look_at(eye: np.ndarray, target: np.ndarray, up=(0.0, 1.0, 0.0)) -> np.ndarray:
+    """The view matrix of a camera at ``eye`` looking at ``target`` (right-handed, -z forward)."""
+    return np.array(look_at_rows(eye, target, up))
+
+
+def rows_of(m) -> Rows:
+    """Any 4x4 matrix (numpy array, nested sequences) as plain float rows."""
+    return tuple(tuple(float(x) for x in row) for row in m)
+
+
+def mat_mul(a: Rows, b: Rows) -> Rows:
+    cols = tuple(zip(*b, strict=True))
+    return tuple(tuple(r[0] * c[0] + r[1] * c[1] + r[2] * c[2] + r[3] * c[3] for c in cols)
+                 for r in a)
+
+
+def mat_inverse(m: Rows) -> Rows:
+    """The inverse by Gauss-Jordan elimination with partial pivoting, in float64 as numpy's
+    ``linalg.inv``; a singular matrix raises UserError (a model matrix that flattens the mesh)."""
+    n = len(m)
+    a = [list(map(float, row)) + [1.0 if i == j else 0.0 for j in range(n)]
+         for i, row in enumerate(m)]
+    for c in range(n):
+        p = max(range(c, n), key=lambda r: abs(a[r][c]))
+        if a[p][c] == 0.0 or not math.isfinite(a[p][c]):
+            raise UserError(f"a {n}x{n} matrix of the scene (its model matrix?) is singular: "
+                            "it has no inverse.")
+        a[c], a[p] = a[p], a[c]
+        pivot = a[c]
+        inv = 1.0 / pivot[c]
+        pivot[:] = [x * inv for x in pivot]
+        for r in range(n):
+            if r != c and a[r][c] != 0.0:
+                row, k = a[r], a[r][c]
+                row[:] = [x - k * y for x, y in zip(row, pivot, strict=True)]
+    return tuple(tuple(row[n:]) for row in a)
+
+
+def column_major_f32(m) -> bytes:
+    """Plain rows (any size) as a GLSL matrix takes them: column-major float32 (inf past
+    float32's range, as numpy's astype)."""
+    return array("f", [x for col in zip(*m, strict=True) for x in col]).tobytes()
 
 
 def gl_bytes(m: np.ndarray) -> bytes:
@@ -89,7 +143,17 @@ class Camera:
         yaw, pitch, dist = getattr(effect, "default_camera", (30.0, 20.0, 3.2))
         cam = cls(yaw=yaw, pitch=pitch, distance=dist)
         if mesh is not None and getattr(effect, "draws_mesh", True):
-            cam.distance = max(dist, cam.fit_distance(mesh.positions))
+            # the mesh's bounding sphere in view from ``dist``: so is every point (no need to
+            # read the positions; the same distance fit_distance gives then)
+            t = math.tan(math.radians(cam.fov) / 2) / 1.05
+            if mesh.radius() > dist * t / math.sqrt(1 + t * t) * (1 - 1e-9) and \
+                    cam.fit_distance_rows(_corners(*mesh.bounds())) > dist * (1 - 1e-9):
+                # nor its bounding box's corners (the farthest points fit_distance can find)
+                if "numpy" in sys.modules or mesh.vertex_count > _PLAIN_FIT_VERTICES:
+                    fit = cam.fit_distance(mesh.positions)
+                else:  # a few ms in plain Python (for spot) instead of numpy's import
+                    fit = cam.fit_distance_rows(mesh.position_triples())
+                cam.distance = max(dist, fit)
         return cam
 
     def fit_distance(self, positions: np.ndarray, margin: float = 1.05) -> float:
@@ -100,22 +164,50 @@ class Camera:
         # a point (x, y, z) is inside when |x|, |y| <= t * (d - z)
         return float((p[:, 2] + np.abs(p[:, :2]).max(axis=1) / t).max())
 
-    def eye(self) -> np.ndarray:
+    def fit_distance_rows(self, points, margin: float = 1.05) -> float:
+        """:meth:`fit_distance` of a few points in plain floats."""
+        (a, b, c, _), (d, e, f, _), (g, h, i, _), _ = self.view_rows()
+        t = math.tan(math.radians(self.fov) / 2) / margin
+        tx, ty, tz = map(float, self.target)
+        best = -math.inf
+        for x, y, z in points:  # unrolled: ~2 us a point
+            x, y, z = x - tx, y - ty, z - tz
+            px, py = abs(a * x + b * y + c * z), abs(d * x + e * y + f * z)
+            dist = g * x + h * y + i * z + (px if px > py else py) / t
+            if dist > best:
+                best = dist
+        return best
+
+    def eye_tuple(self) -> tuple[float, float, float]:
+        """:meth:`eye` as plain floats."""
         y, p = math.radians(self.yaw), math.radians(self.pitch)
-        d = np.array([math.sin(y) * math.cos(p), math.sin(p), math.cos(y) * math.cos(p)])
-        return np.asarray(self.target, dtype=np.float64) + self.distance * d
+        d = (math.sin(y) * math.cos(p), math.sin(p), math.cos(y) * math.cos(p))
+        t = self.target
+        return (float(t[0]) + self.distance * d[0], float(t[1]) + self.distance * d[1],
+                float(t[2]) + self.distance * d[2])
+
+    def eye(self) -> np.ndarray:
+        return np.array(self.eye_tuple())
+
+    def view_rows(self) -> Rows:
+        """:meth:`view` as plain floats."""
+        return look_at_rows(self.eye_tuple(), self.target)
 
     def view(self) -> np.ndarray:
-        return look_at(self.eye(), np.asarray(self.target, dtype=np.float64))
+        return np.array(self.view_rows())
 
     def far_plane(self) -> float:
         """``far``, or further when the camera is so far back that the mesh (normalised to
         [-1, 1]^3 around a target within reach) would lie past it: ``--camera 30,20,101`` with a
         fixed far plane of 100 drew nothing."""
-        return max(self.far, self.distance + 2.0 + float(np.linalg.norm(self.target)))
+        return max(self.far, self.distance + 2.0 + math.hypot(*map(float, self.target)))
+
+    def projection_rows(self, aspect: float) -> Rows:
+        """:meth:`projection` as plain floats."""
+        return perspective_rows(self.fov, aspect, self.near, self.far_plane())
 
     def projection(self, aspect: float) -> np.ndarray:
-        return perspective(self.fov, aspect, self.near, self.far_plane())
+        return np.array(self.projection_rows(aspect))
 
     # interactive controls (used by the window)
     def orbit(self, dyaw: float, dpitch: float) -> None:
@@ -137,6 +229,16 @@ class Camera:
         self.distance = radius / math.sin(math.radians(self.fov) / 2) * 1.05
 
 
+#: up to how many vertices Camera.of fits a mesh in view in plain Python when numpy is not
+#: imported yet (~2 us a vertex on the project's machines: 40,000 take about 2/3 of what
+#: numpy's import does; spot's 3,225 about 7 ms)
+_PLAIN_FIT_VERTICES = 40_000
+
+
+def _corners(lo, hi) -> list[tuple[float, float, float]]:
+    return [(x, y, z) for x in (lo[0], hi[0]) for y in (lo[1], hi[1]) for z in (lo[2], hi[2])]
+
+
 @dataclass
 class Light:
     """A directional light: ``direction`` points from the surface towards the light."""
@@ -145,10 +247,38 @@ class Light:
     color: tuple[float, float, float] = (1.0, 1.0, 1.0)
     ambient: float = 0.15
 
+    def dir_tuple(self) -> tuple[float, float, float]:
+        """:meth:`dir_normalised` as plain floats."""
+        x, y, z = map(float, self.direction)
+        n = math.sqrt(x * x + y * y + z * z)
+        return (x / n, y / n, z / n) if n > 0 else (0.0, 0.0, 1.0)
+
     def dir_normalised(self) -> np.ndarray:
-        d = np.asarray(self.direction, dtype=np.float64)
-        n = np.linalg.norm(d)
-        return d / n if n > 0 else np.array([0.0, 0.0, 1.0])
+        return np.array(self.dir_tuple())
+
+
+class _ModelMatrix:
+    """:attr:`Scene.model`: the identity as a numpy array of its own, made the first time it is
+    read (a render that never reads it sends the identity without importing numpy)."""
+
+    def __get__(self, obj: Any, owner: type | None = None) -> Any:
+        if obj is None:
+            return None  # the dataclass field's default: the identity
+        m = obj.__dict__["_model"]
+        if m is None:
+            m = obj.__dict__["_model"] = np.eye(4)
+        return m
+
+    def __set__(self, obj: Any, value: Any) -> None:
+        obj.__dict__["_model"] = value
+
+
+def model_rows(scene: Scene) -> Rows:
+    """The scene's model matrix as plain rows (the identity without numpy when unread)."""
+    m = scene.__dict__.get("_model", ...)
+    if m is None:
+        return IDENTITY
+    return rows_of(scene.model)
 
 
 @dataclass
@@ -157,7 +287,8 @@ class Scene:
 
     camera: Camera = field(default_factory=Camera)
     light: Light = field(default_factory=Light)
-    model: np.ndarray = field(default_factory=lambda: np.eye(4))
+    #: a 4x4 numpy array (float64 identity by default)
+    model: np.ndarray = _ModelMatrix()
     background: tuple[float, float, float] = (0.08, 0.08, 0.1)  # sRGB
     #: light in view space follows the camera ("headlight"), used for flat lighting tests
     headlight: bool = False

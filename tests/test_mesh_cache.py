@@ -35,6 +35,8 @@ vt 0 1
 f 1/1 2/2 3/3
 f 1/1 3/3 4/4
 """
+#: the cache's entries
+ENTRIES = f"*{meshcache.SUFFIX}"
 TETRA = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n"
 
 
@@ -63,7 +65,7 @@ def test_a_cached_mesh_is_the_mesh_trimesh_loads(cache, tmp_path, monkeypatch, t
     path = tmp_path / "m.obj"
     path.write_text(text)
     first = meshes.load_mesh(path)
-    assert len(list(cache.glob("*.npz"))) == 1
+    assert len(list(cache.glob(ENTRIES))) == 1
     again = meshes.load_mesh(path)
     assert _same(first, again) and _same(first, _uncached(path, monkeypatch))
     assert (again.name, again.source, again.has_uvs) == ("m", str(path), text == QUAD_UV)
@@ -100,7 +102,7 @@ def test_an_edit_that_keeps_size_and_time_stamp_is_loaded(cache, tmp_path):
     after = meshes.load_mesh(path)
     assert not np.array_equal(before.positions, after.positions)
     assert after.positions[:, 2].max() == pytest.approx(1.0)  # normalised: z spans [-1, 1]
-    assert len(list(cache.glob("*.npz"))) == 2
+    assert len(list(cache.glob(ENTRIES))) == 2
 
 
 def test_files_that_name_other_files_are_not_cached(cache, tmp_path, monkeypatch):
@@ -111,7 +113,7 @@ def test_files_that_name_other_files_are_not_cached(cache, tmp_path, monkeypatch
     (tmp_path / "m.mtl").write_text("newmtl a\nKd 1 0 0\n")
     assert meshcache.key_for(obj, obj.read_bytes()) is None
     m = meshes.load_mesh(obj)
-    assert m.face_count == 2 and not list(cache.glob("*.npz"))
+    assert m.face_count == 2 and not list(cache.glob(ENTRIES))
     ply = tmp_path / "m.ply"
     data = b"ply\nformat ascii 1.0\ncomment TextureFile t.png\nelement vertex 0\nend_header\n"
     assert meshcache.key_for(ply, data) is None
@@ -169,19 +171,21 @@ def test_a_corrupt_entry_is_loaded_again_and_rewritten(cache, tmp_path, monkeypa
     path = tmp_path / "m.obj"
     path.write_text(QUAD_UV)
     meshes.load_mesh(path)
-    (entry,) = cache.glob("*.npz")
+    (entry,) = cache.glob(ENTRIES)
     good = entry.read_bytes()
-    for bad in (b"", b"not a zip", good[: len(good) // 2]):
+    head = meshcache._HEAD
+    magic, n, nf, flags, *box, digest = head.unpack_from(good)
+    body = good[head.size:]
+    flipped = bytearray(good)
+    flipped[-1] ^= 1  # one bit of the last UV
+    # a header that does not fit its arrays, though its digest is right
+    miscounted = head.pack(magic, n + 1, nf, flags, *box, digest) + body
+    for bad in (b"", b"not a mesh", good[: len(good) // 2], bytes(flipped), miscounted,
+                good.replace(b"SPMESH2", b"SPMESH9", 1)):
         entry.write_bytes(bad)
         m = meshes.load_mesh(path)
         assert _same(m, _uncached(path, monkeypatch))
         assert entry.read_bytes() == good  # written again
-    # an entry whose arrays do not fit together (faces past the vertices) is not used
-    with np.load(entry) as z:
-        arrays = dict(z)
-    arrays["faces"] = arrays["faces"] + np.uint32(100)
-    np.savez(entry, **arrays)
-    assert _same(meshes.load_mesh(path), _uncached(path, monkeypatch))
 
 
 def test_an_unwritable_cache_only_warns(tmp_path, monkeypatch, caplog):
@@ -203,18 +207,18 @@ def test_off_and_the_size_limit(cache, tmp_path, monkeypatch):
     path.write_text(TETRA)
     monkeypatch.setenv(meshcache.LIMIT_ENV, "0")
     meshes.load_mesh(path)
-    assert not cache.exists() or not list(cache.glob("*.npz"))
+    assert not cache.exists() or not list(cache.glob(ENTRIES))
     # a limit of two and a half entries: the least recently used ones go
     monkeypatch.delenv(meshcache.LIMIT_ENV)
     meshes.load_mesh(path)
-    (entry,) = cache.glob("*.npz")
+    (entry,) = cache.glob(ENTRIES)
     limit_mb = 2.5 * entry.stat().st_size / 2**20
     monkeypatch.setenv(meshcache.LIMIT_ENV, repr(limit_mb))
     for i in range(4):
         p = tmp_path / f"t{i}.obj"
         p.write_text(TETRA.replace("v 1 0 0", f"v {i + 1} 0 0"))
         meshes.load_mesh(p)
-    left = sorted(cache.glob("*.npz"), key=lambda e: e.stat().st_mtime_ns)
+    left = sorted(cache.glob(ENTRIES), key=lambda e: e.stat().st_mtime_ns)
     assert len(left) == 2 and sum(e.stat().st_size for e in left) <= limit_mb * 2**20
     newest = meshcache._entry(meshcache.key_for(p, p.read_bytes()))
     assert newest in left
@@ -229,4 +233,25 @@ def test_a_file_that_fails_to_load_is_not_cached(cache, tmp_path):
             meshes.load_mesh(path)
         messages.append(str(e.value))
     assert messages[0] == messages[1] and "broken.obj" in messages[0]
-    assert not cache.exists() or not list(cache.glob("*.npz"))
+    assert not cache.exists() or not list(cache.glob(ENTRIES))
+
+
+@pytest.mark.parametrize("name", sorted(meshes.BUILTIN_MESHES))
+def test_a_built_in_mesh_read_back_is_the_mesh_made(cache, monkeypatch, name):
+    """Built-in meshes are cached too (a render of one then imports no numpy): read back, the
+    same arrays, radius and bounds as made; the cache off, nothing is written."""
+    made = meshes.get_mesh(name)
+    assert len(list(cache.glob(ENTRIES))) == 1
+    again = meshes.get_mesh(name)
+    assert type(again.__dict__["_positions"]).__name__ == "_Packed"  # bytes until read
+    assert (again.vertex_count, again.face_count, again.has_uvs) == \
+        (made.vertex_count, made.face_count, made.has_uvs)
+    assert again.radius() == made.radius() and again.bounds() == made.bounds()
+    assert again.raw("positions") == made.positions.tobytes()
+    assert _same(made, again) and (again.name, again.source) == (name, "built-in")
+    fresh = meshes.BUILTIN_MESHES[name]()
+    assert _same(fresh, again)
+    monkeypatch.setenv(meshcache.LIMIT_ENV, "0")
+    for e in cache.glob(ENTRIES):
+        e.unlink()
+    assert _same(meshes.get_mesh(name), made) and not list(cache.glob(ENTRIES))

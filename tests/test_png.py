@@ -95,3 +95,19 @@ def test_render_writes_its_png_without_importing_pillow(tmp_path):
         im.load()
         assert im.size == (64, 48) and im.text["shaderplay:effect"] == "brick"
         assert np.asarray(im).std() > 0
+
+
+@pytest.mark.parametrize("channels", [1, 2, 3, 4])
+def test_pixels_read_back_bottom_up_are_the_flipped_array(tmp_path, channels):
+    """What ``render`` saves without numpy (rows as OpenGL reads them, bottom first) is the file
+    the flipped array gives, byte for byte."""
+    rng = np.random.default_rng(channels)
+    a = rng.integers(0, 256, size=(7, 5, channels), dtype=np.uint8)
+    gl_rows = a[::-1].tobytes()  # bottom row first
+    px = png.Pixels.bottom_up(5, 7, channels, gl_rows)
+    assert px.shape == a.shape and np.array_equal(np.asarray(px), a)
+    assert png.encode(px, {"k": "v"}) == png.encode(a, {"k": "v"})
+    save_png(px, tmp_path / "p.png")
+    assert np.array_equal(np.asarray(Image.open(tmp_path / "p.png")).reshape(a.shape), a)
+    with pytest.raises(ValueError, match="not a 5x7 image"):
+        png.Pixels(5, 7, channels, gl_rows[1:])

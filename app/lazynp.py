@@ -1,0 +1,37 @@
+"""numpy, imported on first use: ``from shaderplay.lazynp import np``.
+
+``import numpy`` is the largest single cost of a short process on the project's 2-core machines
+(0.10-0.15 s of a warm ``shaderplay render brick`` that takes under 0.4 s without it), and a
+render of a built-in mesh read back from the mesh cache needs no numpy at all: its buffers go
+to the GPU as bytes, its matrices are plain floats, its PNG is encoded from the read-back bytes.
+Modules on that path bind ``np`` to :data:`np`, a stand-in that imports numpy the first time
+any of its attributes is read; then every module's ``np`` that is still the stand-in is bound
+to numpy itself, so later uses cost nothing extra. ``benchmarks/bench_startup.py`` measures the
+process; ``tests/test_startup.py`` checks that such a render leaves numpy unimported.
+"""
+
+from __future__ import annotations
+
+import sys
+from typing import Any
+
+
+class _LazyNumpy:
+    """Stands in for the numpy module until one of its attributes is read."""
+
+    __slots__ = ()
+
+    def __getattr__(self, name: str) -> Any:
+        import numpy
+
+        for mod in list(sys.modules.values()):  # every module that holds the stand-in
+            d = getattr(mod, "__dict__", None)
+            if type(d) is dict and d.get("np") is self:
+                d["np"] = numpy
+        return getattr(numpy, name)
+
+    def __repr__(self) -> str:
+        return "<numpy, imported on first use>"
+
+
+np: Any = _LazyNumpy()
