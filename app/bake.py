@@ -84,8 +84,8 @@ def save_result(path: Path, result: Any) -> None:
             np.savez(f, **arrays)
         os.replace(tmp, path)
     except OSError as e:
-        import logging
-        logging.getLogger("shaderplay").warning("bake cache %s not written: %s", path,
+        from shaderplay import logs
+        logs.get().warning("bake cache %s not written: %s", path,
                                                 e.strerror or e)
 
 

@@ -6,12 +6,11 @@ from __future__ import annotations
 import argparse
 import errno
 import json
-import logging
 import os
 import sys
-import time as _time
 from pathlib import Path
 
+from shaderplay import logs
 from shaderplay.errors import UserError
 from shaderplay.options import (  # noqa: F401
     DEFAULT_EFFECT,
@@ -305,8 +304,9 @@ def main(argv: list[str] | None = None) -> int:
         sys.stdout = _ClosedStdout()
     try:
         args = build_parser(command).parse_args(argv)
-        logging.basicConfig(level=logging.INFO if args.verbose else logging.WARNING,
-                            format="%(levelname)s: %(message)s")
+        logs.configure(args.verbose)
+        if args.command != "render":  # a render imports logging only when something logs
+            logs.get()
         if args.command is None:
             args = build_parser().parse_args(["run", *(argv or sys.argv[1:])])
         command = args.command
@@ -337,12 +337,7 @@ def _dispatch(args) -> int:
     handler = {"list": cmd_list, "render": cmd_render, "info": cmd_info, "run": cmd_run,
                "watch": cmd_watch, "sweep": cmd_sweep,
                "gallery": cmd_gallery}[args.command]
-    t0 = _time.perf_counter()
-    try:
-        return handler(args)
-    finally:
-        logging.getLogger("shaderplay").debug("%s took %.3f s", args.command,
-                                              _time.perf_counter() - t0)
+    return handler(args)
 
 
 class _ClosedStdout:

@@ -110,8 +110,8 @@ class Session:
         if mesh and mesh != effect.default_mesh and not getattr(effect, "draws_mesh", True):
             if (effect.name, mesh) not in self._ignored_meshes:
                 self._ignored_meshes.add((effect.name, mesh))
-                import logging
-                logging.getLogger("shaderplay").warning(
+                from shaderplay import logs
+                logs.get().warning(
                     "effect '%s' draws no mesh: --mesh %s is ignored.", effect.name, mesh)
             return effect.default_mesh
         return mesh or effect.default_mesh
@@ -236,8 +236,8 @@ class Session:
 
 def _check_uvs(rt: Any, mesh: Any) -> None:
     if rt.effect.needs_uvs and not mesh.has_uvs:
-        import logging
-        logging.getLogger("shaderplay").warning(
+        from shaderplay import logs
+        logs.get().warning(
             "effect '%s' maps textures by UV but mesh '%s' has no UVs: it uses its documented "
             "fallback projection instead.", rt.effect.name, mesh.name)
 

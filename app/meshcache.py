@@ -28,7 +28,6 @@ entry is loaded again from the file, an unwritable cache logs once. The folder i
 from __future__ import annotations
 
 import hashlib
-import logging
 import os
 import struct
 from pathlib import Path
@@ -36,8 +35,7 @@ from typing import NamedTuple
 
 from shaderplay import diskcache
 from shaderplay.lazynp import np
-
-log = logging.getLogger("shaderplay")
+from shaderplay.logs import log
 
 #: layout of the entries (bump when the key or the arrays change)
 FORMAT = 2

@@ -427,6 +427,9 @@ def load_mesh(path: Path) -> Mesh:
 
 def _load_with_trimesh(path: Path, data: bytes | None = None) -> Mesh:
     before = interrupt_count()
+    from shaderplay import logs
+
+    logs.get()  # configured before trimesh logs anything
     import trimesh  # lazy: only when a file is loaded (and not found in the mesh cache)
 
     try:

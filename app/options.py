@@ -59,12 +59,13 @@ def check_name_length(path: Path, what: str) -> None:
 def resolve_values(registry, effect: str, params: list[str], preset: str | None) -> dict:
     """Preset values, then --param on top; everything validated against the schema."""
     from shaderplay.params import Schema
-    from shaderplay.presets import find_preset, read_preset
 
     cls = registry.load(effect)
     schema = Schema(cls.params, owner=f"effect '{effect}'")
     values = schema.defaults()
     if preset:
+        from shaderplay.presets import find_preset, read_preset
+
         folder = registry.entry(effect).folder
         values.update(read_preset(find_preset(effect, folder, preset), effect, schema, folder))
     values.update(schema.parse_assignments(params))

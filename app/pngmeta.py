@@ -147,9 +147,9 @@ def request_from_png(path: Path, registry: Any,
                                             if k in schema]))
     gone = [k for k in params if k not in schema]
     if gone:  # an image of an older version of the effect: said, not silently dropped
-        import logging
+        from shaderplay import logs
 
-        logging.getLogger("shaderplay").warning(
+        logs.get().warning(
             "--from %s: %s %s not a parameter of '%s' now (ignored)", path,
             ", ".join(repr(k) for k in gone), "is" if len(gone) == 1 else "are", effect)
     scene = None

@@ -13,7 +13,6 @@ of the same name shadows the built-in one.
 from __future__ import annotations
 
 import json
-import logging
 import os
 import re
 import tempfile
@@ -22,10 +21,10 @@ from pathlib import Path
 from typing import Any
 
 from shaderplay.errors import ParamError, PresetError
+from shaderplay.logs import log
 from shaderplay.params import Schema
 
 SCHEMA_VERSION = 1
-log = logging.getLogger("shaderplay")
 _NAME_RE = re.compile(r"^[A-Za-z0-9][A-Za-z0-9 _.-]{0,63}$")
 
 

@@ -12,7 +12,6 @@
 from __future__ import annotations
 
 import functools
-import logging
 import math
 import struct
 from collections.abc import Callable, Hashable, Mapping, Sequence
@@ -25,6 +24,7 @@ from shaderplay.attributes import AttributeStore, MeshData, mesh_key
 from shaderplay.effect import Effect, Target
 from shaderplay.errors import EffectError
 from shaderplay.lazynp import np
+from shaderplay.logs import log
 from shaderplay.meshes import Mesh
 from shaderplay.params import Schema
 from shaderplay.resources import ResourceCache, Sampler
@@ -56,7 +56,6 @@ if TYPE_CHECKING:  # pragma: no cover
 TextureLike = Union["moderngl.Texture", "moderngl.TextureArray", "moderngl.Texture3D",
                     "moderngl.TextureCube"]
 
-log = logging.getLogger("shaderplay")
 
 _MODES = {"triangles", "adjacency", "points", "lines"}
 #: samples per pixel of the output target unless told otherwise (window, render, tests)

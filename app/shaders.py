@@ -386,15 +386,16 @@ def _cond_shape(lines: list[str]) -> tuple[bool, frozenset[int]]:
 def _resolve_include(name: str, including: Path, line: int, dirs: list[Path],
                      chain: list[Path]) -> Path:
     bases = list(dict.fromkeys([including.parent, *dirs]))
-    where = f"{display_path(including)}:{line}"
     for base in bases:
         try:
             cand = _real(base / name)
             if cand.is_file():
                 return cand
         except (OSError, RuntimeError, ValueError) as e:  # name too long, symlink loop, NUL
+            where = f"{display_path(including)}:{line}"  # only for the message: two resolves
             raise ShaderError(f"{where}: #include \"{name[:80]}{'...' if len(name) > 80 else ''}"
                               f"\" cannot be opened: {_os_reason(e)}.") from None
+    where = f"{display_path(including)}:{line}"
     via = "".join(f" (included from {display_path(c)})" for c in reversed(chain))
     searched = ", ".join(display_path(d) for d in bases)
     raise ShaderError(f"{where}: #include \"{name}\" not found{via}; searched {searched}.")

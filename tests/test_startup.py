@@ -1,8 +1,9 @@
 """A one-PNG ``shaderplay render`` imports no numpy once its mesh is in the mesh cache: numpy's
 import is 0.10-0.15 s of a process that takes under 0.4 s without it on the project's machines
-(``benchmarks/bench_startup.py`` measures the process). What a user relies on: those renders
-draw the very pixels (and write the very metadata) of a process that makes the mesh with numpy,
-and the plain-float matrices the renderer now uses are numpy's."""
+(``benchmarks/bench_startup.py`` measures the process), nor logging while nothing is logged.
+What a user relies on: those renders draw the very pixels (and write the very metadata) of a
+process that makes the mesh with numpy, a warning still reads ``WARNING: ...``, and the
+plain-float matrices the renderer now uses are numpy's."""
 
 from __future__ import annotations
 
@@ -20,7 +21,8 @@ from shaderplay.scene import Camera, Light, Scene, mat_inverse, mat_mul
 
 #: runs the CLI and says on its last line whether numpy was imported
 _PROBE = ("import sys; from shaderplay.cli import main; rc = main(sys.argv[1:]); "
-          "print('numpy imported' if 'numpy' in sys.modules else 'no numpy'); sys.exit(rc)")
+          "print('numpy imported' if 'numpy' in sys.modules else 'no numpy', "
+          "'logging' in sys.modules); sys.exit(rc)")
 
 
 def _render(tmp_path, out: str, *args: str, cache_mb: str | None = None) -> tuple[str, Image.Image]:
@@ -39,13 +41,30 @@ def _render(tmp_path, out: str, *args: str, cache_mb: str | None = None) -> tupl
                                   ("wood", "--param", "ring_count=9")],
                          ids=["brick-sphere", "torus", "cube-backed-off", "spot-file", "wood"])
 def test_a_render_from_the_mesh_cache_imports_no_numpy_and_draws_the_same(tmp_path, args):
+    """Slow on purpose: three render processes each (about 1 s apiece on 2 cores; a mesh file's
+    first and uncached loads import trimesh, 1.3 s), as a user runs them; and with the
+    logging module left unimported too when nothing is logged."""
     made, first = _render(tmp_path, "first.png", *args)  # makes (or parses) the mesh: numpy
     again, second = _render(tmp_path, "again.png", *args)
     off, uncached = _render(tmp_path, "off.png", *args, cache_mb="0")
-    assert (made, again, off) == ("numpy imported", "no numpy", "numpy imported")
+    assert again == "no numpy False"  # nor logging: nothing was logged
+    assert made.startswith("numpy imported") and off.startswith("numpy imported")
     a, b, c = (np.asarray(im) for im in (first, second, uncached))
     assert np.array_equal(a, b) and np.array_equal(a, c) and a.std() > 0
     assert first.text == second.text == uncached.text  # camera, scene, values: the same
+
+
+def test_a_warning_of_a_render_is_still_one_formatted_line(tmp_path):
+    blocker = tmp_path / "xdg"
+    blocker.write_text("a file where the cache folder would go")  # the mesh cache: unwritable
+    env = {**os.environ, "XDG_CACHE_HOME": str(blocker)}
+    r = subprocess.run([sys.executable, "-m", "shaderplay.cli", "render", "brick", "--size",
+                        "16x16", "--msaa", "0", "--out", str(tmp_path / "b.png")],
+                       capture_output=True, text=True, env=env)
+    assert r.returncode == 0 and (tmp_path / "b.png").is_file()
+    lines = r.stderr.splitlines()
+    assert len(lines) == 1 and lines[0].startswith("WARNING: mesh cache ") and \
+        "not written" in lines[0], r.stderr
 
 
 def _numpy_scene_matrices(scene: Scene, size) -> dict[str, np.ndarray]:
