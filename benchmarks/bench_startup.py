@@ -12,7 +12,8 @@ disk cache (a private XDG_CACHE_HOME, filled the same way: the mesh cache and th
 The rows with ``--mesh spot`` draw the shipped mesh file, once read back from the mesh cache and
 once with the cache off (``SHADERPLAY_MESH_CACHE_MB=0``: trimesh loads the file, as before the
 cache). Then where the time of one warm ``render brick`` goes: ``-X importtime`` per top-level
-import, and the rest.
+import, and the rest; and what importing numpy or logging alone costs a process (a render of a
+cached mesh imports neither).
 """
 
 from __future__ import annotations
@@ -100,6 +101,18 @@ def main() -> None:
             med = statistics.median(ts)
             print(f"{name:<44} {med:9.3f} {min(ts):7.3f} {med / base:11.2f}")
     breakdown(cases["shaderplay render brick (512x512)"], warm_dir)
+    imports_alone(args.runs)
+
+
+def imports_alone(runs: int) -> None:
+    """What a few imports cost a process by themselves (best of ``runs`` each, beyond an
+    empty ``python -c pass``): what a render of a cached mesh no longer pays."""
+    cases = {"(nothing)": "pass", "numpy": "import numpy", "logging": "import logging"}
+    best = {name: min(timed([sys.executable, "-c", code]) for _ in range(runs))
+            for name, code in cases.items()}
+    print("\nan import alone (best of the runs, beyond `python -c pass`):")
+    for name in list(cases)[1:]:
+        print(f"  import {name:<38} {best[name] - best['(nothing)']:7.3f} s")
 
 
 def breakdown(cmd: list[str], cache: str) -> None:

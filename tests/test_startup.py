@@ -1,6 +1,6 @@
-"""A one-PNG ``shaderplay render`` imports no numpy once its mesh is in the mesh cache: numpy's
-import is 0.10-0.15 s of a process that takes under 0.4 s without it on the project's machines
-(``benchmarks/bench_startup.py`` measures the process), nor logging while nothing is logged.
+"""A one-PNG ``shaderplay render`` imports no numpy once its mesh is in the mesh cache (numpy's
+import alone is about a third of such a process: ``benchmarks/bench_startup.py`` measures
+both), nor logging while nothing is logged.
 What a user relies on: those renders draw the very pixels (and write the very metadata) of a
 process that makes the mesh with numpy, a warning still reads ``WARNING: ...``, and the
 plain-float matrices the renderer now uses are numpy's."""
