@@ -52,7 +52,7 @@ def touch(path: Path) -> None:
         pass
 
 
-def prune(folder: Path, suffix: str, limit: int) -> None:
+def prune(folder: Path, suffix: str | tuple[str, ...], limit: int) -> None:
     """Drop the least recently used ``*suffix`` entries of ``folder`` until they are within
     ``limit`` bytes, and temporary files an interrupted write left over an hour ago."""
     try:

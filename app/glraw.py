@@ -13,7 +13,7 @@ EGL context of ``shaderplay.headless`` or the window's GLX one). Only GL 4.5 cor
 from __future__ import annotations
 
 import ctypes
-from typing import Any
+from typing import Any, NamedTuple
 
 GL_FRAMEBUFFER = 0x8D40
 GL_COLOR_ATTACHMENT0 = 0x8CE0
@@ -122,6 +122,17 @@ _FORMATS = {1: 0x1903, 2: 0x8227, 3: 0x1907, 4: 0x1908}      # RED, RG, RGB, RGB
 _TYPES = {"uint8": 0x1401, "uint16": 0x1403, "float16": 0x140B, "float32": 0x1406}
 
 
+class Level2D(NamedTuple):
+    """A 2D mip level as bytes (``dtype``: uint8, uint16 or float32), for
+    :func:`upload_mip_levels` without numpy."""
+
+    width: int
+    height: int
+    components: int
+    dtype: str
+    data: bytes
+
+
 def upload_mip_levels(texture: Any, levels: list[Any]) -> None:
     """Define mip levels 1.. of a moderngl texture from arrays (level i of the chain at index
     i - 1), in the texture's own internal format, and make them all of its levels.
@@ -148,6 +159,10 @@ def upload_mip_levels(texture: Any, levels: list[Any]) -> None:
         ifmt = ctypes.c_int(0)
         g.glGetTexLevelParameteriv(face0, 0, 0x1003, ctypes.byref(ifmt))  # INTERNAL_FORMAT
         for level, a in enumerate(levels, start=1):
+            if isinstance(a, Level2D):
+                g.glTexImage2D(target, level, ifmt.value, a.width, a.height, 0,
+                               _FORMATS[a.components], _TYPES[a.dtype], a.data)
+                continue
             fmt, typ = _FORMATS[a.shape[-1]], _TYPES[a.dtype.name]
             if target == _GL_TEXTURE_2D:
                 h, w = a.shape[:2]

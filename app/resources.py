@@ -98,8 +98,9 @@ def _array(data: ArrayData, what: str) -> np.ndarray:
 
 
 def upload_texture(ctx: Any, data: np.ndarray, kind: str, sampler: Sampler,
-                   what: str = "texture") -> Any:
-    """A texture of ``kind`` from an array (see the module docstring for shapes and dtypes)."""
+                   what: str = "texture", levels: list[np.ndarray] | None = None) -> Any:
+    """A texture of ``kind`` from an array (see the module docstring for shapes and dtypes);
+    ``levels``: its :func:`mip_chain`, when the caller made it already."""
     if kind not in KINDS:
         raise EffectError(f"{what}: kind {kind!r} is not one of {', '.join(KINDS)}")
     dt = _DTYPES.get(data.dtype.str)
@@ -131,7 +132,7 @@ def upload_texture(ctx: Any, data: np.ndarray, kind: str, sampler: Sampler,
             raise EffectError(f"{what}: a cube map takes 6 square faces (+X -X +Y -Y +Z -Z); "
                               f"got {n} faces of {w}x{h}")
         tex = ctx.texture_cube((w, h), comps, raw, dtype=dt)
-    built = sampler.mipmaps and _upload_mip_chain(tex, data, kind)
+    built = sampler.mipmaps and _upload_mip_chain(tex, data, kind, levels)
     sampler.apply(tex, axes=3 if kind == "3d" else 2, mipmaps_built=built)
     return tex
 
@@ -171,14 +172,15 @@ def mip_chain(data: np.ndarray, kind: str) -> list[np.ndarray]:
     return out
 
 
-def _upload_mip_chain(tex: Any, data: np.ndarray, kind: str) -> bool:
+def _upload_mip_chain(tex: Any, data: np.ndarray, kind: str,
+                      levels: list[np.ndarray] | None = None) -> bool:
     """The texture's mip levels from the array, on the CPU (True), else False: the GPU builds
     them (no raw GL here). A 1024^2 map's levels take ~3 ms; the GPU's first build in a process
     costs ~90 ms of llvmpipe JIT (its blitter's shader is not disk-cached)."""
     from shaderplay.glraw import GLRawError, upload_mip_levels
 
     try:
-        upload_mip_levels(tex, mip_chain(data, kind))
+        upload_mip_levels(tex, mip_chain(data, kind) if levels is None else levels)
     except (GLRawError, OSError, AttributeError):
         return False
     return True

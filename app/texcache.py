@@ -37,16 +37,14 @@ recently used entries; an array larger than that is not written.
 from __future__ import annotations
 
 import hashlib
-import logging
 import os
 from collections.abc import Callable, Hashable
 from pathlib import Path
 from typing import Any
 
-import numpy as np
 from shaderplay import diskcache
-
-log = logging.getLogger("shaderplay")
+from shaderplay.lazynp import np
+from shaderplay.logs import log
 
 #: format of the entries (bump when the key or the file layout changes)
 FORMAT = 1
@@ -220,7 +218,7 @@ def limit_bytes() -> int:
 def prune(limit: int | None = None) -> None:
     """Drop the least recently used entries until the folder is within ``limit`` bytes (and
     temporary files an interrupted write left over an hour ago)."""
-    diskcache.prune(cache_dir(), ".npy", limit_bytes() if limit is None else limit)
+    diskcache.prune(cache_dir(), (".npy", ".mips"), limit_bytes() if limit is None else limit)
 
 
 def cached_array(owner: str, key: str, kind: str, version: Hashable, mesh_key: str | None,

@@ -11,11 +11,13 @@ here and a mesh's UV (0, 0) samples the picture's bottom-left corner, as every D
 
 from __future__ import annotations
 
+import hashlib
+import struct
 from pathlib import Path
 from typing import Any
 
-import numpy as np
 from shaderplay.errors import UserError
+from shaderplay.lazynp import np
 from shaderplay.paths import ASSETS_DIR
 
 
@@ -73,10 +75,7 @@ def read_data(path: Path) -> np.ndarray:
             raise UserError(f"texture {path}: a .npy texture is (H, W) or (H, W, 1..4) of uint8, "
                             f"uint16, float16 or float32; this one is {a.shape} {a.dtype}.")
         return np.ascontiguousarray(a)
-    try:
-        data = path.read_bytes()
-    except OSError as e:
-        raise UserError(f"texture {path} could not be read as an image: {e}.") from None
+    data = _read_bytes(path)
     entry = _cache_entry(path, data)
     if entry is not None:
         a = _cached(entry)
@@ -90,12 +89,17 @@ def read_data(path: Path) -> np.ndarray:
     return a
 
 
+def _read_bytes(path: Path) -> bytes:
+    try:
+        return path.read_bytes()
+    except OSError as e:
+        raise UserError(f"texture {path} could not be read as an image: {e}.") from None
+
+
 def _cache_entry(path: Path, data: bytes) -> Path | None:
     """Where the decoded texels of an image file holding ``data`` are cached (None: the texture
     cache is off). Keyed by the file's bytes, this module's source and the installed Pillow,
     so an edited image, decoder or Pillow never reads an old entry."""
-    import hashlib
-
     from shaderplay import diskcache, texcache
 
     if texcache.limit_bytes() == 0:
@@ -105,7 +109,7 @@ def _cache_entry(path: Path, data: bytes) -> Path | None:
         h = hashlib.blake2b(f"image format {IMAGE_FORMAT}\n".encode(), digest_size=16)
         h.update(Path(__file__).read_bytes())
         h.update(diskcache.library("PIL", "pillow").encode())
-        h.update(np.__version__.encode())
+        h.update(diskcache.library("numpy", "numpy").encode())  # without importing it
         _decoder_digest = h.hexdigest()
     h = hashlib.blake2b(_decoder_digest.encode(), digest_size=20)
     h.update(path.suffix.lower().encode() + b"\0")
@@ -186,14 +190,103 @@ def load_texture(ctx: Any, name: str, search: list[Path]) -> Any:
     """Upload a texture file at its own precision, with mipmaps and repeat wrapping.
 
     A one-channel texture (16-bit or float height maps) reads as grey: ``.rgb`` all the value.
+    An image file's texels and mip levels are kept in the texture cache as the GPU takes them
+    (:func:`_uploaded`): a later process uploads those bytes without numpy or Pillow.
     """
-    from shaderplay.resources import Sampler, upload_texture
+    from shaderplay.resources import Sampler, mip_chain, upload_texture
 
     path = resolve_texture(name, search)
+    entry = None
+    if path.suffix.lower() != ".npy":
+        entry = _cache_entry(path, _read_bytes(path))
+        tex = _uploaded(ctx, path, entry) if entry is not None else None
+        if tex is not None:
+            return tex
     a = read_data(path)
     check_gl_size(ctx, path, a.shape[1], a.shape[0])
+    levels = mip_chain(a, "2d")
     # no anisotropic filtering: on llvmpipe it multiplies the cost of a gloss frame by ~5
-    tex = upload_texture(ctx, a, "2d", Sampler(mipmaps=True), what=f"texture {path}")
+    tex = upload_texture(ctx, a, "2d", Sampler(mipmaps=True), what=f"texture {path}",
+                         levels=levels)
     if a.shape[2] == 1:
         tex.swizzle = "RRR1"
+    if entry is not None:
+        _save_uploaded(_mips_entry(entry), a, levels)
+    return tex
+
+
+#: an uploaded image's entry: magic, width, height, components, moderngl dtype, blake2b-128 of
+#: the levels that follow (0, 1, ... down to 1x1, each as glTexImage2D takes it)
+_MIPS_MAGIC = b"SPMIPS1\0"
+_MIPS_HEAD = struct.Struct("<8sIII4s16s")
+_TEXEL_BYTES = {"f1": 1, "nu2": 2, "f4": 4}
+_GL_TYPE = {"f1": "uint8", "nu2": "uint16", "f4": "float32"}
+
+
+def _mips_entry(entry: Path) -> Path:
+    return entry.with_suffix(".mips")
+
+
+def _level_sizes(w: int, h: int) -> list[tuple[int, int]]:
+    out = [(w, h)]
+    while out[-1] != (1, 1):
+        out.append((max(1, out[-1][0] // 2), max(1, out[-1][1] // 2)))
+    return out
+
+
+def _save_uploaded(path: Path, a: np.ndarray, levels: list[np.ndarray]) -> None:
+    from shaderplay import diskcache, texcache
+
+    dt = {"uint8": "f1", "uint16": "nu2", "float32": "f4"}.get(a.dtype.name)
+    if dt is None or len(levels) + 1 != len(_level_sizes(a.shape[1], a.shape[0])):
+        return
+    body = b"".join(np.ascontiguousarray(x).tobytes() for x in (a, *levels))
+    if len(body) > texcache.limit_bytes():
+        return
+    head = _MIPS_HEAD.pack(_MIPS_MAGIC, a.shape[1], a.shape[0], a.shape[2], dt.encode(),
+                           hashlib.blake2b(body, digest_size=16).digest())
+    if diskcache.write_atomic(path, lambda f: f.write(head + body)) is None:
+        texcache.prune()
+
+
+def _uploaded(ctx: Any, path: Path, entry: Path) -> Any:
+    """The texture from its uploaded entry (level 0 and every mip level as bytes), or None
+    (missing, unreadable or inconsistent: decoded and uploaded again)."""
+    from shaderplay import diskcache
+    from shaderplay.glraw import GLRawError, Level2D, upload_mip_levels
+    from shaderplay.resources import Sampler
+
+    mips = _mips_entry(entry)
+    try:
+        data = mips.read_bytes()
+    except OSError:
+        return None
+    if len(data) < _MIPS_HEAD.size or not data.startswith(_MIPS_MAGIC):
+        return None
+    _, w, h, comps, dt, digest = _MIPS_HEAD.unpack_from(data)
+    dt = dt.rstrip(b"\0").decode("ascii", "replace")
+    body = memoryview(data)[_MIPS_HEAD.size:]
+    if dt not in _TEXEL_BYTES or not 1 <= comps <= 4 or not 0 < w * h <= MAX_TEXELS:
+        return None
+    sizes = _level_sizes(w, h)
+    nbytes = [lw * lh * comps * _TEXEL_BYTES[dt] for lw, lh in sizes]
+    if len(body) != sum(nbytes) or hashlib.blake2b(body, digest_size=16).digest() != digest:
+        return None
+    check_gl_size(ctx, path, w, h)
+    parts, at = [], 0
+    for n in nbytes:
+        parts.append(bytes(body[at:at + n]))
+        at += n
+    tex = ctx.texture((w, h), comps, parts[0], dtype=dt)
+    levels = [Level2D(lw, lh, comps, _GL_TYPE[dt], b) for (lw, lh), b in zip(sizes[1:], parts[1:],
+                                                                          strict=True)]
+    try:
+        upload_mip_levels(tex, levels)
+        built = True
+    except (GLRawError, OSError, AttributeError):
+        built = False
+    Sampler(mipmaps=True).apply(tex, axes=2, mipmaps_built=built)
+    if comps == 1:
+        tex.swizzle = "RRR1"
+    diskcache.touch(mips)
     return tex

@@ -103,3 +103,49 @@ def test_a_second_gloss_render_does_not_import_pillow(tmp_path):
         assert imported == (i == 0)
         pixels.append(np.asarray(Image.open(out)))
     assert np.array_equal(pixels[0], pixels[1]) and pixels[0].std() > 0
+
+
+@pytest.mark.parametrize("mode,size", [("RGBA", (8, 4)), ("L", (5, 6)), ("I;16", (3, 7))])
+def test_a_texture_uploaded_from_the_cache_has_every_mip_level_of_a_fresh_upload(
+        cache, tmp_path, monkeypatch, mode, size):
+    """The second load uploads the cached bytes (no decode, no numpy mip chain) and the texture
+    is the same at every level; a corrupt entry is uploaded afresh and written again."""
+    from shaderplay.headless import get_context
+
+    ctx = get_context()
+    rng = np.random.default_rng(9)
+    w, h = size
+    path = tmp_path / "map.png"
+    if mode == "I;16":
+        Image.fromarray(rng.integers(0, 65536, (h, w), dtype=np.uint16)).save(path)
+    else:
+        Image.fromarray(rng.integers(0, 256, (h, w, len(mode)), dtype=np.uint8).squeeze(),
+                        mode).save(path)
+
+    from shaderplay.resources import mip_chain
+    from test_mipmaps import gl_level, gl_max_level
+
+    data = textures.read_data(path)
+    shapes = [data, *mip_chain(data, "2d")]
+
+    def levels(tex):
+        assert gl_max_level(tex, "2d") == len(shapes) - 1
+        return [gl_level(tex, "2d", k, like).tobytes() for k, like in enumerate(shapes)]
+
+    fresh = textures.load_texture(ctx, str(path), [])
+    want = levels(fresh)
+    (mips,) = cache.glob("image.*.mips")
+    good = mips.read_bytes()
+    monkeypatch.setattr(textures, "_decode", _no_decode)
+    monkeypatch.setattr(textures, "read_data", _no_decode)
+    again = textures.load_texture(ctx, str(path), [])
+    assert levels(again) == want and again.swizzle == fresh.swizzle
+    assert again.filter == fresh.filter and again.repeat_x and again.repeat_y
+    monkeypatch.undo()
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "xdg"))
+    for bad in (b"", good[:-1], good[:-1] + bytes([good[-1] ^ 1])):
+        mips.write_bytes(bad)
+        assert levels(textures.load_texture(ctx, str(path), [])) == want
+        assert mips.read_bytes() == good  # written again
+    for t in (fresh, again):
+        t.release()

@@ -1,4 +1,5 @@
-"""A one-PNG ``shaderplay render`` imports no numpy once its mesh is in the mesh cache (numpy's
+"""A one-PNG ``shaderplay render`` imports no numpy once its mesh is in the mesh cache and its
+image textures in the texture cache (their texels and mip levels as the GPU takes them; numpy's
 import alone is about a third of such a process: ``benchmarks/bench_startup.py`` measures
 both), nor logging while nothing is logged.
 What a user relies on: those renders draw the very pixels (and write the very metadata) of a
@@ -18,6 +19,7 @@ from shaderplay.errors import UserError
 from shaderplay.meshcache import LIMIT_ENV
 from shaderplay.renderer import scene_matrices
 from shaderplay.scene import Camera, Light, Scene, mat_inverse, mat_mul
+from shaderplay.texcache import LIMIT_ENV as TEXTURE_LIMIT_ENV
 
 #: runs the CLI and says on its last line whether numpy was imported
 _PROBE = ("import sys; from shaderplay.cli import main; rc = main(sys.argv[1:]); "
@@ -27,9 +29,10 @@ _PROBE = ("import sys; from shaderplay.cli import main; rc = main(sys.argv[1:]);
 
 def _render(tmp_path, out: str, *args: str, cache_mb: str | None = None) -> tuple[str, Image.Image]:
     env = {**os.environ, "XDG_CACHE_HOME": str(tmp_path / "xdg")}
-    env.pop(LIMIT_ENV, None)
-    if cache_mb is not None:
-        env[LIMIT_ENV] = cache_mb
+    for name in (LIMIT_ENV, TEXTURE_LIMIT_ENV):  # the mesh cache and the texture cache
+        env.pop(name, None)
+        if cache_mb is not None:
+            env[name] = cache_mb
     r = subprocess.run([sys.executable, "-c", _PROBE, "render", *args, "--size", "64x48",
                         "--out", str(tmp_path / out)], capture_output=True, text=True, env=env)
     assert r.returncode == 0, r.stderr
@@ -38,13 +41,14 @@ def _render(tmp_path, out: str, *args: str, cache_mb: str | None = None) -> tupl
 
 @pytest.mark.parametrize("args", [("brick",), ("brick", "--mesh", "torus"),
                                   ("brick", "--mesh", "cube"), ("brick", "--mesh", "spot"),
-                                  ("wood", "--param", "ring_count=9")],
-                         ids=["brick-sphere", "torus", "cube-backed-off", "spot-file", "wood"])
+                                  ("wood", "--param", "ring_count=9"), ("gloss",)],
+                         ids=["brick-sphere", "torus", "cube-backed-off", "spot-file", "wood",
+                              "gloss-image-texture"])
 def test_a_render_from_the_mesh_cache_imports_no_numpy_and_draws_the_same(tmp_path, args):
     """Slow on purpose: three render processes each (about 1 s apiece on 2 cores; a mesh file's
     first and uncached loads import trimesh, 1.3 s), as a user runs them; and with the
     logging module left unimported too when nothing is logged."""
-    made, first = _render(tmp_path, "first.png", *args)  # makes (or parses) the mesh: numpy
+    made, first = _render(tmp_path, "first.png", *args)  # makes the mesh (and mips): numpy
     again, second = _render(tmp_path, "again.png", *args)
     off, uncached = _render(tmp_path, "off.png", *args, cache_mb="0")
     assert again == "no numpy False"  # nor logging: nothing was logged
