@@ -1,7 +1,7 @@
 """The ``shaderplay`` logger, with :mod:`logging` imported only when a message is logged.
 
 ``import logging`` (threading, traceback, string templates) costs a one-PNG ``render`` that
-logs nothing 0.016 s (``benchmarks/bench_startup.py`` prints it). Modules on that path bind ``log`` to
+logs nothing 0.009-0.016 s (``benchmarks/bench_startup.py`` prints it). Modules on that path bind ``log`` to
 :data:`log`, which imports logging, applies the command line's configuration
 (:func:`configure`) and rebinds every module's ``log`` to the real logger the first time a
 method of it is called. Code that calls :func:`get` gets the real logger at once.
