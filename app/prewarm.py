@@ -245,15 +245,19 @@ class _Helper:
             rt.release()
 
     def job(self, job: dict[str, Any]) -> None:
-        args = (job["name"], Path(job["folder"]), job.get("class_name"),
-                job.get("values") or {}, float(job.get("time", 0.0)), job.get("mesh"))
+        """Render the job's values once (or each of its ``passes``: the values that drew each
+        stale variant of the window) per sample count of ``msaa_passes``."""
+        name, folder, cls = job["name"], Path(job["folder"]), job.get("class_name")
+        time_s, mesh = float(job.get("time", 0.0)), job.get("mesh")
+        passes = job.get("passes") or [job.get("values") or {}]
         # the samples per pixel the window will draw with (render scale auto: a coarse frame
         # has none): each its own shader variants on llvmpipe; default, the helper's own
         msaa = self.renderer.msaa
         try:
             for samples in job.get("msaa_passes") or (msaa,):
                 self.renderer.msaa = int(samples)
-                self.render(*args)
+                for values in passes:
+                    self.render(name, folder, cls, values, time_s, mesh)
         finally:
             self.renderer.msaa = msaa
 

@@ -485,6 +485,9 @@ class LiveEffect:
         self._warming: tuple[set[Path], float | None, Any] | None = None
         self.last_warm: tuple[str, float] | None = None  # (outcome, ms) of the last helper
         self._spare_due = False
+        #: the helper's job compiling the stale variants after a reload (see _build_stale)
+        self._variants_job: Any = None
+        self._variants_asked = False
 
         #: effect.py has never loaded: a placeholder runs (see start_broken)
         self.placeholder = False
@@ -568,6 +571,7 @@ class LiveEffect:
             # update() is not called while off: a helper job left running would keep the
             # window "compiling" (20 Hz, and flat out once the job ends); its files wait
             self._deferred |= self._cancel_warming()
+            self._cancel_variants()
 
     def _python_files(self) -> list[Path]:
         """effect.py and the plugin's other modules beside it (a plugin folder is a package)."""
@@ -617,10 +621,44 @@ class LiveEffect:
         else:
             ev = self._apply(changed, detected)
         if ev is None and self.runtime.pending and self._warming is None:
-            # the new frame is on screen: one stale variant a frame (lazily built otherwise)
-            self.runtime.build_pending(limit=1)
+            self._build_stale()
         self._track_files()
         return ev
+
+    def _build_stale(self) -> None:
+        """The new frame is on screen: the other variants built before (stale now) are rebuilt,
+        one a frame (a variant never built stays lazy). With the helper, it first renders the
+        values that last drew each of them, so the window's builds are disk-cache hits instead
+        of frames spent compiling cold (a visited noise type, brick's noisy variant: a first
+        frame each, as ``benchmarks/bench_shader_jit.py`` prints)."""
+        if self.prewarm is not None and not self._variants_asked:
+            self._variants_asked = True
+            stale = [p for p in self.runtime.stale() if p in self.runtime.drawn_with]
+            if stale and getattr(self.effect, "reload_helper", True):
+                from shaderplay.presets import plain_values
+
+                passes, seen = [], set()
+                for p in stale:
+                    v = plain_values(self.runtime.schema, self.runtime.drawn_with[p])
+                    key = repr(sorted(v.items()))
+                    if key not in seen:
+                        seen.add(key)
+                        passes.append(v)
+                self._variants_job = self.prewarm.submit({**self._warm_job(), "passes": passes})
+                if self._variants_job is not None:
+                    return
+        if self._variants_job is not None:
+            if not self._variants_job.done():
+                return  # the helper is compiling them
+            self._variants_job = None
+            self._spare_due = True  # the next save's helper starts now, not beside this job
+        self.runtime.build_pending(limit=1)
+
+    def _cancel_variants(self) -> None:
+        """A new version: its stale variants are asked for afresh after its frame."""
+        if self._variants_job is not None:
+            self._variants_job.cancel()
+        self._variants_job, self._variants_asked = None, False
 
     def _builds_seen_now(self) -> tuple[int, int]:
         return self.runtime.build_count, len(self.runtime.composed)
@@ -703,6 +741,7 @@ class LiveEffect:
 
     def _start_warm(self, changed: set[Path], first: float | None,
                     detected: float | None) -> ReloadEvent | None:
+        self._cancel_variants()  # the last version's variants: the new save comes first
         first = first if first is not None else detected
         job = None
         if self._needs_compile(changed) and self.ever_rendered and \
@@ -744,6 +783,7 @@ class LiveEffect:
     def reload(self, changed: set[Path] | None, detected: float | None = None) -> ReloadEvent:
         """Rebuild the programs using ``changed`` files (all, and effect.py, for None)."""
         t0 = time.perf_counter()
+        self._cancel_variants()
         notes: list[str] = []
         from shaderplay.shaders import forget_paths
 
@@ -887,6 +927,7 @@ class LiveEffect:
     def close(self) -> None:
         """Stop watching and release every GL object this effect holds."""
         self._cancel_warming()
+        self._cancel_variants()
         if self.watcher is not None:
             self.watcher.close()
             self.watcher = None

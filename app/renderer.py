@@ -185,6 +185,9 @@ class EffectRuntime:
         #: programs looked up in the frame being drawn / the last frame that drew any
         self._drawn: set[str] = set()
         self._drawn_last: set[str] = set()
+        #: the values of a frame that drew each program (set when a run of frames drawing it
+        #: begins): what the reload helper renders to compile a stale variant ahead
+        self.drawn_with: dict[str, dict[str, Any]] = {}
         #: +1 whenever a program (and so maybe its file list) changed: watchers re-read files
         self.build_count = 0
         self.programs: dict[str, Any] = _Programs(self)
@@ -306,11 +309,15 @@ class EffectRuntime:
         self._sources[pname] = files
         return files
 
+    def stale(self) -> list[str]:
+        """Programs built before whose files changed since (rebuilt by :meth:`build_pending`)."""
+        return [p for p in self.effect.programs if p in self._pending and
+                (p in self.programs or p in self.errors)]
+
     def build_pending(self, limit: int | None = None) -> int:
         """Rebuild stale programs (built before, files changed since), at most ``limit``; call
         after the new frame is on screen. Programs never used stay lazy. Returns how many."""
-        stale = [p for p in self.effect.programs if p in self._pending and
-                 (p in self.programs or p in self.errors)]
+        stale = self.stale()
         self._compile(stale[:limit])
         return len(stale[:limit])
 
@@ -612,15 +619,18 @@ class Frame:
                 ) -> moderngl.Program | moderngl.ComputeShader:
         """The effect's program ``name`` with standard, parameter and given uniforms set, the
         parameter textures and ``textures`` bound to units, ``buffers`` bound to their blocks."""
+        rt = self.runtime
         try:
-            prog = self.runtime.programs[name]
+            prog = rt.programs[name]
         except KeyError:
-            err = self.runtime.errors.get(name)
+            err = rt.errors.get(name)
             if err:
                 raise ShaderError(str(err)) from None
             raise EffectError(f"effect {self.effect.name!r} has no program {name!r} (its "
                               f"programs: {', '.join(sorted(self.effect.programs)) or 'none'})"
                               ) from None
+        if name not in rt._drawn_last or name not in rt.drawn_with:  # values that draw it
+            rt.drawn_with[name] = dict(self.values)
         # prog.get, not `name in prog`: moderngl's Program has no __contains__, so `in` walks
         # every member for each of the ~30 names a draw offers (~500 steps a frame)
         member = prog.get

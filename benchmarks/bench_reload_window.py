@@ -15,6 +15,14 @@ of frames between saves (a user typing). Two modes in the same run, interleaved 
 ``--render-scale auto`` (or 1/2 ...) runs both modes with the window's render scale (default 1:
 every pixel).
 
+``--visit NAME=VALUE`` (e.g. ``noise_type=value``): before the edits, the effects that have that
+parameter draw a few frames with it (another program variant, built then) and go back to their
+default: every save then leaves that variant stale, and the frames are measured until the window
+has rebuilt it too; then **switch** = the longest of 3 frames after picking that value again
+(its first draw since the save). A third mode runs then, **helper, stale cold**: the helper as
+before this change, the stale variant compiled on the window's thread the frame after the new
+one shows.
+
 Per edit: **latency** = file replaced -> the end of the first frame showing the new program;
 **longest** = the longest frame from the save to 3 frames after the new program shows (what a
 user sees as a freeze); **idle** = the median frame while nothing changes (a still effect is
@@ -43,7 +51,8 @@ import bench_reload as br  # noqa: E402  (pick_file, edited, save_atomic)
 
 
 def run_effect(name: str, src: Path, base: Path, helper: bool, edits: int, think: float,
-               render_scale: int | str = 1) -> dict:
+               render_scale: int | str = 1, visit: tuple[str, str] | None = None,
+               stale_cold: bool = False) -> dict:
     from moderngl_window.context.headless import Window
     from shaderplay.window import AppOptions, ShaderplayApp
 
@@ -68,9 +77,23 @@ def run_effect(name: str, src: Path, base: Path, helper: bool, edits: int, think
 
     for _ in range(10):
         frame()
+    if stale_cold:  # the tree before: a stale variant built on this thread right away
+        live = app.live
+        live._build_stale = lambda: live.runtime.build_pending(limit=1)
+    visited = None
+    if visit is not None and visit[0] in app.live.runtime.schema:
+        visited = app.live.runtime.schema.parse_assignments([f"{visit[0]}={visit[1]}"])
+        default = {visit[0]: app.state.values[visit[0]]}
+
+        def switch(values: dict) -> float:
+            app.state.values.update(values)
+            return max(frame() for _ in range(3))
+
+        switch(visited)
+        switch(default)
     pname, path = br.pick_file(app.live.runtime, fx / fname)
     good = path.read_text()
-    lat, longest, idle = [], [], []
+    lat, longest, idle, switches = [], [], [], []
     try:
         for i in range(edits + 1):
             t_end = time.perf_counter() + think
@@ -87,6 +110,14 @@ def run_effect(name: str, src: Path, base: Path, helper: bool, edits: int, think
                 raise RuntimeError(f"{name}: no reload ({ev and [str(e) for e in ev.errors]})")
             for _ in range(3):
                 worst = max(worst, frame())
+            deadline = time.perf_counter() + 20
+            while app.live.runtime.stale() and time.perf_counter() < deadline:
+                worst = max(worst, frame())  # a visited variant: until it is rebuilt too
+            if visited is not None:  # then the user picks the visited variant, and back
+                sw = switch(visited)
+                switch(default)
+                if i:
+                    switches.append(sw)
             if i:  # the first edit pays one-time costs (the first helper's start)
                 lat.append((t_shown - t_save) * 1e3)
                 longest.append(worst)
@@ -100,7 +131,8 @@ def run_effect(name: str, src: Path, base: Path, helper: bool, edits: int, think
         path.write_text(good)
         app.shutdown()
         wnd.destroy()
-    return {"lat": lat, "longest": longest, "idle": statistics.median(idle), "draw": draw}
+    return {"lat": lat, "longest": longest, "idle": statistics.median(idle), "draw": draw,
+            "switch": statistics.median(switches) if switches else None}
 
 
 def main() -> int:
@@ -109,7 +141,10 @@ def main() -> int:
     ap.add_argument("--think", type=float, default=1.5)
     ap.add_argument("--effects", default="", help="comma-separated (default: every built-in)")
     ap.add_argument("--render-scale", default="1", help="the window's render scale (default 1)")
+    ap.add_argument("--visit", default=None, metavar="NAME=VALUE",
+                    help="draw another variant first (see above); adds the 'stale cold' mode")
     a = ap.parse_args()
+    visit = tuple(a.visit.split("=", 1)) if a.visit else None
     from shaderplay.render_scale import parse_render_scale
 
     scale = parse_render_scale(a.render_scale)
@@ -132,8 +167,10 @@ def main() -> int:
     for name in names:
         folder = reg.entry(name).folder
         try:
-            h = run_effect(name, folder, base, True, a.edits, a.think, scale)
-            s = run_effect(name, folder, base, False, a.edits, a.think, scale)
+            h = run_effect(name, folder, base, True, a.edits, a.think, scale, visit)
+            s = run_effect(name, folder, base, False, a.edits, a.think, scale, visit)
+            c = run_effect(name, folder, base, True, a.edits, a.think, scale, visit,
+                           stale_cold=True) if visit else None
         except Exception as e:  # one effect's problem must not hide the others' rows
             print(f"{name:<13} failed: {e}")
             continue
@@ -142,7 +179,11 @@ def main() -> int:
         d = h["draw"]
         print(f"{name:<13} {anim:>4} {d:5.0f}   {med(h['lat']):15.0f} {med(h['longest']):8.0f} "
               f"{med(h['longest']) - d:6.0f} {h['idle']:5.1f}   {med(s['lat']):13.0f} "
-              f"{med(s['longest']):8.0f} {med(s['longest']) - d:6.0f}", flush=True)
+              f"{med(s['longest']):8.0f} {med(s['longest']) - d:6.0f}"
+              + (f"   switch to the visited variant: {h['switch']:.0f} (helper) "
+                 f"{s['switch']:.0f} (sync); stale cold: latency {med(c['lat']):.0f} longest "
+                 f"{med(c['longest']):.0f} switch {c['switch']:.0f}"
+                 if c and h["switch"] is not None else ""), flush=True)
         rows.append((h, s))
     if rows:
         med = statistics.median

@@ -265,3 +265,60 @@ def test_with_auto_scale_the_helper_renders_the_samples_the_window_will_draw(app
     helper.job(job)
     helper.job({**job, "msaa_passes": [0, 4]})
     assert seen == [4, 0, 4] and helper.renderer.msaa == 4
+
+
+def test_a_stale_variant_is_compiled_by_the_helper_before_the_window_builds_it(tmp_path):
+    """Two variants of one shader (a define), both drawn before a save: the one on screen goes
+    through the helper as usual; then the helper renders the values that drew the other one,
+    and only once it has exited does the window rebuild that one (a disk-cache hit, not a frame
+    spent compiling). Switching to it afterwards shows the saved edit."""
+    shutil.copytree(FIXTURE, tmp_path / "twovariants")
+    eff = tmp_path / "twovariants" / "effect.py"
+    text = eff.read_text().replace("class Brick(", "class TwoVariants(")
+    text = text.replace('''    programs = {"main": Program("brick.vert", "brick.frag")}''', '''    programs = {"main": Program("brick.vert", "brick.frag", defines={"VARIANT": 0}),
+                "alt": Program("brick.vert", "brick.frag", defines={"VARIANT": 1})}
+
+    def render(self, frame) -> None:
+        frame.clear()
+        frame.draw_mesh("alt" if frame.values["alt"] else "main")''')
+    text = text.replace('''        Bool("antialias", True,''', '''        Bool("alt", False),
+        Bool("antialias", True,''')
+    eff.write_text(text)
+    shutil.rmtree(tmp_path / "twovariants" / "presets", ignore_errors=True)
+    a, wnd = headless_app(tmp_path, SIZE, effect="twovariants", watch=True, reload_helper=True,
+                          msaa=0)
+    try:
+        jobs = []
+        submit = a.prewarmer.submit
+
+        def recorded(job):
+            jobs.append(job)
+            return submit(job)
+
+        a.prewarmer.submit = recorded
+        frames(a, 2)
+        a.state.values["alt"] = True
+        frames(a, 2)
+        a.state.values["alt"] = False
+        frames(a, 2)
+        rt = a.live.runtime
+        assert {"main", "alt"} <= set(rt.programs) and rt.drawn_with["alt"]["alt"] is True
+        src = tmp_path / "twovariants" / "brick.frag"
+        save(src, with_colour(src.read_text(), "1.0, 0.0, 1.0"))
+        run_until(a, lambda: np.array_equal(centre(a), MAGENTA), what="the edit to show")
+        assert len(jobs) == 1 and not jobs[0].get("passes")  # the variant on screen first
+        run_until(a, lambda: a.live._variants_job is not None or "alt" not in rt.pending,
+                  what="the stale variant's job")
+        assert len(jobs) == 2 and [p["alt"] for p in jobs[1]["passes"]] == [True]
+        while a.live._variants_job is not None and not a.live._variants_job.done():
+            assert "alt" in rt.pending  # not built on the window's thread meanwhile
+            frames(a)
+            time.sleep(0.005)
+        run_until(a, lambda: "alt" not in rt.pending, what="the window to rebuild it")
+        assert a.live._variants_job is None
+        a.state.values["alt"] = True
+        frames(a, 2)
+        assert np.array_equal(centre(a), MAGENTA)
+    finally:
+        a.shutdown()
+        wnd.destroy()
