@@ -222,6 +222,9 @@ def cmd_render(args) -> int:
         print(f"warning: {prob}", file=sys.stderr)
     for note in reg.notes:
         print(f"note: {note}", file=sys.stderr)
+    entry = reg.entries.get(effect)
+    if entry is None or entry.origin != "built-in":
+        logs.get()  # a plugin may log through logging itself: configured before it runs
     if source is not None:
         base, _ = request_from_png(args.from_png, reg, source)
         values = dict(base.values)

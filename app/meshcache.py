@@ -40,11 +40,20 @@ from shaderplay.logs import log
 #: layout of the entries (bump when the key or the arrays change)
 FORMAT = 2
 SUFFIX = ".mesh"
-#: an entry: magic, vertex count, face count, flags (1: UVs), bounding radius, bounding box
-#: (low corner, high corner), blake2b-128 of the arrays that follow (positions, normals, faces,
-#: UVs)
+#: an entry: a header (magic, vertex count, face count, flags (1: UVs), bounding radius,
+#: bounding box: low corner, high corner), blake2b-128 of the header and the arrays, the arrays
+#: (positions, normals, faces, UVs)
 _MAGIC = b"SPMESH2\0"
-_HEAD = struct.Struct("<8sIIId6d16s")
+_HEAD = struct.Struct("<8sIIId6d")
+_DIGEST = 16
+#: FORMAT 1's entries (numpy .npz files): pruned with the new ones, never read
+_OLD_SUFFIX = ".npz"
+
+
+def _digest(head: bytes, body: bytes | memoryview) -> bytes:
+    h = hashlib.blake2b(head, digest_size=_DIGEST)
+    h.update(body)
+    return h.digest()
 DEFAULT_LIMIT_MB = 256
 LIMIT_ENV = "SHADERPLAY_MESH_CACHE_MB"
 #: formats that are a single file (what the key can describe)
@@ -147,14 +156,15 @@ def load(key: str) -> Entry | None:
         data = path.read_bytes()
     except OSError:
         return None
-    if len(data) < _HEAD.size or not data.startswith(_MAGIC):
+    if len(data) < _HEAD.size + _DIGEST or not data.startswith(_MAGIC):
         return None
-    _, n, m, flags, radius, *box, digest = _HEAD.unpack_from(data)
-    body = memoryview(data)[_HEAD.size:]
+    _, n, m, flags, radius, *box = _HEAD.unpack_from(data)
+    view = memoryview(data)
+    digest, body = view[_HEAD.size:_HEAD.size + _DIGEST], view[_HEAD.size + _DIGEST:]
     has_uvs = bool(flags & 1)
     sizes = (12 * n, 12 * n, 12 * m, 8 * n if has_uvs else 0)
     if n <= 0 or m <= 0 or len(body) != sum(sizes) or \
-            hashlib.blake2b(body, digest_size=16).digest() != digest:
+            _digest(view[:_HEAD.size], body) != digest:
         return None  # truncated, overwritten or written by something else
     parts, at = [], 0
     for size in sizes:
@@ -167,8 +177,10 @@ def load(key: str) -> Entry | None:
 
 def save(key: str, positions: np.ndarray, normals: np.ndarray, faces: np.ndarray,
          uvs: np.ndarray | None, radius: float,
-         bounds: tuple[tuple[float, float, float], tuple[float, float, float]]) -> None:
-    """Write the entry atomically; an unwritable cache logs once and is otherwise ignored.
+         bounds: tuple[tuple[float, float, float], tuple[float, float, float]],
+         quiet: bool = False) -> None:
+    """Write the entry atomically; an unwritable cache logs once (``quiet``: not at all, for a
+    built-in mesh, made again in no time) and is otherwise ignored.
     The arrays must fit together (as :func:`shaderplay.meshes.Mesh` holds them): faces index
     the vertices, normals and UVs have a row a vertex."""
     global _warned_unwritable
@@ -185,13 +197,12 @@ def save(key: str, positions: np.ndarray, normals: np.ndarray, faces: np.ndarray
     if len(body) > limit:
         return
     head = _HEAD.pack(_MAGIC, n, m, 1 if uvs is not None else 0, float(radius),
-                      *map(float, (*bounds[0], *bounds[1])),
-                      hashlib.blake2b(body, digest_size=16).digest())
+                      *map(float, (*bounds[0], *bounds[1])))
     path = _entry(key)
-    err = diskcache.write_atomic(path, lambda fh: fh.write(head + body))
+    err = diskcache.write_atomic(path, lambda fh: fh.write(head + _digest(head, body) + body))
     if err is not None:
-        if not _warned_unwritable:
+        if not _warned_unwritable and not quiet:
             _warned_unwritable = True
             log.warning("mesh cache %s not written: %s", path.parent, err.strerror or err)
         return
-    diskcache.prune(cache_dir(), SUFFIX, limit)
+    diskcache.prune(cache_dir(), (SUFFIX, _OLD_SUFFIX), limit)

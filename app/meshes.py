@@ -76,9 +76,15 @@ class Mesh:
     def from_entry(cls, name: str, e: meshcache.Entry, source: str = "built-in") -> Mesh:
         """A mesh of a mesh-cache entry, its arrays kept as bytes until read."""
         uvs = _Packed(e.uvs, "<f4", 2) if e.uvs is not None else None
-        return cls(name, _Packed(e.positions, "<f4", 3), _Packed(e.normals, "<f4", 3),
-                   _Packed(e.indices, "<u4", 3), uvs, source,
-                   {"radius": e.radius, "bounds": e.bounds})
+        positions = _Packed(e.positions, "<f4", 3)
+        return cls(name, positions, _Packed(e.normals, "<f4", 3), _Packed(e.indices, "<u4", 3),
+                   uvs, source, {"radius": e.radius, "bounds": e.bounds, "_of": positions})
+
+    @property
+    def packed(self) -> bool:
+        """Whether the positions are still the mesh cache's bytes (nothing has read or replaced
+        them): the radius and bounds that came with the entry are theirs."""
+        return type(self.__dict__["_positions"]) is _Packed
 
     def raw(self, name: str) -> bytes | None:
         """The bytes of array ``name`` as the GPU takes them (float32; faces uint32), without
@@ -105,11 +111,24 @@ class Mesh:
         return self._rows("faces")
 
     def radius(self) -> float:
-        """Bounding-sphere radius around the origin (for framing the camera); computed once."""
-        r = self._cache.get("radius")
-        if r is None:
-            r = self._cache["radius"] = _radius(self.positions)
-        return r
+        """Bounding-sphere radius around the origin (for framing the camera); computed once for
+        the positions array (again when it is replaced)."""
+        return self._derived("radius", lambda: _radius(self.positions))
+
+    def _derived(self, key: str, make: Any) -> Any:
+        c = self._cache
+        if c.get("_of") is not self.__dict__["_positions"]:  # made of other positions
+            c.pop("radius", None)
+            c.pop("bounds", None)
+        v = c.get(key)
+        if v is None:
+            v = make()  # reading the positions may turn the cache's bytes into an array
+            if c.get("_of") is not self.__dict__["_positions"]:
+                c.pop("radius", None)
+                c.pop("bounds", None)
+                c["_of"] = self.__dict__["_positions"]
+            c[key] = v
+        return v
 
     def position_triples(self) -> Any:
         """The positions as (x, y, z) tuples of floats (without numpy for a mesh read from the
@@ -121,13 +140,12 @@ class Mesh:
         return zip(a[0::3], a[1::3], a[2::3], strict=True)
 
     def bounds(self) -> tuple[tuple[float, float, float], tuple[float, float, float]]:
-        """The bounding box's low and high corners; computed once."""
-        b = self._cache.get("bounds")
-        if b is None:
+        """The bounding box's low and high corners; computed once for the positions array."""
+        def make() -> tuple[tuple[float, ...], tuple[float, ...]]:
             p = self.positions
-            b = self._cache["bounds"] = (tuple(float(x) for x in p.min(0)),
-                                         tuple(float(x) for x in p.max(0)))
-        return b
+            return (tuple(float(x) for x in p.min(0)), tuple(float(x) for x in p.max(0)))
+
+        return self._derived("bounds", make)
 
     def adjacency(self) -> np.ndarray:
         """GL_TRIANGLES_ADJACENCY indices (M, 6), built once per mesh and cached."""
@@ -374,7 +392,7 @@ def builtin_mesh(name: str) -> Mesh:
     mesh = BUILTIN_MESHES[name]()
     if key is not None:
         meshcache.save(key, mesh.positions, mesh.normals, mesh.faces, mesh.uvs, mesh.radius(),
-                       mesh.bounds())
+                       mesh.bounds(), quiet=True)
     return mesh
 
 

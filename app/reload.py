@@ -620,8 +620,9 @@ class LiveEffect:
             ev = self._warm_then_apply(changed, detected)
         else:
             ev = self._apply(changed, detected)
-        if ev is None and self.runtime.pending and self._warming is None:
-            self._build_stale()
+        if ev is None and self._warming is None and \
+                (self.runtime.pending or self._variants_job is not None):
+            self._build_stale()  # (a job is waited for even if the user drew its variants)
         self._track_files()
         return ev
 

@@ -142,18 +142,27 @@ class Camera:
         would not fit in view from there (a loaded model's corners reach past radius 1)."""
         yaw, pitch, dist = getattr(effect, "default_camera", (30.0, 20.0, 3.2))
         cam = cls(yaw=yaw, pitch=pitch, distance=dist)
-        if mesh is not None and getattr(effect, "draws_mesh", True):
-            # the mesh's bounding sphere in view from ``dist``: so is every point (no need to
-            # read the positions; the same distance fit_distance gives then)
-            t = math.tan(math.radians(cam.fov) / 2) / 1.05
-            if mesh.radius() > dist * t / math.sqrt(1 + t * t) * (1 - 1e-9) and \
-                    cam.fit_distance_rows(_corners(*mesh.bounds())) > dist * (1 - 1e-9):
-                # nor its bounding box's corners (the farthest points fit_distance can find)
-                if "numpy" in sys.modules or mesh.vertex_count > _PLAIN_FIT_VERTICES:
-                    fit = cam.fit_distance(mesh.positions)
-                else:  # a few ms in plain Python (for spot) instead of numpy's import
-                    fit = cam.fit_distance_rows(mesh.position_triples())
-                cam.distance = max(dist, fit)
+        if mesh is None or not getattr(effect, "draws_mesh", True):
+            return cam
+        if type(cam) is not Camera or not getattr(mesh, "packed", False):
+            # a camera subclass, or positions something has read (and may have changed): the
+            # fit over every point, as always
+            cam.distance = max(dist, cam.fit_distance(mesh.positions))
+            return cam
+        # a mesh as the cache gave it: its bounding sphere (around the origin, so within
+        # radius + |target| of the target) in view from ``dist``, or else its bounding box's
+        # corners (the farthest points fit_distance can find): every point is, and
+        # fit_distance would give ``dist``; no need to read the positions
+        t = math.tan(math.radians(cam.fov) / 2) / 1.05
+        reach = mesh.radius() + math.hypot(*map(float, cam.target))
+        if reach <= dist * t / math.sqrt(1 + t * t) * (1 - 1e-9) or \
+                cam.fit_distance_rows(_corners(*mesh.bounds())) <= dist * (1 - 1e-9):
+            return cam
+        if "numpy" in sys.modules or mesh.vertex_count > _PLAIN_FIT_VERTICES:
+            fit = cam.fit_distance(mesh.positions)
+        else:  # a few ms in plain Python (for spot) instead of numpy's import
+            fit = cam.fit_distance_rows(mesh.position_triples())
+        cam.distance = max(dist, fit)
         return cam
 
     def fit_distance(self, positions: np.ndarray, margin: float = 1.05) -> float:
@@ -190,8 +199,10 @@ class Camera:
         return np.array(self.eye_tuple())
 
     def view_rows(self) -> Rows:
-        """:meth:`view` as plain floats."""
-        return look_at_rows(self.eye_tuple(), self.target)
+        """:meth:`view` as plain floats (from :meth:`eye` when a subclass has its own)."""
+        eye = self.eye_tuple() if type(self).eye is Camera.eye else \
+            tuple(float(x) for x in self.eye())
+        return look_at_rows(eye, self.target)
 
     def view(self) -> np.ndarray:
         return np.array(self.view_rows())

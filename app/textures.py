@@ -98,8 +98,9 @@ def _read_bytes(path: Path) -> bytes:
 
 def _cache_entry(path: Path, data: bytes) -> Path | None:
     """Where the decoded texels of an image file holding ``data`` are cached (None: the texture
-    cache is off). Keyed by the file's bytes, this module's source and the installed Pillow,
-    so an edited image, decoder or Pillow never reads an old entry."""
+    cache is off). Keyed by the file's bytes, the sources of this module, of the mip chain
+    (resources.py) and of the upload (glraw.py), and the installed Pillow and numpy, so an
+    edited image, decoder, filter or library never reads an old entry (nor its ``.mips``)."""
     from shaderplay import diskcache, texcache
 
     if texcache.limit_bytes() == 0:
@@ -107,7 +108,9 @@ def _cache_entry(path: Path, data: bytes) -> Path | None:
     global _decoder_digest
     if _decoder_digest is None:
         h = hashlib.blake2b(f"image format {IMAGE_FORMAT}\n".encode(), digest_size=16)
-        h.update(Path(__file__).read_bytes())
+        here = Path(__file__).resolve().parent
+        for name in ("textures.py", "resources.py", "glraw.py"):  # decoder, mip chain, upload
+            h.update((here / name).read_bytes())
         h.update(diskcache.library("PIL", "pillow").encode())
         h.update(diskcache.library("numpy", "numpy").encode())  # without importing it
         _decoder_digest = h.hexdigest()
@@ -215,12 +218,20 @@ def load_texture(ctx: Any, name: str, search: list[Path]) -> Any:
     return tex
 
 
-#: an uploaded image's entry: magic, width, height, components, moderngl dtype, blake2b-128 of
-#: the levels that follow (0, 1, ... down to 1x1, each as glTexImage2D takes it)
+#: an uploaded image's entry: a header (magic, width, height, components, moderngl dtype),
+#: blake2b-128 of the header and the levels, the levels (0, 1, ... down to 1x1, each as
+#: glTexImage2D takes it)
 _MIPS_MAGIC = b"SPMIPS1\0"
-_MIPS_HEAD = struct.Struct("<8sIII4s16s")
+_MIPS_HEAD = struct.Struct("<8sIII4s")
+_MIPS_DIGEST = 16
 _TEXEL_BYTES = {"f1": 1, "nu2": 2, "f4": 4}
 _GL_TYPE = {"f1": "uint8", "nu2": "uint16", "f4": "float32"}
+
+
+def _mips_digest(head: bytes | memoryview, body: bytes | memoryview) -> bytes:
+    h = hashlib.blake2b(head, digest_size=_MIPS_DIGEST)
+    h.update(body)
+    return h.digest()
 
 
 def _mips_entry(entry: Path) -> Path:
@@ -243,9 +254,9 @@ def _save_uploaded(path: Path, a: np.ndarray, levels: list[np.ndarray]) -> None:
     body = b"".join(np.ascontiguousarray(x).tobytes() for x in (a, *levels))
     if len(body) > texcache.limit_bytes():
         return
-    head = _MIPS_HEAD.pack(_MIPS_MAGIC, a.shape[1], a.shape[0], a.shape[2], dt.encode(),
-                           hashlib.blake2b(body, digest_size=16).digest())
-    if diskcache.write_atomic(path, lambda f: f.write(head + body)) is None:
+    head = _MIPS_HEAD.pack(_MIPS_MAGIC, a.shape[1], a.shape[0], a.shape[2], dt.encode())
+    entry = head + _mips_digest(head, body) + body
+    if diskcache.write_atomic(path, lambda f: f.write(entry)) is None:
         texcache.prune()
 
 
@@ -261,16 +272,18 @@ def _uploaded(ctx: Any, path: Path, entry: Path) -> Any:
         data = mips.read_bytes()
     except OSError:
         return None
-    if len(data) < _MIPS_HEAD.size or not data.startswith(_MIPS_MAGIC):
+    if len(data) < _MIPS_HEAD.size + _MIPS_DIGEST or not data.startswith(_MIPS_MAGIC):
         return None
-    _, w, h, comps, dt, digest = _MIPS_HEAD.unpack_from(data)
+    _, w, h, comps, dt = _MIPS_HEAD.unpack_from(data)
     dt = dt.rstrip(b"\0").decode("ascii", "replace")
-    body = memoryview(data)[_MIPS_HEAD.size:]
+    view = memoryview(data)
+    n = _MIPS_HEAD.size
+    digest, body = view[n:n + _MIPS_DIGEST], view[n + _MIPS_DIGEST:]
     if dt not in _TEXEL_BYTES or not 1 <= comps <= 4 or not 0 < w * h <= MAX_TEXELS:
         return None
     sizes = _level_sizes(w, h)
     nbytes = [lw * lh * comps * _TEXEL_BYTES[dt] for lw, lh in sizes]
-    if len(body) != sum(nbytes) or hashlib.blake2b(body, digest_size=16).digest() != digest:
+    if len(body) != sum(nbytes) or _mips_digest(view[:n], body) != digest:
         return None
     check_gl_size(ctx, path, w, h)
     parts, at = [], 0

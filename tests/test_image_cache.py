@@ -149,3 +149,28 @@ def test_a_texture_uploaded_from_the_cache_has_every_mip_level_of_a_fresh_upload
         assert mips.read_bytes() == good  # written again
     for t in (fresh, again):
         t.release()
+
+
+def test_the_key_covers_the_code_that_makes_and_uploads_the_mip_levels(cache, tmp_path,
+                                                                        monkeypatch):
+    """An edit of the mip filter (resources.py) or of the upload (glraw.py) must not reuse old
+    levels: both files' sources are part of an image entry's key."""
+    path = tmp_path / "map.png"
+    Image.fromarray(np.full((4, 4), 10, np.uint8)).save(path)
+    data = path.read_bytes()
+    read = []
+    real = Path.read_bytes
+
+    def recording(self):
+        read.append(self.name)
+        return real(self)
+
+    monkeypatch.setattr(textures, "_decoder_digest", None)
+    monkeypatch.setattr(Path, "read_bytes", recording)
+    key = textures._cache_entry(path, data)
+    monkeypatch.setattr(Path, "read_bytes", real)
+    assert {"textures.py", "resources.py", "glraw.py"} <= set(read)
+    monkeypatch.setattr(textures, "_decoder_digest", None)
+    monkeypatch.setattr(Path, "read_bytes", lambda self: real(self) + b"# edited"
+                        if self.name == "resources.py" else real(self))  # an edited filter
+    assert textures._cache_entry(path, data) != key

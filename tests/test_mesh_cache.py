@@ -174,14 +174,18 @@ def test_a_corrupt_entry_is_loaded_again_and_rewritten(cache, tmp_path, monkeypa
     (entry,) = cache.glob(ENTRIES)
     good = entry.read_bytes()
     head = meshcache._HEAD
-    magic, n, nf, flags, *box, digest = head.unpack_from(good)
-    body = good[head.size:]
+    magic, n, nf, flags, radius, *box = head.unpack_from(good)
+    body = good[head.size + meshcache._DIGEST:]
     flipped = bytearray(good)
     flipped[-1] ^= 1  # one bit of the last UV
     # a header that does not fit its arrays, though its digest is right
-    miscounted = head.pack(magic, n + 1, nf, flags, *box, digest) + body
+    h = head.pack(magic, n + 1, nf, flags, radius, *box)
+    miscounted = h + meshcache._digest(h, body) + body
+    # another radius (the camera's framing, u_mesh_radius): the digest covers the header too
+    h = head.pack(magic, n, nf, flags, 0.01, *box)
+    wrong_radius = h + good[head.size:]
     for bad in (b"", b"not a mesh", good[: len(good) // 2], bytes(flipped), miscounted,
-                good.replace(b"SPMESH2", b"SPMESH9", 1)):
+                wrong_radius, good.replace(b"SPMESH2", b"SPMESH9", 1)):
         entry.write_bytes(bad)
         m = meshes.load_mesh(path)
         assert _same(m, _uncached(path, monkeypatch))
@@ -255,3 +259,40 @@ def test_a_built_in_mesh_read_back_is_the_mesh_made(cache, monkeypatch, name):
     for e in cache.glob(ENTRIES):
         e.unlink()
     assert _same(meshes.get_mesh(name), made) and not list(cache.glob(ENTRIES))
+
+
+def test_the_entry_radius_and_bounds_are_not_used_for_other_positions(cache):
+    """A mesh read back from the cache brings its radius and bounds; once its positions are
+    replaced (dataclasses.replace) or read (and so maybe changed in place), they are computed
+    from the positions, and the camera fits the mesh as it is."""
+    import dataclasses
+
+    from shaderplay.scene import Camera
+
+    class Fx:
+        default_camera = (30.0, 20.0, 3.2)
+
+    meshes.get_mesh("sphere")
+    m = meshes.get_mesh("sphere")
+    assert m.packed and m.radius() == pytest.approx(1.0)
+    big = dataclasses.replace(m, positions=m.positions * 3)
+    assert big.radius() == pytest.approx(3.0) and big.bounds()[1][1] == pytest.approx(3.0)
+    assert Camera.of(Fx(), big).distance == pytest.approx(Camera().fit_distance(big.positions))
+    t = meshes.get_mesh("torus")
+    t = meshes.get_mesh("torus")
+    t.positions *= 3  # in place: the mesh no longer holds the cache's bytes
+    assert not t.packed
+    assert Camera.of(Fx(), t).distance == pytest.approx(Camera().fit_distance(t.positions))
+    assert Camera.of(Fx(), t).distance > 9
+
+
+def test_entries_of_the_old_format_are_pruned_too(cache, tmp_path, monkeypatch):
+    cache.mkdir(parents=True)
+    old = cache / ("0" * 40 + ".npz")  # FORMAT 1 wrote numpy .npz files
+    old.write_bytes(b"x" * 4096)
+    os.utime(old, (1, 1))  # the least recently used
+    path = tmp_path / "m.obj"
+    path.write_text(TETRA)
+    monkeypatch.setenv(meshcache.LIMIT_ENV, repr(1024 / 2**20))
+    meshes.load_mesh(path)
+    assert not old.exists() and len(list(cache.glob(ENTRIES))) == 1

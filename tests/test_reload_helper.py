@@ -319,6 +319,17 @@ def test_a_stale_variant_is_compiled_by_the_helper_before_the_window_builds_it(t
         a.state.values["alt"] = True
         frames(a, 2)
         assert np.array_equal(centre(a), MAGENTA)
+        # a save, and the user draws the stale variant while the helper compiles it: the
+        # window builds it itself; the helper's job is still waited for, then a spare starts
+        a.state.values["alt"] = False
+        frames(a, 2)
+        save(src, with_colour(src.read_text(), "0.0, 1.0, 0.0"))
+        run_until(a, lambda: a.live._variants_job is not None, what="the stale variant's job")
+        a.state.values["alt"] = True
+        frames(a, 2)
+        assert "alt" not in rt.pending
+        run_until(a, lambda: a.live._variants_job is None, what="the job to be waited for")
+        run_until(a, lambda: a.prewarmer._spare is not None, what="the next save's spare")
     finally:
         a.shutdown()
         wnd.destroy()

@@ -58,17 +58,58 @@ def test_a_render_from_the_mesh_cache_imports_no_numpy_and_draws_the_same(tmp_pa
     assert first.text == second.text == uncached.text  # camera, scene, values: the same
 
 
+def _cli(tmp_path, *args: str, env: dict | None = None) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "shaderplay.cli", *args], capture_output=True,
+                          text=True, env={**os.environ, **(env or {})})
+
+
 def test_a_warning_of_a_render_is_still_one_formatted_line(tmp_path):
+    """An unwritable mesh cache: a mesh file's render says so, once, as ``WARNING: ...``; a
+    built-in mesh's (made again in no time) says nothing."""
     blocker = tmp_path / "xdg"
-    blocker.write_text("a file where the cache folder would go")  # the mesh cache: unwritable
-    env = {**os.environ, "XDG_CACHE_HOME": str(blocker)}
-    r = subprocess.run([sys.executable, "-m", "shaderplay.cli", "render", "brick", "--size",
-                        "16x16", "--msaa", "0", "--out", str(tmp_path / "b.png")],
-                       capture_output=True, text=True, env=env)
+    blocker.write_text("a file where the cache folder would go")
+    env = {"XDG_CACHE_HOME": str(blocker)}
+    out = str(tmp_path / "b.png")
+    r = _cli(tmp_path, "render", "brick", "--mesh", "spot", "--size", "16x16", "--msaa", "0",
+             "--out", out, env=env)
     assert r.returncode == 0 and (tmp_path / "b.png").is_file()
     lines = r.stderr.splitlines()
     assert len(lines) == 1 and lines[0].startswith("WARNING: mesh cache ") and \
         "not written" in lines[0], r.stderr
+    r = _cli(tmp_path, "render", "brick", "--size", "16x16", "--msaa", "0", "--out", out,
+             env=env)
+    assert r.returncode == 0 and r.stderr == ""
+
+
+_LOGGING_PLUGIN = """import logging
+
+from shaderplay import Effect, Program
+
+
+class Logs(Effect):
+    programs = {"main": Program("fullscreen.vert", "solid.frag")}
+
+    def render(self, frame):
+        logging.getLogger("logs_plugin").warning("the plugin's warning")
+        logging.getLogger("logs_plugin").info("the plugin's note")
+        frame.clear()
+"""
+
+
+def test_a_plugin_logging_on_its_own_is_configured_as_before(tmp_path):
+    """A plugin that logs through logging itself (not shaderplay's logger): its warning reads
+    ``WARNING: ...``, and with ``-v`` its INFO lines show too."""
+    (tmp_path / "fx" / "logs").mkdir(parents=True)
+    (tmp_path / "fx" / "logs" / "effect.py").write_text(_LOGGING_PLUGIN)
+    (tmp_path / "fx" / "logs" / "solid.frag").write_text(
+        "#version 330\nout vec4 f_color;\nvoid main() { f_color = vec4(1.0); }\n")
+    args = ("render", "logs", "--effects-dir", str(tmp_path / "fx"), "--size", "8x8",
+            "--out", str(tmp_path / "l.png"))
+    r = _cli(tmp_path, *args)
+    assert r.returncode == 0 and r.stderr.splitlines() == ["WARNING: the plugin's warning"]
+    r = _cli(tmp_path, "-v", *args)
+    assert r.returncode == 0 and r.stderr.splitlines() == ["WARNING: the plugin's warning",
+                                                           "INFO: the plugin's note"]
 
 
 def _numpy_scene_matrices(scene: Scene, size) -> dict[str, np.ndarray]:
@@ -126,3 +167,29 @@ def test_mat_inverse_and_mul_are_numpys_and_a_singular_model_is_named():
     scene.model = np.diag([1.0, 0.0, 1.0, 1.0])  # flattens the mesh
     with pytest.raises(UserError, match="singular"):
         scene_matrices(scene, (8, 8))
+
+
+def test_a_camera_subclass_keeps_its_own_eye_and_fit():
+    """A Camera subclass with its own eye gets the view of that eye; one whose target is off
+    the origin is fitted over every point (the shortcuts assume a plain Camera)."""
+    from dataclasses import dataclass
+
+    from shaderplay.meshes import get_mesh
+
+    class Fixed(Camera):
+        def eye(self):
+            return np.array([0.0, 0.0, 5.0])
+
+    v = Fixed(yaw=90.0).view()
+    assert np.allclose(v @ [0.0, 0.0, 5.0, 1.0], [0, 0, 0, 1])  # its eye at the origin
+
+    @dataclass
+    class Raised(Camera):
+        target: tuple = (0.0, 1.5, 0.0)
+
+    class Fx:
+        default_camera = (30.0, 20.0, 3.2)
+
+    m = get_mesh("sphere")
+    got = Raised.of(Fx(), m).distance
+    assert got == pytest.approx(max(3.2, Raised().fit_distance(m.positions))) and got > 3.2
