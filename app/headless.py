@@ -25,7 +25,12 @@ def get_context() -> Any:
         import moderngl
 
         try:
-            _CTX = moderngl.create_standalone_context(backend="egl", require=410)
+            try:  # the libraries by name: glcontext's search runs ldconfig twice (~8 ms)
+                _CTX = moderngl.create_standalone_context(backend="egl", require=410,
+                                                          libgl="libGL.so.1",
+                                                          libegl="libEGL.so.1")
+            except Exception:  # other names here: glcontext finds them
+                _CTX = moderngl.create_standalone_context(backend="egl", require=410)
         except Exception as e:
             raise UserError(f"could not create a headless OpenGL context through EGL ({e}). "
                             "shaderplay needs OpenGL 4.1 through EGL: on Linux install Mesa "

@@ -193,3 +193,27 @@ def test_a_camera_subclass_keeps_its_own_eye_and_fit():
     m = get_mesh("sphere")
     got = Raised.of(Fx(), m).distance
     assert got == pytest.approx(max(3.2, Raised().fit_distance(m.positions))) and got > 3.2
+
+
+def test_the_context_falls_back_to_glcontexts_own_library_search(monkeypatch):
+    """The EGL context is made with the GL libraries named (no ldconfig runs); where those
+    names do not load, glcontext's own search is used."""
+    import moderngl
+    from shaderplay import headless
+
+    calls = []
+
+    class Ctx:
+        gc_mode = None
+
+    def fake(**kwargs):
+        calls.append(sorted(kwargs))
+        if "libgl" in kwargs:
+            raise OSError("libGL.so.1: cannot open shared object file")
+        return Ctx()
+
+    monkeypatch.setattr(headless, "_CTX", None)
+    monkeypatch.setattr(moderngl, "create_standalone_context", fake)
+    ctx = headless.get_context()
+    assert isinstance(ctx, Ctx) and ctx.gc_mode == "auto"
+    assert calls == [["backend", "libegl", "libgl", "require"], ["backend", "require"]]
