@@ -1,8 +1,8 @@
 """numpy, imported on first use: ``from shaderplay.lazynp import np``.
 
 ``import numpy`` is the largest single cost of a short process on the project's 2-core machines
-(``benchmarks/bench_startup.py`` prints it: 0.131 s alone, of a warm ``shaderplay render brick``
-that takes 0.325 s without it, on 2026-12-22), and a render of a mesh read back from the mesh
+(``benchmarks/bench_startup.py`` prints it: 0.133 s alone, of a warm ``shaderplay render brick``
+that takes 0.339 s without it, on 2026-12-22), and a render of a mesh read back from the mesh
 cache needs no numpy at all: its buffers go to the GPU as bytes, its matrices are plain floats,
 its PNG is encoded from the read-back bytes.
 Modules on that path bind ``np`` to :data:`np`, a stand-in that imports numpy the first time
