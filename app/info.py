@@ -10,6 +10,7 @@ import os
 import platform
 import subprocess
 import sys
+from pathlib import Path
 
 PACKAGES = (
     "moderngl",
@@ -107,7 +108,44 @@ def print_info() -> int:
         else:
             ok = _run_probe(_WINDOW_PROBE[b])
         print(f"  {b:<9} {ok}")
+    print()
+    print_caches()
     return 0
+
+
+def _folder_usage(folder: Path) -> tuple[int, int]:
+    """(entries, bytes) of a cache folder's files (0, 0 when it does not exist)."""
+    n = size = 0
+    try:
+        for e in os.scandir(folder):
+            if e.is_file(follow_symlinks=False) and not e.name.startswith("."):
+                n += 1
+                size += e.stat().st_size
+    except OSError:
+        pass
+    return n, size
+
+
+def print_caches() -> None:
+    """Where shaderplay's disk caches are, how full, and how to empty or turn off each one."""
+    from shaderplay import bake, meshcache, texcache
+
+    print("caches (delete a folder to empty it; set its variable to 0 to turn it off):")
+    for name, folder, env, limit in (
+            ("meshes", meshcache.cache_dir(), meshcache.LIMIT_ENV, meshcache.limit_bytes()),
+            ("textures", texcache.cache_dir(), texcache.LIMIT_ENV, texcache.limit_bytes()),
+            ("bakes", bake.cache_dir(), None, None)):
+        n, size = _folder_usage(folder)
+        cap = "" if limit is None else \
+            f" of {limit / 2**20:.0f} MB ({env})" if limit else f" (off: {env}=0)"
+        used = f"{size / 2**20:.1f} MB" if size >= 2**20 else f"{size / 1024:.0f} KB"
+        print(f"  {name:<9} {folder}: {n} entr{'y' if n == 1 else 'ies'}, {used}{cap}")
+    off = any(os.environ.get(v, "").strip().lower() in ("1", "true", "yes", "on")
+              for v in ("MESA_SHADER_CACHE_DISABLE", "MESA_GLSL_CACHE_DISABLE"))
+    mesa = os.environ.get("MESA_SHADER_CACHE_DIR") or os.path.join(
+        os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache"), "mesa_shader_cache")
+    print(f"  {'shaders':<9} {mesa} (Mesa's: compiled programs; "
+          f"{'off: MESA_SHADER_CACHE_DISABLE' if off else 'MESA_SHADER_CACHE_DIR moves it'})")
 
 
 def _has(pkg: str) -> bool:

@@ -177,6 +177,26 @@ def test_info_reports_gl_and_backends():
     assert "EGL standalone context:  yes" in r.stdout and "headless" in r.stdout
 
 
+def test_info_says_where_the_caches_are_and_how_full(tmp_path):
+    """A user who wants to empty or turn off a cache finds it in ``shaderplay info``."""
+    env = {**os.environ, "XDG_CACHE_HOME": str(tmp_path / "xdg")}
+    env.pop("SHADERPLAY_MESH_CACHE_MB", None)
+    r = subprocess.run([sys.executable, "-m", "shaderplay.cli", "render", "brick", "--size",
+                        "16x16", "--msaa", "0", "--out", str(tmp_path / "b.png")],
+                       capture_output=True, text=True, env=env)
+    assert r.returncode == 0, r.stderr
+    r = subprocess.run([sys.executable, "-m", "shaderplay.cli", "info"], capture_output=True,
+                       text=True, env={**env, "SHADERPLAY_TEXTURE_CACHE_MB": "0"})
+    assert r.returncode == 0, r.stderr
+    lines = {ln.split()[0]: ln for ln in r.stdout.splitlines()[r.stdout.splitlines().index(
+        "caches (delete a folder to empty it; set its variable to 0 to turn it off):") + 1:]}
+    meshes = tmp_path / "xdg" / "shaderplay" / "meshes"
+    assert f"{meshes}: 1 entry," in lines["meshes"]  # brick's sphere
+    assert "of 256 MB (SHADERPLAY_MESH_CACHE_MB)" in lines["meshes"]
+    assert "(off: SHADERPLAY_TEXTURE_CACHE_MB=0)" in lines["textures"]
+    assert "bakes" in lines and "shaders" in lines
+
+
 def test_render_path_does_not_import_the_gui_stack():
     code = ("import sys; from shaderplay.cli import main; main(['render','brick','--size','16x16',"
             "'--out','/tmp/_sp_lazy.png']); bad=[m for m in ('imgui_bundle','moderngl_window',"
