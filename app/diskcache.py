@@ -4,13 +4,18 @@ least-recently-used pruning, an installed library's identity for their keys."""
 
 from __future__ import annotations
 
+import hashlib
 import importlib.util
 import os
+import struct
 import tempfile
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import BinaryIO
+
+#: bytes of an entry's digest (blake2b of its header and body; see pack_entry)
+DIGEST_SIZE = 16
 
 
 def limit_bytes(env: str, default_mb: float) -> int:
@@ -42,6 +47,44 @@ def write_atomic(path: Path, write: Callable[[BinaryIO], None]) -> OSError | Non
                 os.unlink(tmp)
             except OSError:
                 pass
+
+
+def digest(head: bytes | memoryview, body: bytes | memoryview) -> bytes:
+    """The digest an entry keeps of its header and body."""
+    h = hashlib.blake2b(head, digest_size=DIGEST_SIZE)
+    h.update(body)
+    return h.digest()
+
+
+def pack_entry(head: bytes, body: bytes) -> bytes:
+    """A raw entry (the mesh cache's, an uploaded texture's): the header, the digest of header
+    and body, the body."""
+    return head + digest(head, body) + body
+
+
+def unpack_entry(data: bytes, magic: bytes, head: struct.Struct
+                 ) -> tuple[tuple, memoryview] | None:
+    """(header fields, body) of an entry :func:`pack_entry` wrote, or None: another kind of
+    file (not ``magic``), truncated, or altered (its digest)."""
+    n = head.size
+    if len(data) < n + DIGEST_SIZE or not data.startswith(magic):
+        return None
+    view = memoryview(data)
+    body = view[n + DIGEST_SIZE:]
+    if digest(view[:n], body) != view[n:n + DIGEST_SIZE]:
+        return None
+    return head.unpack_from(data), body
+
+
+def split(body: memoryview, sizes: Sequence[int]) -> list[bytes] | None:
+    """``body`` cut into parts of ``sizes`` bytes; None when they do not add up to it."""
+    if len(body) != sum(sizes):
+        return None
+    parts, at = [], 0
+    for size in sizes:
+        parts.append(bytes(body[at:at + size]))
+        at += size
+    return parts
 
 
 def touch(path: Path) -> None:

@@ -17,6 +17,15 @@ import sys
 from typing import Any
 
 
+def rebind(name: str, stand_in: Any, real: Any) -> None:
+    """Every loaded module's global ``name`` that is ``stand_in`` becomes ``real`` (a lazy
+    stand-in's first use: later uses go straight to the real object)."""
+    for mod in list(sys.modules.values()):
+        d = getattr(mod, "__dict__", None)
+        if type(d) is dict and d.get(name) is stand_in:
+            d[name] = real
+
+
 class _LazyNumpy:
     """Stands in for the numpy module until one of its attributes is read."""
 
@@ -25,10 +34,7 @@ class _LazyNumpy:
     def __getattr__(self, name: str) -> Any:
         import numpy
 
-        for mod in list(sys.modules.values()):  # every module that holds the stand-in
-            d = getattr(mod, "__dict__", None)
-            if type(d) is dict and d.get("np") is self:
-                d["np"] = numpy
+        rebind("np", self, numpy)
         return getattr(numpy, name)
 
     def __repr__(self) -> str:

@@ -42,11 +42,10 @@ class _LazyLogger:
     __slots__ = ()
 
     def __getattr__(self, name: str) -> Any:
+        from shaderplay.lazynp import rebind
+
         real = get()
-        for mod in list(sys.modules.values()):  # every module that holds the stand-in
-            d = getattr(mod, "__dict__", None)
-            if type(d) is dict and d.get("log") is self:
-                d["log"] = real
+        rebind("log", self, real)
         return getattr(real, name)
 
     def __repr__(self) -> str:

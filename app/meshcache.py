@@ -40,20 +40,13 @@ from shaderplay.logs import log
 #: layout of the entries (bump when the key or the arrays change)
 FORMAT = 2
 SUFFIX = ".mesh"
-#: an entry: a header (magic, vertex count, face count, flags (1: UVs), bounding radius,
-#: bounding box: low corner, high corner), blake2b-128 of the header and the arrays, the arrays
-#: (positions, normals, faces, UVs)
+#: an entry (diskcache.pack_entry): a header (magic, vertex count, face count, flags (1: UVs),
+#: bounding radius, bounding box: low corner, high corner), the digest, the arrays (positions,
+#: normals, faces, UVs)
 _MAGIC = b"SPMESH2\0"
 _HEAD = struct.Struct("<8sIIId6d")
-_DIGEST = 16
 #: FORMAT 1's entries (numpy .npz files): pruned with the new ones, never read
 _OLD_SUFFIX = ".npz"
-
-
-def _digest(head: bytes, body: bytes | memoryview) -> bytes:
-    h = hashlib.blake2b(head, digest_size=_DIGEST)
-    h.update(body)
-    return h.digest()
 DEFAULT_LIMIT_MB = 256
 LIMIT_ENV = "SHADERPLAY_MESH_CACHE_MB"
 #: formats that are a single file (what the key can describe)
@@ -156,20 +149,15 @@ def load(key: str) -> Entry | None:
         data = path.read_bytes()
     except OSError:
         return None
-    if len(data) < _HEAD.size + _DIGEST or not data.startswith(_MAGIC):
-        return None
-    _, n, m, flags, radius, *box = _HEAD.unpack_from(data)
-    view = memoryview(data)
-    digest, body = view[_HEAD.size:_HEAD.size + _DIGEST], view[_HEAD.size + _DIGEST:]
-    has_uvs = bool(flags & 1)
-    sizes = (12 * n, 12 * n, 12 * m, 8 * n if has_uvs else 0)
-    if n <= 0 or m <= 0 or len(body) != sum(sizes) or \
-            _digest(view[:_HEAD.size], body) != digest:
+    got = diskcache.unpack_entry(data, _MAGIC, _HEAD)
+    if got is None:
         return None  # truncated, overwritten or written by something else
-    parts, at = [], 0
-    for size in sizes:
-        parts.append(bytes(body[at:at + size]))
-        at += size
+    (_, n, m, flags, radius, *box), body = got
+    has_uvs = bool(flags & 1)
+    parts = diskcache.split(body, (12 * n, 12 * n, 12 * m, 8 * n if has_uvs else 0)) \
+        if n > 0 and m > 0 else None
+    if parts is None:
+        return None
     diskcache.touch(path)
     return Entry(n, m, parts[0], parts[1], parts[2], parts[3] if has_uvs else None, radius,
                  (tuple(box[:3]), tuple(box[3:])))
@@ -199,7 +187,8 @@ def save(key: str, positions: np.ndarray, normals: np.ndarray, faces: np.ndarray
     head = _HEAD.pack(_MAGIC, n, m, 1 if uvs is not None else 0, float(radius),
                       *map(float, (*bounds[0], *bounds[1])))
     path = _entry(key)
-    err = diskcache.write_atomic(path, lambda fh: fh.write(head + _digest(head, body) + body))
+    entry = diskcache.pack_entry(head, body)
+    err = diskcache.write_atomic(path, lambda fh: fh.write(entry))
     if err is not None:
         if not _warned_unwritable and not quiet:
             _warned_unwritable = True

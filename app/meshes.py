@@ -116,19 +116,21 @@ class Mesh:
         return self._derived("radius", lambda: _radius(self.positions))
 
     def _derived(self, key: str, make: Any) -> Any:
-        c = self._cache
-        if c.get("_of") is not self.__dict__["_positions"]:  # made of other positions
+        self._forget_if_moved()
+        v = self._cache.get(key)
+        if v is None:
+            v = make()
+            self._forget_if_moved()  # reading the positions may turn the bytes into an array
+            self._cache[key] = v
+        return v
+
+    def _forget_if_moved(self) -> None:
+        """Drop the radius and bounds made of positions other than the current ones."""
+        c, src = self._cache, self.__dict__["_positions"]
+        if c.get("_of") is not src:
             c.pop("radius", None)
             c.pop("bounds", None)
-        v = c.get(key)
-        if v is None:
-            v = make()  # reading the positions may turn the cache's bytes into an array
-            if c.get("_of") is not self.__dict__["_positions"]:
-                c.pop("radius", None)
-                c.pop("bounds", None)
-                c["_of"] = self.__dict__["_positions"]
-            c[key] = v
-        return v
+            c["_of"] = src
 
     def position_triples(self) -> Any:
         """The positions as (x, y, z) tuples of floats (without numpy for a mesh read from the

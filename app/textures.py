@@ -218,20 +218,13 @@ def load_texture(ctx: Any, name: str, search: list[Path]) -> Any:
     return tex
 
 
-#: an uploaded image's entry: a header (magic, width, height, components, moderngl dtype),
-#: blake2b-128 of the header and the levels, the levels (0, 1, ... down to 1x1, each as
+#: an uploaded image's entry (diskcache.pack_entry): a header (magic, width, height,
+#: components, moderngl dtype), the digest, the levels (0, 1, ... down to 1x1, each as
 #: glTexImage2D takes it)
 _MIPS_MAGIC = b"SPMIPS1\0"
 _MIPS_HEAD = struct.Struct("<8sIII4s")
-_MIPS_DIGEST = 16
 _TEXEL_BYTES = {"f1": 1, "nu2": 2, "f4": 4}
 _GL_TYPE = {"f1": "uint8", "nu2": "uint16", "f4": "float32"}
-
-
-def _mips_digest(head: bytes | memoryview, body: bytes | memoryview) -> bytes:
-    h = hashlib.blake2b(head, digest_size=_MIPS_DIGEST)
-    h.update(body)
-    return h.digest()
 
 
 def _mips_entry(entry: Path) -> Path:
@@ -255,7 +248,7 @@ def _save_uploaded(path: Path, a: np.ndarray, levels: list[np.ndarray]) -> None:
     if len(body) > texcache.limit_bytes():
         return
     head = _MIPS_HEAD.pack(_MIPS_MAGIC, a.shape[1], a.shape[0], a.shape[2], dt.encode())
-    entry = head + _mips_digest(head, body) + body
+    entry = diskcache.pack_entry(head, body)
     if diskcache.write_atomic(path, lambda f: f.write(entry)) is None:
         texcache.prune()
 
@@ -272,24 +265,18 @@ def _uploaded(ctx: Any, path: Path, entry: Path) -> Any:
         data = mips.read_bytes()
     except OSError:
         return None
-    if len(data) < _MIPS_HEAD.size + _MIPS_DIGEST or not data.startswith(_MIPS_MAGIC):
+    got = diskcache.unpack_entry(data, _MIPS_MAGIC, _MIPS_HEAD)
+    if got is None:
         return None
-    _, w, h, comps, dt = _MIPS_HEAD.unpack_from(data)
+    (_, w, h, comps, dt), body = got
     dt = dt.rstrip(b"\0").decode("ascii", "replace")
-    view = memoryview(data)
-    n = _MIPS_HEAD.size
-    digest, body = view[n:n + _MIPS_DIGEST], view[n + _MIPS_DIGEST:]
     if dt not in _TEXEL_BYTES or not 1 <= comps <= 4 or not 0 < w * h <= MAX_TEXELS:
         return None
     sizes = _level_sizes(w, h)
-    nbytes = [lw * lh * comps * _TEXEL_BYTES[dt] for lw, lh in sizes]
-    if len(body) != sum(nbytes) or _mips_digest(view[:n], body) != digest:
+    parts = diskcache.split(body, [lw * lh * comps * _TEXEL_BYTES[dt] for lw, lh in sizes])
+    if parts is None:
         return None
     check_gl_size(ctx, path, w, h)
-    parts, at = [], 0
-    for n in nbytes:
-        parts.append(bytes(body[at:at + n]))
-        at += n
     tex = ctx.texture((w, h), comps, parts[0], dtype=dt)
     levels = [Level2D(lw, lh, comps, _GL_TYPE[dt], b) for (lw, lh), b in zip(sizes[1:], parts[1:],
                                                                           strict=True)]

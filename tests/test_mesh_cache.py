@@ -175,12 +175,12 @@ def test_a_corrupt_entry_is_loaded_again_and_rewritten(cache, tmp_path, monkeypa
     good = entry.read_bytes()
     head = meshcache._HEAD
     magic, n, nf, flags, radius, *box = head.unpack_from(good)
-    body = good[head.size + meshcache._DIGEST:]
+    body = good[head.size + diskcache.DIGEST_SIZE:]
     flipped = bytearray(good)
     flipped[-1] ^= 1  # one bit of the last UV
     # a header that does not fit its arrays, though its digest is right
     h = head.pack(magic, n + 1, nf, flags, radius, *box)
-    miscounted = h + meshcache._digest(h, body) + body
+    miscounted = diskcache.pack_entry(h, body)
     # another radius (the camera's framing, u_mesh_radius): the digest covers the header too
     h = head.pack(magic, n, nf, flags, 0.01, *box)
     wrong_radius = h + good[head.size:]
