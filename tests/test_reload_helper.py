@@ -271,7 +271,8 @@ def test_a_stale_variant_is_compiled_by_the_helper_before_the_window_builds_it(t
     """Two variants of one shader (a define), both drawn before a save: the one on screen goes
     through the helper as usual; then the helper renders the values that drew the other one,
     and only once it has exited does the window rebuild that one (a disk-cache hit, not a frame
-    spent compiling). Switching to it afterwards shows the saved edit."""
+    spent compiling). Switching to it afterwards shows the saved edit. Slow on purpose: two
+    saves, each through real helper processes (a main job, a variants job, a new spare)."""
     shutil.copytree(FIXTURE, tmp_path / "twovariants")
     eff = tmp_path / "twovariants" / "effect.py"
     text = eff.read_text().replace("class Brick(", "class TwoVariants(")
