@@ -572,10 +572,14 @@ class Panels:
         if errors:
             self._errors_box(errors)
         notes = list(getattr(h.live, "notes", ()) or ())
-        if notes:
+        problems = getattr(h, "effect_warnings", lambda: [])()
+        if notes or problems:
             imgui.push_text_wrap_pos(0.0)
             for n in notes:
                 imgui.text_colored(ACCENT, f"{icon('dot', '-')} {n}")
+            for i, w in enumerate(problems):  # a parameter with no uniform, a uniform unset
+                imgui.text_colored(ACCENT, f"{icon('warn', '!')} {w}")
+                self.rects[f"reload.warning.{i}"] = _rect()
             imgui.pop_text_wrap_pos()
 
     def _bake_section(self) -> None:

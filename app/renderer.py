@@ -194,6 +194,11 @@ class EffectRuntime:
         self.builds: dict[str, ProgramBuild] = {}
         self.errors: dict[str, ShaderError] = {}
         self.warnings: list[str] = []
+        #: programs built since their last check for uniforms nothing sets: name -> None until
+        #: a frame looks the program up, then what that frame set (see :meth:`check_unset`)
+        self._unchecked: dict[str, _UniformWatch | None] = {}
+        #: (program, uniform) -> the warning that nothing set it in the program's first frame
+        self.unset: dict[tuple[str, str], str] = {}
         self._logged: set[str] = set()
         self._sources: dict[str, list[Path]] = {}  # files of programs not built yet
         self.textures: dict[str, Any] = {}
@@ -227,6 +232,62 @@ class EffectRuntime:
                     "program of the effect has (misspelt, or unused in its GLSL)%s",
                     self.effect.name, uname, program,
                     f"; their uniforms: {', '.join(dict.fromkeys(names))}" if names else "")
+
+    def watch_uniforms(self, name: str, prog: Any, passed: Sequence[Any]) -> None:
+        """Frame.program looked up ``name`` (built, not checked yet) and offers ``passed`` (the
+        names it sets: standard, parameter, texture, block and the plugin's uniforms)."""
+        watch = self._unchecked[name]
+        if watch is None or watch.prog is not prog:
+            watch = self._unchecked[name] = _UniformWatch(prog)
+        for names in passed:
+            watch.passed.update(names)
+
+    def check_unset(self) -> list[str]:
+        """After a frame: for each program it drew for the first time since it was built, warn
+        (once) about a value uniform that nothing set -- no parameter, standard uniform or
+        render() uniform has its name and the plugin did not write it itself -- so every frame
+        reads its initial value (0, or the GLSL initializer): a uniform added to the GLSL and
+        forgotten in effect.py, or a misspelt standard name. Samplers are left out (a texture
+        used at unit 0 needs no write). Returns the new warnings."""
+        new: list[str] = []
+        for pname, watch in list(self._unchecked.items()):
+            if watch is None:
+                continue
+            del self._unchecked[pname]
+            if dict.get(self.programs, pname) is not watch.prog:
+                continue
+            known = sorted(watch.passed | {p.uniform for p in self.schema})
+            for uname, (gl_type, before) in watch.initial.items():
+                if uname in watch.passed:
+                    continue
+                try:
+                    now = watch.prog[uname].value
+                except Exception:  # not readable through moderngl: say nothing
+                    continue
+                if now != before:  # the plugin wrote it itself (prog[name].value = ...)
+                    continue
+                import difflib
+
+                close = difflib.get_close_matches(uname, known, n=1, cutoff=0.75)
+                hint = f"; did you mean '{close[0]}'?" if close else (
+                    f"; a parameter '{uname[2:]}' in effect.py would set it"
+                    if uname.startswith("u_") and len(uname) > 2 else "")
+                msg = (f"effect '{self.effect.name}': uniform '{uname}' "
+                       f"({_GL_TYPE_NAMES.get(gl_type, 'value')}) of program '{pname}' was set "
+                       f"by nothing in its first frame (no parameter, standard uniform or "
+                       f"render() uniform has that name), so it reads {_fmt_value(now)}{hint}")
+                self.unset[(pname, uname)] = msg
+                if msg not in self._logged:
+                    self._logged.add(msg)
+                    log.warning(msg)
+                    new.append(msg)
+        return new
+
+    @property
+    def problems(self) -> list[str]:
+        """The warnings about the effect's uniforms: declared parameters with no uniform (or
+        another type), then uniforms that nothing sets."""
+        return list(dict.fromkeys([*self.warnings, *self.unset.values()]))
 
     def composed_runtimes(self) -> list[EffectRuntime]:
         """The runtimes of the effects this one composed (see :meth:`Frame.draw_effect`)."""
@@ -346,6 +407,9 @@ class EffectRuntime:
             dict.__setitem__(self.programs, pname, b.program)
             self.builds[pname] = b
             self.build_count += 1
+            self._unchecked[pname] = None  # checked after the next frame that draws it
+            for key in [k for k in self.unset if k[0] == pname]:
+                del self.unset[key]
             if old is not None:
                 self.renderer.forget_program(old)
                 old.release()
@@ -452,6 +516,44 @@ _GL_TYPE_NAMES = {0x1406: "float", 0x8B50: "vec2", 0x8B51: "vec3", 0x8B52: "vec4
                   0x1404: "int", 0x8B53: "ivec2", 0x8B54: "ivec3", 0x8B55: "ivec4",
                   0x1405: "uint", 0x8B56: "bool", 0x8B5E: "sampler2D", 0x8DC1: "sampler2DArray",
                   0x8B5C: "mat4", 0x8B5B: "mat3", 0x8B5A: "mat2", 0x8B60: "samplerCube"}
+#: GL types of the uniforms that hold values (not samplers, images or atomic counters): those a
+#: frame must set, or they read their initial value -- their GLSL names where not above
+_VALUE_TYPES = {**{t: n for t, n in _GL_TYPE_NAMES.items() if "sampler" not in n},
+                0x8B57: "bvec2", 0x8B58: "bvec3", 0x8B59: "bvec4", 0x8DC6: "uvec2",
+                0x8DC7: "uvec3", 0x8DC8: "uvec4", 0x8B65: "mat2x3", 0x8B66: "mat2x4",
+                0x8B67: "mat3x2", 0x8B68: "mat3x4", 0x8B69: "mat4x2", 0x8B6A: "mat4x3",
+                0x140A: "double", 0x8FFC: "dvec2", 0x8FFD: "dvec3", 0x8FFE: "dvec4",
+                0x8F46: "dmat2", 0x8F47: "dmat3", 0x8F48: "dmat4"}
+_GL_TYPE_NAMES = {**_VALUE_TYPES, **_GL_TYPE_NAMES}
+
+
+class _UniformWatch:
+    """A program's value uniforms as linked (name -> (GL type, value)) and the names the frames
+    offered it since (see :meth:`EffectRuntime.check_unset`)."""
+
+    __slots__ = ("prog", "initial", "passed")
+
+    def __init__(self, prog: Any) -> None:
+        self.prog, self.passed = prog, set()
+        self.initial: dict[str, tuple[int, Any]] = {}
+        for name in prog:
+            member = prog[name]
+            gl_type = getattr(member, "gl_type", None)
+            if gl_type in _VALUE_TYPES and not name.startswith("gl_"):
+                try:
+                    self.initial[name] = (gl_type, member.value)
+                except Exception:  # pragma: no cover - a type moderngl cannot read back
+                    pass
+
+
+def _fmt_value(v: Any) -> str:
+    """A uniform's value as the warning shows it: 0.0, (0.0, 0.0, 0.0), [0, 0]."""
+    if isinstance(v, float):
+        return f"{v:g}"
+    if isinstance(v, (tuple, list)):
+        inner = ", ".join(_fmt_value(x) for x in v)
+        return f"({inner})" if isinstance(v, tuple) else f"[{inner}]"
+    return str(v)
 
 
 class SceneMatrices(NamedTuple):
@@ -631,6 +733,9 @@ class Frame:
                               ) from None
         if name not in rt._drawn_last or name not in rt.drawn_with:  # values that draw it
             rt.drawn_with[name] = dict(self.values)
+        if name in rt._unchecked:  # its first frame since it was built: what sets what
+            rt.watch_uniforms(name, prog, (self._std, self._param_uniforms, uniforms or (),
+                                           textures or (), buffers or ()))
         # prog.get, not `name in prog`: moderngl's Program has no __contains__, so `in` walks
         # every member for each of the ~30 names a draw offers (~500 steps a frame)
         member = prog.get
@@ -854,6 +959,8 @@ class Frame:
                     self.output)
         try:
             rt.effect.render(sub)
+            if rt._unchecked:
+                rt.check_unset()
         finally:
             self.mesh_used = self.mesh_used or sub.mesh_used
         drawstate.restore(self.ctx, self.use().fbo)
@@ -1174,6 +1281,8 @@ class Renderer:
         frame = Frame(self, runtime, values, self.gpu_mesh(mesh), scene, tuple(size), time, out)
         runtime.bakes.bind_attributes(frame)
         runtime.effect.render(frame)
+        if runtime._unchecked:
+            runtime.check_unset()
         self.present_to(dest_fbo, dest_viewport or (0, 0, *size), divisor)
         return frame
 

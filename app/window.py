@@ -432,6 +432,15 @@ class ShaderplayApp(mglw.WindowConfig):
         """Located errors of the running effect (file:line + source line)."""
         return list(self.live.errors)
 
+    def effect_warnings(self) -> list[str]:
+        """The running effect's warnings about its uniforms (a parameter no program has, a
+        uniform nothing sets), as the Reload section lists them until a reload fixes them."""
+        rt = getattr(self.live, "runtime", None)
+        if rt is None:
+            return []
+        lead = f"effect '{rt.effect.name}': "  # the panel is the effect's: no need to say which
+        return [w[len(lead):] if w.startswith(lead) else w for w in rt.problems]
+
     def full_registry(self) -> Any:
         """The registry with every source scanned (entry points too; done once, on demand)."""
         if not self._registry_full:

@@ -78,6 +78,8 @@ def render_preset(session, name: str, preset: str) -> np.ndarray:
 def test_golden(session, regen, name, preset):
     img = render_preset(session, name, preset)
     assert not sanity_problems(img), sanity_problems(img)
+    # every uniform its programs declare is set by something (no "was set by nothing")
+    assert not session.runtime(name).unset, session.runtime(name).unset
     path = SCREENSHOTS / name / f"{preset}.png"
     if regen:
         path.parent.mkdir(parents=True, exist_ok=True)
@@ -216,6 +218,7 @@ def test_parameter_extremes_render_sane_images(session, name, pid, value):
     img, linear = session.render_both(name, {pid: value}, size=(64, 64), msaa=0)
     problems = sanity_problems(img, linear)
     assert not problems, f"{name} with {pid}={value}: " + "; ".join(problems)
+    assert not session.runtime(name).unset, session.runtime(name).unset
     param = EFFECTS[name].params[[p.id for p in EFFECTS[name].params].index(pid)]
     if value == param.default or value in SAME_AS_DEFAULT.get((name, pid), ("", ()))[1]:
         return

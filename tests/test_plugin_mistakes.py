@@ -52,3 +52,109 @@ def test_a_uniform_no_program_has_is_said_once(tmp_path, caplog):
     assert len(said) == 1 and "no program of the effect has" in said[0]
     assert "their uniforms: u_tint" in said[0]
     assert not [r for r in caplog.records if "'u_tint'" in r.getMessage()]
+
+
+# --- the reverse: a uniform the GLSL declares that nothing sets ------------------------------
+
+def shader_plugin(tmp_path, frag: str, call: str = "frame.draw_fullscreen('main')",
+                  params: str = "[]"):
+    """A plugin drawing ``frag`` over the screen (``call`` in render, ``params`` declared)."""
+    fx = plugin(tmp_path, call)
+    d = fx / "tinted"
+    (d / "tint.frag").write_text(frag)
+    text = (d / "effect.py").read_text()
+    (d / "effect.py").write_text(
+        text.replace("from shaderplay import Effect, Program",
+                     "from shaderplay import Effect, Program, Color, Float")
+            .replace("    programs =", f"    params = {params}\n    programs =", 1))
+    return fx
+
+
+def unset_said(caplog) -> list[str]:
+    return [r.getMessage() for r in caplog.records if "was set by nothing" in r.getMessage()]
+
+
+def test_a_declared_uniform_nothing_sets_is_said_once_with_what_it_reads(tmp_path, caplog,
+                                                                          capsys):
+    """An artist adds ``uniform vec3 u_tint`` to the GLSL and forgets the parameter: the render
+    draws black and says so, once, on one line (the shader reads (0, 0, 0) every frame)."""
+    fx = shader_plugin(tmp_path, TINT)
+    with caplog.at_level(logging.WARNING, logger="shaderplay"):
+        assert render(fx, tmp_path) == 0
+    said = unset_said(caplog)
+    assert len(said) == 1, said
+    for w in ("'tinted'", "uniform 'u_tint' (vec3)", "program 'main'", "reads (0, 0, 0)",
+              "a parameter 'tint' in effect.py would set it"):
+        assert w in said[0], said[0]
+    from PIL import Image
+    assert Image.open(tmp_path / "t.png").convert("RGB").getextrema() == ((0, 0),) * 3
+
+
+def test_a_misspelt_standard_uniform_names_the_one_it_meant(tmp_path, caplog):
+    frag = ("#version 410 core\nuniform float u_tiem;\nout vec4 f;\n"
+            "void main() { f = vec4(fract(u_tiem), 0.0, 0.0, 1.0); }\n")
+    with caplog.at_level(logging.WARNING, logger="shaderplay"):
+        assert render(shader_plugin(tmp_path, frag), tmp_path) == 0
+    said = unset_said(caplog)
+    assert len(said) == 1 and "uniform 'u_tiem' (float)" in said[0], said
+    assert "did you mean 'u_time'?" in said[0] and "reads 0" in said[0], said[0]
+
+
+def test_an_initialised_uniform_reads_its_initializer(tmp_path, caplog):
+    frag = ("#version 410 core\nuniform float u_gain = 0.5;\nout vec4 f;\n"
+            "void main() { f = vec4(vec3(u_gain), 1.0); }\n")
+    with caplog.at_level(logging.WARNING, logger="shaderplay"):
+        assert render(shader_plugin(tmp_path, frag), tmp_path) == 0
+    said = unset_said(caplog)
+    assert len(said) == 1 and "reads 0.5" in said[0], said
+    from PIL import Image
+    assert Image.open(tmp_path / "t.png").convert("RGB").getpixel((4, 4)) == (188, 188, 188)
+
+
+@pytest.mark.parametrize("call, params", [
+    ("frame.draw_fullscreen('main', uniforms={'u_tint': (0.0, 1.0, 0.0)})", "[]"),
+    ("frame.draw_fullscreen('main')", "[Color('tint', (0.0, 1.0, 0.0))]"),
+    # the plugin writes the uniform itself, through moderngl
+    ("frame.program('main')['u_tint'].value = (0.0, 1.0, 0.0); frame.draw_fullscreen('main')",
+     "[]"),
+], ids=["render-uniforms", "parameter", "written-directly"])
+def test_a_uniform_something_sets_is_not_warned(tmp_path, caplog, call, params):
+    fx = shader_plugin(tmp_path, TINT, call, params)
+    with caplog.at_level(logging.WARNING, logger="shaderplay"):
+        assert render(fx, tmp_path) == 0
+    assert not unset_said(caplog)
+    from PIL import Image
+    assert Image.open(tmp_path / "t.png").convert("RGB").getpixel((4, 4)) == (0, 255, 0)
+
+
+def test_a_sampler_nothing_binds_is_not_warned(tmp_path, caplog):
+    """A texture used at unit 0 needs no write to its sampler: samplers are left out."""
+    frag = ("#version 410 core\nuniform sampler2D t_any;\nout vec4 f;\n"
+            "void main() { f = vec4(texture(t_any, vec2(0.5)).rgb * 0.0, 1.0); }\n")
+    with caplog.at_level(logging.WARNING, logger="shaderplay"):
+        assert render(shader_plugin(tmp_path, frag), tmp_path) == 0
+    assert not unset_said(caplog)
+
+
+
+def test_the_window_lists_an_unset_uniform_until_a_save_fixes_it(tmp_path):
+    """In the window the warning stays in the Effect panel's reload section (not only on the
+    terminal) and goes with the save that sets the uniform."""
+    from tests.gui_input import frames, headless_app
+
+    fx = shader_plugin(tmp_path, TINT)
+    app, wnd = headless_app(fx, (900, 600), effect="tinted", watch=True)
+    try:
+        frames(app, 3)
+        shown = app.effect_warnings()
+        assert len(shown) == 1 and "uniform 'u_tint' (vec3)" in shown[0], shown
+        x1, y1, x2, y2 = app.panels.rects["reload.warning.0"]
+        assert x2 > x1 and y2 > y1 and x2 <= app.panels.left_w + 1
+        frag = fx / "tinted" / "tint.frag"
+        frag.write_text(TINT.replace("uniform vec3 u_tint;\n", "const vec3 u_tint = vec3(1.0);\n"))
+        app.reload_now()
+        frames(app, 3)
+        assert app.effect_warnings() == []
+    finally:
+        app.shutdown()
+        wnd.destroy()
