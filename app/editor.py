@@ -193,6 +193,10 @@ class EditorPanel:
         self.rects: dict[str, tuple[float, float, float, float]] = {}
         #: whether the editor's text area had keyboard focus in the last frame
         self.focused = False
+        #: Esc in the text (find bar closed): give the keyboard back in the next frame
+        self.blur = False
+        #: Ctrl+F / Ctrl+H opened the find/replace bar, whose Esc is the editor's own
+        self.find_open = False
 
     # --- files ---------------------------------------------------------------------------------
     def files(self) -> list[Path]:
@@ -379,6 +383,9 @@ class EditorPanel:
         flags = _WINDOW
         imgui.push_style_var(imgui.StyleVar_.window_padding, imgui.ImVec2(6, 4))
         self.focused = False
+        if self.blur:
+            self.blur = self.find_open = False
+            imgui.set_window_focus(None)  # no window has the keyboard: the viewport's keys
         if imgui.begin("Editor##editor", None, flags)[0]:
             self._toolbar()
             self._tab_bar()

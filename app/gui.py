@@ -1214,7 +1214,7 @@ class Panels:
                        "saved.")
             imgui.text(f"Switching to {what} loses them.")
             imgui.spacing()
-            if imgui.button("Discard and switch"):
+            if _default_button("Discard and switch"):
                 self.switch_prompt = None
                 imgui.close_current_popup()
                 self._do_switch(kind, name)
@@ -1246,15 +1246,18 @@ class Panels:
             for r in self.quit_prompt:
                 imgui.bullet_text(r)
             imgui.spacing()
-            if imgui.button("Quit without saving"):
+            tabs = [t for t in self.editor.tabs if t.dirty]
+            # Enter: save the files and quit when files are unsaved, else quit as asked
+            if _default_button("Quit without saving", default=not tabs):
                 self.quit_prompt = []
                 imgui.close_current_popup()
                 self.host.quit()
+                imgui.end_popup()
+                return
             self.rects["quit.discard"] = _rect()
-            tabs = [t for t in self.editor.tabs if t.dirty]
             if tabs:
                 imgui.same_line()
-                if imgui.button("Save files and quit"):
+                if _default_button("Save files and quit"):
                     for t in tabs:
                         self.editor.save(t)
                     self.quit_prompt = []
@@ -1283,6 +1286,8 @@ class Panels:
                 ("F4", "code editor"), ("Ctrl+S", "save the file in the editor"),
                 ("Ctrl+click a slider", "type an exact value"),
                 ("Esc, Ctrl+Q", "quit (asks when a preset or a file is unsaved)"),
+                ("Esc in the editor", "close its find bar, then leave the text"),
+                ("Enter in a question", "the button marked (Enter)"),
             ]:
                 imgui.text_colored(ACCENT, f"{k:<22}")
                 imgui.same_line(170)
@@ -1322,6 +1327,19 @@ def _mono_text(text: str, color: Any) -> None:
         imgui.text_colored(color, text)
     if editor._MONO_FONT is not None:
         imgui.pop_font()
+
+
+def _default_button(label: str, default: bool = True) -> bool:
+    """A question's button; the ``default`` one is drawn in the accent colour, says "(Enter)"
+    and is pressed by Enter (or the keypad's) too, as in a desktop dialog."""
+    if not default:
+        return bool(imgui.button(label))
+    imgui.push_style_color(imgui.Col_.button, imgui.ImVec4(0.78, 0.45, 0.14, 1.0))
+    imgui.push_style_color(imgui.Col_.button_hovered, imgui.ImVec4(0.9, 0.55, 0.2, 1.0))
+    pressed = imgui.button(f"{label} (Enter)##{label}")
+    imgui.pop_style_color(2)
+    return bool(pressed or imgui.is_key_pressed(imgui.Key.enter, False)
+                or imgui.is_key_pressed(imgui.Key.keypad_enter, False))
 
 
 def _rect() -> tuple[float, float, float, float]:

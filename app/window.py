@@ -1050,6 +1050,8 @@ class ShaderplayApp(mglw.WindowConfig):
             self.panels.show_hud = not self.panels.show_hud
         elif ctrl and key == k.Q:
             self.request_quit()
+        elif ctrl and key in (k.F, k.H) and self.panels.editor.focused:
+            self.panels.editor.find_open = True  # its find/replace bar: Esc closes that first
         elif key == k.ESCAPE and self.panels.quit_prompt:
             self.panels.quit_prompt = []  # Esc again: cancel
             return
@@ -1058,6 +1060,13 @@ class ShaderplayApp(mglw.WindowConfig):
             return
         elif key == k.ESCAPE and popup:
             self._esc_closes_popups = True  # in the next frame (imgui's calls need one)
+            return
+        elif key == k.ESCAPE and self.panels.editor.focused:
+            ed = self.panels.editor
+            if ed.find_open:  # the editor's own Esc closes its find bar
+                ed.find_open = False
+            else:  # the keyboard goes back to the viewport: Esc again quits (or asks)
+                ed.blur = True
             return
         if wants or ctrl:
             return  # Esc in a text field, a popup or the editor is theirs (cancel, close)

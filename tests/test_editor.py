@@ -346,3 +346,37 @@ def test_keys_reach_the_viewport_after_the_editor_closes(fresh):
     assert not ed.focused
     shortcuts_work()
     assert not any(t.dirty for t in ed.tabs), "a shortcut key was typed into the editor"
+
+
+def test_esc_in_the_editor_closes_its_find_bar_then_gives_the_keyboard_back(fresh):
+    """Esc with the text focused did nothing (QA): now the first Esc closes the find bar when
+    Ctrl+F opened it (the editor's own), the next gives the keyboard back to the viewport's
+    shortcuts with the editor still open, and only then does Esc ask about quitting."""
+    app, fx = fresh
+    ed, st, keys = app.panels.editor, app.state, app.gui.events.keys
+    ed.select(fx / "brick.frag")
+    frames(app, 2)
+    x1, y1, x2, y2 = ed.rects["text"]
+    click(app, x1 + 120, y1 + 30)
+    tap(app, keys.SLASH, "/")  # an unsaved edit: quitting asks
+    assert ed.focused and ed.current_tab.dirty
+    app.on_key_event(keys.LEFT_CTRL, keys.ACTION_PRESS, mods())
+    tap(app, keys.F, None, mods(ctrl=True))
+    app.on_key_event(keys.LEFT_CTRL, keys.ACTION_RELEASE, mods(ctrl=True))
+    frames(app, 2)
+    tap(app, keys.ESCAPE)                   # closes the find bar: still typing in the editor
+    frames(app, 2)
+    assert ed.focused and app.panels.show_editor and not app.panels.quit_prompt
+    tap(app, keys.ESCAPE)                   # leaves the text
+    frames(app, 2)
+    assert not ed.focused and app.panels.show_editor and not app.panels.quit_prompt
+    assert not app.gui.io.want_capture_keyboard
+    wire = st.wireframe
+    tap(app, keys.W, "w")
+    assert st.wireframe != wire, "W did not reach the viewport after Esc"
+    tap(app, keys.ESCAPE)                   # now Esc is the app's: it asks (a tab is unsaved)
+    assert any("brick.frag" in r for r in app.panels.quit_prompt)
+    assert not app.wnd.is_closing
+    tap(app, keys.ESCAPE)
+    frames(app, 2)
+    assert not app.panels.quit_prompt and not app.wnd.is_closing

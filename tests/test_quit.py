@@ -329,3 +329,48 @@ def test_loaded_mesh_files_are_offered_again_in_the_next_run(tmp_path, monkeypat
         a.shutdown()
         wnd.destroy()
     assert json.loads(saved.read_text())["recent_meshes"] == [files[0], files[2]]
+
+
+def test_enter_answers_the_questions_with_their_marked_button(app, tmp_path):
+    """Enter did nothing in the questions (QA): it now presses the button marked "(Enter)":
+    quit when only preset values would be lost, save the files and quit when editor tabs are
+    unsaved, discard and switch in the unsaved-values question. Esc still stays."""
+    st, keys = app.state, app.gui.events.keys
+    st.set_value("specular", 0.2)
+    assert st.save_preset("enter-target")
+    st.set_value("specular", 0.9)
+    app.panels.switch_to("preset", "enter-target")
+    frames(app, 2)
+    assert app.panels.switch_prompt
+    tap(app, keys.ENTER)
+    frames(app)
+    assert app.panels.switch_prompt is None
+    assert st.preset == "enter-target" and st.values["specular"] == pytest.approx(0.2)
+    # files unsaved: Enter saves them (then asks again about what is left, here nothing)
+    tap(app, keys.F4)
+    frames(app, 2)
+    ed = app.panels.editor
+    tab = ed.select("brick.frag")
+    frames(app, 2)
+    x1, y1, x2, y2 = ed.rects["text"]
+    click(app, x1 + 120, y1 + 30)
+    tap(app, keys.SLASH, "/")
+    tap(app, keys.ESCAPE)                       # leaves the text
+    frames(app)
+    tap(app, keys.ESCAPE)                       # asks
+    assert any("brick.frag" in r for r in app.panels.quit_prompt)
+    frames(app)
+    press(app, keys.ENTER)
+    assert app.wnd.is_closing
+    assert (tmp_path / "brickcopy" / "brick.frag").read_text() == tab.text()
+    assert "/" in tab.text() and not tab.dirty
+
+
+def test_enter_quits_when_only_preset_values_would_be_lost(app):
+    keys = app.gui.events.keys
+    app.state.set_value("specular", 0.9)
+    tap(app, keys.ESCAPE)
+    assert app.panels.quit_prompt and not app.wnd.is_closing
+    frames(app)
+    press(app, keys.KEYPAD_ENTER if hasattr(keys, "KEYPAD_ENTER") else keys.ENTER)
+    assert app.wnd.is_closing
