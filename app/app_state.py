@@ -82,6 +82,9 @@ class AppState:
         self.mesh_name: str = "sphere"
         #: mesh files loaded in this session, the latest first (offered again in the mesh combo)
         self.recent_meshes: list[str] = []
+        #: this session's own loads: path -> wall-clock time of its latest load (saved with the
+        #: layout, so two windows closed in turn keep every file in the order it was loaded)
+        self.mesh_loads: dict[str, float] = {}
         self.mesh: Any = None
         self.mesh_error: str = ""
         self.mesh_path_text: str = ""
@@ -288,6 +291,7 @@ class AppState:
 
             self.recent_meshes = [path, *[r for r in self.recent_meshes
                                           if r != path]][:RECENT_MESHES]
+            self.mesh_loads[path] = _time.time()
         return True
 
     # --- camera / light ----------------------------------------------------------------------

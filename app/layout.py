@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import json
 import logging
+import math
 import os
 from pathlib import Path
 from typing import Any
@@ -84,6 +85,31 @@ def merge_recent(now: list[str], saved: list[str]) -> list[str]:
     return [*now, *[p for p in saved if p not in now]][:RECENT_MESHES]
 
 
+def saved_load_times(data: dict[str, Any]) -> dict[str, float]:
+    """When each saved mesh file was last loaded (``recent_mesh_times``; wrong entries and
+    files of layouts written before it have none)."""
+    v = data.get("recent_mesh_times")
+    if not isinstance(v, dict):
+        return {}
+    return {p: float(t) for p, t in v.items() if isinstance(p, str)
+            and isinstance(t, int | float) and not isinstance(t, bool) and math.isfinite(t)}
+
+
+def merge_loads(loads: dict[str, float], data: dict[str, Any]) -> tuple[list[str], dict[str, float]]:
+    """The saved files and this run's loads (path -> time), latest load first: a file another
+    window loaded after this one's loads comes before them. Saved files without a time keep
+    their order after those with one. Returns the list and the times of its files."""
+    saved = saved_recent_meshes(data)
+    times = {p: t for p, t in saved_load_times(data).items() if p in saved}
+    for p, t in loads.items():
+        times[p] = max(t, times.get(p, t))
+    order = list(dict.fromkeys([*loads, *saved]))
+    rank = {p: i for i, p in enumerate(saved)}
+    order.sort(key=lambda p: (-times[p] if p in times else math.inf, rank.get(p, -1)))
+    kept = order[:RECENT_MESHES]
+    return kept, {p: times[p] for p in kept if p in times}
+
+
 def apply_panels(panels: Any, data: dict[str, Any]) -> None:
     """Set the saved panel sizes and visibility (wrong types are ignored)."""
     for key, kind in PANEL_KEYS.items():
@@ -97,14 +123,14 @@ def apply_panels(panels: Any, data: dict[str, Any]) -> None:
 
 
 def save(panels: Any, wnd: Any, window_geometry: bool,
-         recent_meshes: list[str] | None = None) -> None:
+         mesh_loads: dict[str, float] | None = None) -> None:
     """Write the layout atomically (a failure is logged, never raised: quitting goes on).
-    ``recent_meshes``: this run's loaded files, latest first (merged with the saved ones, so
-    a second window closed later keeps the first one's files too)."""
+    ``mesh_loads``: this run's loaded files and when (merged with the saved ones by time, so a
+    second window closed later keeps the first one's files too, in the order they were loaded)."""
     data = load()
     data["panels"] = {k: getattr(panels, k) for k in PANEL_KEYS}
-    if recent_meshes is not None:
-        data["recent_meshes"] = merge_recent(list(recent_meshes), saved_recent_meshes(data))
+    if mesh_loads is not None:
+        data["recent_meshes"], data["recent_mesh_times"] = merge_loads(dict(mesh_loads), data)
     if window_geometry:
         try:
             data["size"] = [int(v) for v in wnd.size]

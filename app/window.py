@@ -1169,7 +1169,7 @@ class ShaderplayApp(mglw.WindowConfig):
             from shaderplay import layout
 
             layout.save(self.panels, self.wnd, window_geometry=self.opts.backend != "headless",
-                        recent_meshes=self.state.recent_meshes)
+                        mesh_loads=self.state.mesh_loads)
         self.gui.shutdown()  # writes imgui.ini (when persisting)
 
 

@@ -374,3 +374,51 @@ def test_enter_quits_when_only_preset_values_would_be_lost(app):
     frames(app)
     press(app, keys.KEYPAD_ENTER if hasattr(keys, "KEYPAD_ENTER") else keys.ENTER)
     assert app.wnd.is_closing
+
+
+def test_two_windows_closed_in_turn_keep_every_mesh_file_in_load_order(tmp_path, monkeypatch):
+    """Two windows open at once, each loading files; whichever closes last, the next run offers
+    every file latest load first (before, the last window's files went first and the other's
+    after the older ones)."""
+    import time
+
+    from moderngl_window.context.headless import Window
+
+    monkeypatch.setenv("XDG_CONFIG_HOME", str(tmp_path / "config"))
+    shutil.copytree(FIXTURE, tmp_path / "brickcopy")
+    files = []
+    for i in (1, 2, 3, 4):
+        f = tmp_path / f"tetra{i}.obj"
+        f.write_text(f"v 0 0 0\nv {i} 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n")
+        files.append(str(f.resolve()))
+
+    def run():
+        wnd = Window(size=(640, 480), backend="egl", gl_version=(4, 1))
+        a = ShaderplayApp(ctx=wnd.ctx, wnd=wnd, options=AppOptions(
+            effect="brickcopy", effects_dirs=[tmp_path], watch=False, fixed_dt=1 / 60,
+            backend="headless", persist=True))
+        a.t = 0.0
+        return a, wnd
+
+    def close(a, wnd):
+        wnd.use()
+        a.shutdown()
+        wnd.destroy()
+
+    for first_to_close in ("a", "b"):
+        (tmp_path / "config").exists() and shutil.rmtree(tmp_path / "config")
+        a, wa = run()
+        b, wb = run()
+        for app, wnd, f in ((a, wa, files[0]), (b, wb, files[1]), (a, wa, files[2]),
+                            (b, wb, files[3])):
+            wnd.use()
+            assert app.set_mesh(f)
+            time.sleep(0.01)
+        order = [(a, wa), (b, wb)] if first_to_close == "a" else [(b, wb), (a, wa)]
+        for app, wnd in order:
+            close(app, wnd)
+        c, wc = run()
+        try:
+            assert c.state.recent_meshes == files[::-1], first_to_close
+        finally:
+            close(c, wc)
