@@ -111,6 +111,11 @@ class EditorTab:
     markers: tuple[Any, ...] = ()
     _undo_seen: int = -1
     _dirty: bool = False
+    #: the undo group of each of the widget's undo records (record i: undo index i -> i + 1)
+    #: and the index they were noted up to, so Ctrl+Z undoes a word, not a character
+    _groups: list[int] = field(default_factory=list)
+    _noted: int = 0
+    _last_typed: tuple[str, float] | None = None
     errors: list[Any] = field(default_factory=list)
     _display: tuple[str, str] | None = None
 
@@ -158,6 +163,60 @@ class EditorTab:
         """The editor's current text."""
         return self.editor.get_text()
 
+    # --- undo by words -----------------------------------------------------------------------
+    def note_records(self, typed: list[str], other: bool, now: float) -> None:
+        """After the widget drew a frame: group the undo records it added. Characters typed
+        one after another form one group per word (a word character after a space or a
+        symbol starts the next, as does a pause over 1 s); anything else (Enter, Backspace,
+        a paste, a click that moved the cursor, a replace) is a group of its own."""
+        idx = self.editor.get_undo_index()
+        if idx <= self._noted:
+            self._noted = idx
+            if other:
+                self._last_typed = None
+            return
+        added = idx - self._noted
+        del self._groups[self._noted:]
+        nxt = (self._groups[-1] + 1) if self._groups else 0
+        if typed and len(typed) == added and not other:
+            last = self._last_typed if self._groups else None
+            for ch in typed:
+                word = ch.isalnum() or ch == "_"
+                if last is None or now - last[1] > 1.0 or (word and not last[0]):
+                    self._groups.append(nxt)
+                    nxt += 1
+                else:
+                    self._groups.append(self._groups[-1])
+                last = ("w" if word else "", now)
+            self._last_typed = last
+        else:
+            self._groups.extend([nxt] * added)
+            self._last_typed = None
+        self._noted = idx
+
+    def undo(self) -> None:
+        """Ctrl+Z: undo the last group of edits (a word typed, a paste, an Enter)."""
+        ed, idx = self.editor, self.editor.get_undo_index()
+        group = self._groups[idx - 1] if 0 < idx <= len(self._groups) else None
+        while ed.can_undo():
+            ed.undo()
+            idx -= 1
+            if group is None or idx <= 0 or idx > len(self._groups) \
+                    or self._groups[idx - 1] != group:
+                break
+        self._noted, self._last_typed = ed.get_undo_index(), None
+
+    def redo(self) -> None:
+        """Ctrl+Y / Ctrl+Shift+Z: redo the next group."""
+        ed, idx = self.editor, self.editor.get_undo_index()
+        group = self._groups[idx] if idx < len(self._groups) else None
+        while ed.can_redo():
+            ed.redo()
+            idx += 1
+            if group is None or idx >= len(self._groups) or self._groups[idx] != group:
+                break
+        self._noted, self._last_typed = ed.get_undo_index(), None
+
     def edit(self, text: str) -> None:
         """Replace the whole text as one undoable edit (like select-all + paste)."""
         self.editor.select_all()
@@ -172,6 +231,7 @@ class EditorTab:
         self.editor.set_cursor(TextEditor.DocPos(line, 0))
         self._undo_seen = -1
         self.markers = ()
+        self._groups, self._noted, self._last_typed = [], self.editor.get_undo_index(), None
 
 
 class EditorPanel:
@@ -197,6 +257,10 @@ class EditorPanel:
         self.blur = False
         #: Ctrl+F / Ctrl+H opened the find/replace bar, whose Esc is the editor's own
         self.find_open = False
+        #: what reached the focused text since its last frame: typed characters, and whether
+        #: anything else did (a key that edits or moves the cursor, a click): undo groups
+        self._typed: list[str] = []
+        self._other = False
 
     # --- files ---------------------------------------------------------------------------------
     def files(self) -> list[Path]:
@@ -372,6 +436,21 @@ class EditorPanel:
             st.info(f"saved {tab.path.name} (watching is off: F5 reloads)")
         return True
 
+    # --- input (from the window's events, while the text has the keyboard) ----------------------
+    def typed(self, char: str) -> None:
+        """A character typed into the text."""
+        self._typed.append(char)
+
+    def other_input(self) -> None:
+        """A key that edits or moves the cursor other than by typing, or a click."""
+        self._other = True
+
+    def undo(self, redo: bool = False) -> None:
+        """Ctrl+Z (Ctrl+Y, Ctrl+Shift+Z: ``redo``) in the current tab, a word at a time."""
+        t = self.current_tab
+        if t is not None:
+            t.redo() if redo else t.undo()
+
     # --- drawing -------------------------------------------------------------------------------
     def draw(self, x: float, y: float, w: float, h: float) -> None:
         """The editor window at (x, y, w, h): toolbar, tabs, the text, the conflict prompt."""
@@ -465,6 +544,8 @@ class EditorPanel:
         t.editor.render(f"##code.{t.path}", imgui.ImVec2(0, 0))
         self.focused = imgui.is_item_focused() or imgui.is_window_focused(
             _FOCUS_CHILDREN)
+        t.note_records(self._typed, self._other, time.perf_counter())
+        self._typed, self._other = [], False
         b = imgui.get_item_rect_max()
         self.rects["text"] = (a.x, a.y, b.x, b.y)
         if _MONO_FONT is not None:

@@ -1284,6 +1284,7 @@ class Panels:
                 ("F5", "reload shaders and effect.py"), ("F12", "capture the render (no GUI)"),
                 ("Shift+F12", "capture the window"), ("F1 / F2 / F3", "effect / scene panel, HUD"),
                 ("F4", "code editor"), ("Ctrl+S", "save the file in the editor"),
+                ("Ctrl+Z / Ctrl+Y", "undo / redo in the editor, a word at a time"),
                 ("Ctrl+click a slider", "type an exact value"),
                 ("Esc, Ctrl+Q", "quit (asks when a preset or a file is unsaved)"),
                 ("Esc in the editor", "close its find bar, then leave the text"),

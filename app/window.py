@@ -12,6 +12,7 @@ what imgui does not want, so typing into a field or dragging a slider never move
 
 from __future__ import annotations
 
+import functools
 import os
 import re
 import sys
@@ -1022,10 +1023,18 @@ class ShaderplayApp(mglw.WindowConfig):
         types a space instead of toggling play.
         """
         self._last_input = time.perf_counter()
+        k = self.gui.events.keys
+        ed = self.panels.editor
+        if ed.focused and action == k.ACTION_PRESS:
+            ctrl = bool(getattr(modifiers, "ctrl", False))
+            if ctrl and key in (k.Z, k.Y):  # a word at a time, not the widget's one character
+                ed.undo(redo=key == k.Y or bool(getattr(modifiers, "shift", False)))
+                return
+            if ctrl or key in self._editing_keys:
+                ed.other_input()  # ends the word being typed (an undo group)
         wants = self.gui.events.key_event(key, action, modifiers)
         popup = self._popup_open()
         wants = wants or self.gui.events.want_text_input or self.panels.editor.focused or popup
-        k = self.gui.events.keys
         if action != k.ACTION_PRESS:
             return
         shift = bool(getattr(modifiers, "shift", False))
@@ -1094,9 +1103,19 @@ class ShaderplayApp(mglw.WindowConfig):
         elif key == k.PAGE_DOWN:
             cam.zoom(1 / 0.9)
 
+    @functools.cached_property
+    def _editing_keys(self) -> frozenset:
+        """Keys that edit or move the editor's cursor other than by typing a character."""
+        k = self.gui.events.keys
+        return frozenset(getattr(k, n) for n in (
+            "ENTER", "BACKSPACE", "DELETE", "TAB", "LEFT", "RIGHT", "UP", "DOWN", "HOME", "END",
+            "PAGE_UP", "PAGE_DOWN", "INSERT") if hasattr(k, n))
+
     def on_unicode_char_entered(self, char: str) -> None:
         """Typed text goes to imgui only."""
         self._last_input = time.perf_counter()
+        if self.panels.editor.focused:
+            self.panels.editor.typed(char)
         self.gui.events.unicode_char_entered(char)
 
     def _in_viewport(self, x: float, y: float) -> bool:
@@ -1111,6 +1130,8 @@ class ShaderplayApp(mglw.WindowConfig):
     def on_mouse_press_event(self, x: int, y: int, button: int) -> None:
         """A press starts a camera drag only over the viewport and when imgui does not want it."""
         self._last_input = time.perf_counter()
+        if self.panels.show_editor:
+            self.panels.editor.other_input()  # a click may move the cursor: a new undo group
         wants = self.gui.events.mouse_press_event(x, y, button)
         if not wants and self._in_viewport(x, y):
             self._cam_buttons.add(button)

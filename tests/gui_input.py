@@ -38,7 +38,8 @@ def tap(app: Any, key: Any, char: str | None = None, modifiers: KeyModifiers | N
 
 def type_text(app: Any, text: str) -> None:
     keys = app.gui.events.keys
-    names = {".": "PERIOD", "-": "MINUS", " ": "SPACE"}
+    names = {".": "PERIOD", "-": "MINUS", " ": "SPACE", ",": "COMMA", "_": "MINUS",
+             "(": "NUMBER_9", ")": "NUMBER_0", ";": "SEMICOLON", "=": "EQUAL"}
     for ch in text:
         name = names.get(ch) or (f"NUMBER_{ch}" if ch.isdigit() else ch.upper())
         tap(app, getattr(keys, name), ch)

@@ -380,3 +380,49 @@ def test_esc_in_the_editor_closes_its_find_bar_then_gives_the_keyboard_back(fres
     tap(app, keys.ESCAPE)
     frames(app, 2)
     assert not app.panels.quit_prompt and not app.wnd.is_closing
+
+
+def _ctrl(app, key, shift: bool = False) -> None:
+    keys = app.gui.events.keys
+    app.on_key_event(keys.LEFT_CTRL, keys.ACTION_PRESS, mods())
+    tap(app, key, None, mods(ctrl=True, shift=shift))
+    app.on_key_event(keys.LEFT_CTRL, keys.ACTION_RELEASE, mods(ctrl=True))
+    frames(app)
+
+
+def test_ctrl_z_undoes_a_word_at_a_time_and_ctrl_y_redoes_it(fresh):
+    """Ctrl+Z undid one character per press (QA): typed text is undone a word at a time
+    (the word and the space or symbols after it), an Enter or a click is a step of its own,
+    and Ctrl+Y / Ctrl+Shift+Z redo the same steps; the file goes back to clean."""
+    from tests.gui_input import type_text
+
+    app, fx = fresh
+    ed, keys = app.panels.editor, app.gui.events.keys
+    tab = ed.select(fx / "brick.frag")
+    frames(app, 2)
+    x1, y1, x2, y2 = ed.rects["text"]
+    click(app, x1 + 600, y1 + 30)           # the end of line 3 (#include "brick.glsl")
+    row = tab.editor.get_main_cursor_position().line
+    start, lines = tab.editor.get_line_text(row), tab.editor.get_line_count()
+
+    def line() -> str:
+        return tab.editor.get_line_text(row)
+
+    type_text(app, " abc def")
+    tap(app, keys.ENTER)
+    type_text(app, "x1")
+    assert line() == start + " abc def" and tab.dirty
+    _ctrl(app, keys.Z)                      # "x1" on the new line
+    assert tab.editor.get_line_text(row + 1).strip() == ""
+    _ctrl(app, keys.Z)                      # the Enter
+    assert tab.editor.get_line_count() == lines and line() == start + " abc def"
+    _ctrl(app, keys.Z)
+    assert line() == start + " abc "
+    _ctrl(app, keys.Z)
+    assert line() == start + " "
+    _ctrl(app, keys.Z)
+    assert line() == start and not tab.dirty
+    _ctrl(app, keys.Y)
+    assert line() == start + " "
+    _ctrl(app, keys.Z, shift=True)          # Ctrl+Shift+Z redoes too
+    assert line() == start + " abc "
