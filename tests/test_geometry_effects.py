@@ -81,7 +81,9 @@ def generic_frame(session, mesh: Mesh, values: dict, tolerance: float = 0.0) -> 
 
 def gpu_edges(frame: Frame) -> tuple[np.ndarray, np.ndarray]:
     """Captured (welded, sorted) edge endpoints (K, 2) and kinds (K,) from the capture program."""
-    data, n = frame.capture_mesh("capture", "adjacency", record_bytes=16)
+    # no crease noise floor (the effect's render sets one per mesh): said, not left unset
+    data, n = frame.capture_mesh("capture", "adjacency", record_bytes=16,
+                                 uniforms={"u_crease_floor": 0.0})
     rec = np.frombuffer(data, np.int32).reshape(-1, 4)[:n]
     weld = topo.weld_map(frame.mesh.mesh.positions)
     return np.sort(weld[rec[:, :2]], axis=1), rec[:, 2]

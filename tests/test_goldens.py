@@ -76,10 +76,11 @@ def render_preset(session, name: str, preset: str) -> np.ndarray:
 
 @pytest.mark.parametrize("name,preset", CASES, ids=[f"{n}/{p}" for n, p in CASES])
 def test_golden(session, regen, name, preset):
+    before = set(session.runtime(name).unset)  # other tests' frames (a capture) said theirs
     img = render_preset(session, name, preset)
     assert not sanity_problems(img), sanity_problems(img)
-    # every uniform its programs declare is set by something (no "was set by nothing")
-    assert not session.runtime(name).unset, session.runtime(name).unset
+    # every uniform the programs it drew declare is set by something (no "was set by nothing")
+    assert not set(session.runtime(name).unset) - before, session.runtime(name).unset
     path = SCREENSHOTS / name / f"{preset}.png"
     if regen:
         path.parent.mkdir(parents=True, exist_ok=True)
@@ -215,10 +216,11 @@ def test_parameter_extremes_render_sane_images(session, name, pid, value):
     triples the draw (this test is the suite's biggest: one new variant per value). The goldens
     and tests/test_msaa.py check the default 4x output. A change visible only in the edge
     samples is looked for again with MSAA before the test calls the parameter inert."""
+    before = set(session.runtime(name).unset)
     img, linear = session.render_both(name, {pid: value}, size=(64, 64), msaa=0)
     problems = sanity_problems(img, linear)
     assert not problems, f"{name} with {pid}={value}: " + "; ".join(problems)
-    assert not session.runtime(name).unset, session.runtime(name).unset
+    assert not set(session.runtime(name).unset) - before, session.runtime(name).unset
     param = EFFECTS[name].params[[p.id for p in EFFECTS[name].params].index(pid)]
     if value == param.default or value in SAME_AS_DEFAULT.get((name, pid), ("", ()))[1]:
         return
