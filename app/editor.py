@@ -441,6 +441,14 @@ class EditorPanel:
         """A character typed into the text."""
         self._typed.append(char)
 
+    def esc_is_the_widgets(self) -> bool:
+        """Whether Esc has a job in the text itself: several cursors go back to one."""
+        t = self.current_tab
+        try:
+            return t is not None and t.editor.get_number_of_cursors() > 1
+        except Exception:  # pragma: no cover - an older widget without the call
+            return False
+
     def other_input(self) -> None:
         """A key that edits or moves the cursor other than by typing, or a click."""
         self._other = True

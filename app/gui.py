@@ -1214,13 +1214,14 @@ class Panels:
                        "saved.")
             imgui.text(f"Switching to {what} loses them.")
             imgui.spacing()
-            if _default_button("Discard and switch"):
+            if imgui.button("Discard and switch"):
                 self.switch_prompt = None
                 imgui.close_current_popup()
                 self._do_switch(kind, name)
             self.rects["switch.discard"] = _rect()
             imgui.same_line()
-            if imgui.button("Cancel (Esc)"):
+            # Enter keeps the values (as Esc): a default that throws work away is one key away
+            if _default_button("Cancel (Esc)"):
                 self.switch_prompt = None
                 imgui.close_current_popup()
             self.rects["switch.cancel"] = _rect()
@@ -1247,13 +1248,12 @@ class Panels:
                 imgui.bullet_text(r)
             imgui.spacing()
             tabs = [t for t in self.editor.tabs if t.dirty]
-            # Enter: save the files and quit when files are unsaved, else quit as asked
-            if _default_button("Quit without saving", default=not tabs):
+            # Enter: save the files and quit when files are unsaved, else stay (as Esc) --
+            # never the button that loses work
+            if imgui.button("Quit without saving"):
                 self.quit_prompt = []
                 imgui.close_current_popup()
                 self.host.quit()
-                imgui.end_popup()
-                return
             self.rects["quit.discard"] = _rect()
             if tabs:
                 imgui.same_line()
@@ -1267,7 +1267,7 @@ class Panels:
                 imgui.set_item_tooltip("Save every changed editor tab, then quit (asks again "
                                        "if preset changes are still unsaved).")
             imgui.same_line()
-            if imgui.button("Cancel (Esc)"):
+            if _default_button("Cancel (Esc)", default=not tabs):
                 self.quit_prompt = []
                 imgui.close_current_popup()
             self.rects["quit.cancel"] = _rect()
@@ -1332,15 +1332,19 @@ def _mono_text(text: str, color: Any) -> None:
 
 def _default_button(label: str, default: bool = True) -> bool:
     """A question's button; the ``default`` one is drawn in the accent colour, says "(Enter)"
-    and is pressed by Enter (or the keypad's) too, as in a desktop dialog."""
+    and is pressed by Enter (or the keypad's) too, as in a desktop dialog -- always a button
+    that keeps the user's work (save and go on, or stay)."""
     if not default:
         return bool(imgui.button(label))
     imgui.push_style_color(imgui.Col_.button, imgui.ImVec4(0.78, 0.45, 0.14, 1.0))
     imgui.push_style_color(imgui.Col_.button_hovered, imgui.ImVec4(0.9, 0.55, 0.2, 1.0))
-    pressed = imgui.button(f"{label} (Enter)##{label}")
+    shown = label.replace(" (Esc)", " (Esc, Enter)") if "(Esc)" in label else f"{label} (Enter)"
+    pressed = imgui.button(f"{shown}##{label}")
     imgui.pop_style_color(2)
-    return bool(pressed or imgui.is_key_pressed(imgui.Key.enter, False)
-                or imgui.is_key_pressed(imgui.Key.keypad_enter, False))
+    # only the question in front: one Enter must not answer two stacked questions
+    return bool(pressed or (imgui.is_window_focused() and (
+        imgui.is_key_pressed(imgui.Key.enter, False)
+        or imgui.is_key_pressed(imgui.Key.keypad_enter, False))))
 
 
 def _rect() -> tuple[float, float, float, float]:

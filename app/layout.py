@@ -10,6 +10,7 @@ import json
 import logging
 import math
 import os
+import time
 from pathlib import Path
 from typing import Any
 
@@ -91,8 +92,17 @@ def saved_load_times(data: dict[str, Any]) -> dict[str, float]:
     v = data.get("recent_mesh_times")
     if not isinstance(v, dict):
         return {}
-    return {p: float(t) for p, t in v.items() if isinstance(p, str)
-            and isinstance(t, int | float) and not isinstance(t, bool) and math.isfinite(t)}
+    now, out = time.time(), {}
+    for p, t in v.items():
+        if not isinstance(p, str) or not isinstance(t, int | float) or isinstance(t, bool):
+            continue
+        try:
+            t = float(t)
+        except (OverflowError, ValueError):  # an integer of 400 digits
+            continue
+        if math.isfinite(t):
+            out[p] = min(t, now)  # a clock ahead (a synced home folder) pins nothing first
+    return out
 
 
 def merge_loads(loads: dict[str, float], data: dict[str, Any]) -> tuple[list[str], dict[str, float]]:

@@ -198,7 +198,9 @@ class EffectRuntime:
         #: a frame looks the program up, then what that frame set (see :meth:`check_unset`)
         self._unchecked: dict[str, _UniformWatch | None] = {}
         #: (program, uniform) -> the warning that nothing set it in the program's first frame
+        #: (dropped when a later frame passes it), and the programs that have one
         self.unset: dict[tuple[str, str], str] = {}
+        self._unset_in: set[str] = set()
         self._logged: set[str] = set()
         self._sources: dict[str, list[Path]] = {}  # files of programs not built yet
         self.textures: dict[str, Any] = {}
@@ -240,7 +242,15 @@ class EffectRuntime:
         if watch is None or watch.prog is not prog:
             watch = self._unchecked[name] = _UniformWatch(prog)
         for names in passed:
-            watch.passed.update(names)
+            watch.passed.update(n for n in names if isinstance(n, str))
+
+    def set_after_all(self, name: str, uniforms: Mapping[str, Any]) -> None:
+        """A frame after the check passed ``uniforms`` to program ``name``, which has a warning:
+        a uniform it names after all (a mode's, a bake's, a temporal one) is no longer listed."""
+        for key in [(name, u) for u in uniforms if (name, u) in self.unset]:
+            del self.unset[key]
+        if not any(k[0] == name for k in self.unset):
+            self._unset_in.discard(name)
 
     def check_unset(self) -> list[str]:
         """After a frame: for each program it drew for the first time since it was built, warn
@@ -275,8 +285,10 @@ class EffectRuntime:
                 msg = (f"effect '{self.effect.name}': uniform '{uname}' "
                        f"({_GL_TYPE_NAMES.get(gl_type, 'value')}) of program '{pname}' was set "
                        f"by nothing in its first frame (no parameter, standard uniform or "
-                       f"render() uniform has that name), so it reads {_fmt_value(now)}{hint}")
+                       f"render() uniform has that name, and it still holds its initial value "
+                       f"{_fmt_value(now)}){hint}")
                 self.unset[(pname, uname)] = msg
+                self._unset_in.add(pname)
                 if msg not in self._logged:
                     self._logged.add(msg)
                     log.warning(msg)
@@ -410,6 +422,7 @@ class EffectRuntime:
             self._unchecked[pname] = None  # checked after the next frame that draws it
             for key in [k for k in self.unset if k[0] == pname]:
                 del self.unset[key]
+            self._unset_in.discard(pname)
             if old is not None:
                 self.renderer.forget_program(old)
                 old.release()
@@ -523,7 +536,9 @@ _VALUE_TYPES = {**{t: n for t, n in _GL_TYPE_NAMES.items() if "sampler" not in n
                 0x8DC7: "uvec3", 0x8DC8: "uvec4", 0x8B65: "mat2x3", 0x8B66: "mat2x4",
                 0x8B67: "mat3x2", 0x8B68: "mat3x4", 0x8B69: "mat4x2", 0x8B6A: "mat4x3",
                 0x140A: "double", 0x8FFC: "dvec2", 0x8FFD: "dvec3", 0x8FFE: "dvec4",
-                0x8F46: "dmat2", 0x8F47: "dmat3", 0x8F48: "dmat4"}
+                0x8F46: "dmat2", 0x8F47: "dmat3", 0x8F48: "dmat4", 0x8F49: "dmat2x3",
+                0x8F4A: "dmat2x4", 0x8F4B: "dmat3x2", 0x8F4C: "dmat3x4", 0x8F4D: "dmat4x2",
+                0x8F4E: "dmat4x3"}
 _GL_TYPE_NAMES = {**_VALUE_TYPES, **_GL_TYPE_NAMES}
 
 
@@ -736,6 +751,8 @@ class Frame:
         if name in rt._unchecked:  # its first frame since it was built: what sets what
             rt.watch_uniforms(name, prog, (self._std, self._param_uniforms, uniforms or (),
                                            textures or (), buffers or ()))
+        elif name in rt._unset_in and uniforms:  # warned: a later frame may set it after all
+            rt.set_after_all(name, uniforms)
         # prog.get, not `name in prog`: moderngl's Program has no __contains__, so `in` walks
         # every member for each of the ~30 names a draw offers (~500 steps a frame)
         member = prog.get

@@ -440,7 +440,8 @@ class ShaderplayApp(mglw.WindowConfig):
         if rt is None:
             return []
         lead = f"effect '{rt.effect.name}': "  # the panel is the effect's: no need to say which
-        return [w[len(lead):] if w.startswith(lead) else w for w in rt.problems]
+        said = [*rt.problems, *(w for crt in rt.composed_runtimes() for w in crt.problems)]
+        return [w[len(lead):] if w.startswith(lead) else w for w in dict.fromkeys(said)]
 
     def full_registry(self) -> Any:
         """The registry with every source scanned (entry points too; done once, on demand)."""
@@ -1074,8 +1075,8 @@ class ShaderplayApp(mglw.WindowConfig):
             ed = self.panels.editor
             if ed.find_open:  # the editor's own Esc closes its find bar
                 ed.find_open = False
-            else:  # the keyboard goes back to the viewport: Esc again quits (or asks)
-                ed.blur = True
+            elif not ed.esc_is_the_widgets():  # else the keyboard goes back to the viewport:
+                ed.blur = True                 # Esc again quits (or asks)
             return
         if wants or ctrl:
             return  # Esc in a text field, a popup or the editor is theirs (cancel, close)

@@ -426,3 +426,23 @@ def test_ctrl_z_undoes_a_word_at_a_time_and_ctrl_y_redoes_it(fresh):
     assert line() == start + " "
     _ctrl(app, keys.Z, shift=True)          # Ctrl+Shift+Z redoes too
     assert line() == start + " abc "
+
+
+def test_esc_with_several_cursors_is_the_editors(fresh):
+    """Esc with several cursors makes them one (the widget's own), and does not leave the text;
+    the next Esc does."""
+    app, fx = fresh
+    ed, keys = app.panels.editor, app.gui.events.keys
+    tab = ed.select(fx / "brick.frag")
+    frames(app, 2)
+    x1, y1, x2, y2 = ed.rects["text"]
+    click(app, x1 + 120, y1 + 30)
+    tab.editor.select_all_occurrences_of("vec3")
+    frames(app, 2)
+    assert tab.editor.get_number_of_cursors() > 1 and ed.focused
+    tap(app, keys.ESCAPE)
+    frames(app, 2)
+    assert tab.editor.get_number_of_cursors() == 1 and ed.focused
+    tap(app, keys.ESCAPE)
+    frames(app, 2)
+    assert not ed.focused and not app.panels.quit_prompt

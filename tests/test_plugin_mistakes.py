@@ -83,7 +83,7 @@ def test_a_declared_uniform_nothing_sets_is_said_once_with_what_it_reads(tmp_pat
         assert render(fx, tmp_path) == 0
     said = unset_said(caplog)
     assert len(said) == 1, said
-    for w in ("'tinted'", "uniform 'u_tint' (vec3)", "program 'main'", "reads (0, 0, 0)",
+    for w in ("'tinted'", "uniform 'u_tint' (vec3)", "program 'main'", "initial value (0, 0, 0)",
               "a parameter 'tint' in effect.py would set it"):
         assert w in said[0], said[0]
     from PIL import Image
@@ -97,7 +97,7 @@ def test_a_misspelt_standard_uniform_names_the_one_it_meant(tmp_path, caplog):
         assert render(shader_plugin(tmp_path, frag), tmp_path) == 0
     said = unset_said(caplog)
     assert len(said) == 1 and "uniform 'u_tiem' (float)" in said[0], said
-    assert "did you mean 'u_time'?" in said[0] and "reads 0" in said[0], said[0]
+    assert "did you mean 'u_time'?" in said[0] and "initial value 0)" in said[0], said[0]
 
 
 def test_an_initialised_uniform_reads_its_initializer(tmp_path, caplog):
@@ -106,7 +106,7 @@ def test_an_initialised_uniform_reads_its_initializer(tmp_path, caplog):
     with caplog.at_level(logging.WARNING, logger="shaderplay"):
         assert render(shader_plugin(tmp_path, frag), tmp_path) == 0
     said = unset_said(caplog)
-    assert len(said) == 1 and "reads 0.5" in said[0], said
+    assert len(said) == 1 and "initial value 0.5)" in said[0], said
     from PIL import Image
     assert Image.open(tmp_path / "t.png").convert("RGB").getpixel((4, 4)) == (188, 188, 188)
 
@@ -155,6 +155,42 @@ def test_the_window_lists_an_unset_uniform_until_a_save_fixes_it(tmp_path):
         app.reload_now()
         frames(app, 3)
         assert app.effect_warnings() == []
+    finally:
+        app.shutdown()
+        wnd.destroy()
+
+
+def test_a_uniform_set_only_from_a_later_frame_is_no_longer_listed(tmp_path):
+    """A mode's uniform (or a bake's, or a temporal one) unset in the first frame is warned, and
+    leaves the list once a later frame passes it; a key that is not a name is not a crash."""
+    from shaderplay.headless import Session
+    from shaderplay.registry import discover
+
+    fx = shader_plugin(tmp_path, TINT, "frame.draw_fullscreen('main', uniforms=("
+                       "{'u_tint': (0.0, 1.0, 0.0), 7: 1.0} if frame.time > 0 else {7: 1.0}))")
+    s = Session(registry=discover([fx], entry_points=False))
+    s.render_array("tinted", size=(8, 8), time=0.0)
+    rt = s.runtime("tinted")
+    assert list(rt.unset) == [("main", "u_tint")]
+    img = s.render_array("tinted", size=(8, 8), time=1.0)
+    assert rt.unset == {} and tuple(img[4, 4]) == (0, 255, 0)
+
+
+def test_a_composed_effects_unset_uniform_is_listed_in_the_window_too(tmp_path):
+    from tests.gui_input import frames, headless_app
+
+    fx = shader_plugin(tmp_path, TINT)
+    outer = fx / "outer"
+    outer.mkdir()
+    (outer / "effect.py").write_text(
+        "from shaderplay import Effect, Program\n\n\nclass Outer(Effect):\n"
+        "    programs = {'unused': Program('fullscreen.vert', 'present.frag')}\n\n"
+        "    def render(self, frame):\n        frame.draw_effect('tinted')\n")
+    app, wnd = headless_app(fx, (900, 600), effect="outer", watch=False)
+    try:
+        frames(app, 3)
+        shown = app.effect_warnings()
+        assert len(shown) == 1 and "effect 'tinted': uniform 'u_tint'" in shown[0], shown
     finally:
         app.shutdown()
         wnd.destroy()

@@ -332,9 +332,9 @@ def test_loaded_mesh_files_are_offered_again_in_the_next_run(tmp_path, monkeypat
 
 
 def test_enter_answers_the_questions_with_their_marked_button(app, tmp_path):
-    """Enter did nothing in the questions (QA): it now presses the button marked "(Enter)":
-    quit when only preset values would be lost, save the files and quit when editor tabs are
-    unsaved, discard and switch in the unsaved-values question. Esc still stays."""
+    """Enter did nothing in the questions (QA): it now presses the button marked "(Enter)",
+    always one that keeps the work: save the files and quit when editor tabs are unsaved, else
+    stay (as Esc) -- in the unsaved-values question too. Keypad Enter the same."""
     st, keys = app.state, app.gui.events.keys
     st.set_value("specular", 0.2)
     assert st.save_preset("enter-target")
@@ -344,9 +344,19 @@ def test_enter_answers_the_questions_with_their_marked_button(app, tmp_path):
     assert app.panels.switch_prompt
     tap(app, keys.ENTER)
     frames(app)
-    assert app.panels.switch_prompt is None
-    assert st.preset == "enter-target" and st.values["specular"] == pytest.approx(0.2)
-    # files unsaved: Enter saves them (then asks again about what is left, here nothing)
+    assert app.panels.switch_prompt is None and st.values["specular"] == 0.9  # kept
+    assert st.dirty and not app.wnd.is_closing
+    tap(app, keys.ESCAPE)                       # only preset values at stake: Enter stays
+    assert app.panels.quit_prompt
+    frames(app)
+    tap(app, keys.NUMPAD_ENTER)
+    frames(app)
+    assert not app.panels.quit_prompt and not app.wnd.is_closing and st.dirty
+    app.panels.switch_to("preset", "enter-target")
+    frames(app, 2)
+    press_button(app, "switch.discard")         # the values go only by the button
+    assert st.preset == "enter-target" and not st.dirty
+    # files unsaved: Enter saves them and quits (nothing else is left to lose)
     tap(app, keys.F4)
     frames(app, 2)
     ed = app.panels.editor
@@ -364,16 +374,6 @@ def test_enter_answers_the_questions_with_their_marked_button(app, tmp_path):
     assert app.wnd.is_closing
     assert (tmp_path / "brickcopy" / "brick.frag").read_text() == tab.text()
     assert "/" in tab.text() and not tab.dirty
-
-
-def test_enter_quits_when_only_preset_values_would_be_lost(app):
-    keys = app.gui.events.keys
-    app.state.set_value("specular", 0.9)
-    tap(app, keys.ESCAPE)
-    assert app.panels.quit_prompt and not app.wnd.is_closing
-    frames(app)
-    press(app, keys.KEYPAD_ENTER if hasattr(keys, "KEYPAD_ENTER") else keys.ENTER)
-    assert app.wnd.is_closing
 
 
 def test_two_windows_closed_in_turn_keep_every_mesh_file_in_load_order(tmp_path, monkeypatch):
@@ -422,3 +422,33 @@ def test_two_windows_closed_in_turn_keep_every_mesh_file_in_load_order(tmp_path,
             assert c.state.recent_meshes == files[::-1], first_to_close
         finally:
             close(c, wc)
+
+
+def test_a_window_json_with_wild_load_times_still_saves(tmp_path, monkeypatch):
+    """Hand-edited or synced window.json: a 400-digit time, one far in the future, a string:
+    the layout is still written and no file is pinned first for ever."""
+    import time
+
+    from shaderplay import layout
+
+    monkeypatch.setenv("XDG_CONFIG_HOME", str(tmp_path / "config"))
+    files = []
+    for i in range(3):
+        f = tmp_path / f"m{i}.obj"
+        f.write_text("v 0 0 0\n")
+        files.append(str(f))
+    data = {"recent_meshes": files[:2],
+            "recent_mesh_times": {files[0]: 10 ** 400, files[1]: 1e300, "x": "soon"}}
+    path = tmp_path / "config" / "shaderplay" / "window.json"
+    path.parent.mkdir(parents=True)
+    path.write_text(json.dumps(data))
+
+    class Panels:
+        left_w = right_w = 300.0
+        editor_frac = 0.4
+        show_left = show_right = show_hud = show_editor = left_sized_by_user = True
+
+    later = time.time() + 1.0  # a load of this run, after "now": it comes first
+    layout.save(Panels(), None, window_geometry=False, mesh_loads={files[2]: later})
+    saved = json.loads(path.read_text())
+    assert saved["recent_meshes"] == [files[2], files[1], files[0]]
