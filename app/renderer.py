@@ -241,8 +241,13 @@ class EffectRuntime:
         watch = self._unchecked[name]
         if watch is None or watch.prog is not prog:
             watch = self._unchecked[name] = _UniformWatch(prog)
-        for names in passed:
-            watch.passed.update(n for n in names if isinstance(n, str))
+        for src in passed:
+            if isinstance(src, Mapping):
+                for n, v in src.items():
+                    if isinstance(n, str):
+                        watch.passed[n] = _components(v)
+            else:
+                watch.passed.update((n, None) for n in src if isinstance(n, str))
 
     def set_after_all(self, name: str, uniforms: Mapping[str, Any]) -> None:
         """A frame after the check passed ``uniforms`` to program ``name``, which has a warning:
@@ -266,7 +271,6 @@ class EffectRuntime:
             del self._unchecked[pname]
             if dict.get(self.programs, pname) is not watch.prog:
                 continue
-            known = sorted(watch.passed | {p.uniform for p in self.schema})
             for uname, (gl_type, before) in watch.initial.items():
                 if uname in watch.passed:
                     continue
@@ -278,6 +282,8 @@ class EffectRuntime:
                     continue
                 import difflib
 
+                want = _type_components(_GL_TYPE_NAMES.get(gl_type, ""))
+                known = sorted(n for n, c in watch.passed.items() if c == want)  # same size
                 close = difflib.get_close_matches(uname, known, n=1, cutoff=0.75)
                 hint = f"; did you mean '{close[0]}'?" if close else (
                     f"; a parameter '{uname[2:]}' in effect.py would set it"
@@ -549,7 +555,9 @@ class _UniformWatch:
     __slots__ = ("prog", "initial", "passed")
 
     def __init__(self, prog: Any) -> None:
-        self.prog, self.passed = prog, set()
+        #: name -> the number of components of the value offered (None: a texture, a block)
+        self.passed: dict[str, int | None] = {}
+        self.prog = prog
         self.initial: dict[str, tuple[int, Any]] = {}
         for name in prog:
             member = prog[name]
@@ -559,6 +567,32 @@ class _UniformWatch:
                     self.initial[name] = (gl_type, member.value)
                 except Exception:  # pragma: no cover - a type moderngl cannot read back
                     pass
+
+
+def _components(v: Any) -> int | None:
+    """How many numbers a uniform value offered to a program holds (None: not numbers)."""
+    if isinstance(v, (bool, int, float)):
+        return 1
+    if isinstance(v, (bytes, bytearray)):  # written as it is: the host's float32 matrices
+        return len(v) // 4
+    size = getattr(v, "size", None)  # a numpy array
+    if isinstance(size, int):
+        return size
+    if isinstance(v, (tuple, list)) and all(isinstance(x, (bool, int, float)) for x in v):
+        return len(v)
+    return None
+
+
+def _type_components(name: str) -> int | None:
+    """The numbers a GLSL value type holds: float 1, vec3 3, mat4 16, mat2x3 6."""
+    import re
+
+    m = re.fullmatch(r"[dibu]?(?:vec(\d)|mat(\d)(?:x(\d))?)", name)
+    if m is None:
+        return 1 if name in ("float", "int", "uint", "bool", "double") else None
+    if m.group(1):
+        return int(m.group(1))
+    return int(m.group(2)) * int(m.group(3) or m.group(2))
 
 
 def _fmt_value(v: Any) -> str:

@@ -194,3 +194,23 @@ def test_a_composed_effects_unset_uniform_is_listed_in_the_window_too(tmp_path):
     finally:
         app.shutdown()
         wnd.destroy()
+
+
+@pytest.mark.parametrize("decl, meant", [
+    ("mat4 u_mvpp", "u_mvp"),       # the host's matrices (written as bytes) are suggested
+    ("vec2 u_resolutoin", "u_resolution"),
+    ("int u_mode", None),           # not u_model: a mat4 is not what an int was meant to be
+])
+def test_the_suggestion_is_a_name_of_the_same_size(tmp_path, caplog, decl, meant):
+    name = decl.split()[1]
+    frag = (f"#version 410 core\nuniform {decl};\nout vec4 f;\n"
+            f"void main() {{ f = vec4(float({name}{'[0][0]' if 'mat' in decl else ''}"
+            f"{'.x' if 'vec' in decl else ''}), 0.0, 0.0, 1.0); }}\n")
+    with caplog.at_level(logging.WARNING, logger="shaderplay"):
+        assert render(shader_plugin(tmp_path, frag), tmp_path) == 0
+    said = unset_said(caplog)
+    assert len(said) == 1, said
+    if meant:
+        assert f"did you mean '{meant}'?" in said[0], said[0]
+    else:
+        assert "did you mean" not in said[0] and "a parameter 'mode'" in said[0], said[0]
