@@ -48,6 +48,10 @@ class Program:
                                   ("fragment", self.fragment), ("compute", self.compute)) if f}
 
 
+#: the colour formats a Target may have (moderngl's dtypes of a renderable texture)
+TARGET_DTYPES = ("f1", "f2", "f4", "u1", "u2", "u4", "i1", "i2", "i4")
+
+
 @dataclass(frozen=True)
 class Target:
     """An intermediate render target (G-buffer, depth map, layered shells...).
@@ -73,6 +77,40 @@ class Target:
     cube: bool = False
 
     def __post_init__(self) -> None:
+        # checked where the plugin declares it (the class body's line, `list` says BROKEN),
+        # not when a frame first asks for the target with moderngl's bare "invalid dtype"
+        if not isinstance(self.name, str) or not self.name:
+            raise ValueError(f"a Target needs a name (a non-empty string), not {self.name!r}")
+        t = f"Target {self.name!r}"
+
+        def whole(v: Any) -> bool:
+            return isinstance(v, int) and not isinstance(v, bool)
+
+        if not whole(self.components) or not 1 <= self.components <= 4:
+            raise ValueError(f"{t}: components must be 1, 2, 3 or 4, not {self.components!r}")
+        if self.dtype not in TARGET_DTYPES:
+            raise ValueError(f"{t}: dtype must be f1 (8-bit), f2 (half float), f4 (float) or "
+                             f"an integer one (u1, u2, u4, i1, i2, i4), not {self.dtype!r}")
+        if not whole(self.count) or not 0 <= self.count <= 8:
+            raise ValueError(f"{t}: count (colour attachments) must be 0..8, not {self.count!r}")
+        if not whole(self.layers) or not 0 <= self.layers <= 2048:
+            raise ValueError(f"{t}: layers must be 0 (a plain 2D target) ..2048, "
+                             f"not {self.layers!r}")
+        if not isinstance(self.depth, bool) or not isinstance(self.cube, bool):
+            raise ValueError(f"{t}: depth and cube are True or False")
+        if self.count == 0 and not self.depth:
+            raise ValueError(f"{t}: count=0 and depth=False leave nothing to render into")
+        if isinstance(self.scale, bool) or not isinstance(self.scale, int | float) \
+                or not 0 < self.scale <= 16:
+            raise ValueError(f"{t}: scale (of the output size) must be in (0, 16], "
+                             f"not {self.scale!r}")
+        if self.size is not None and (
+                not isinstance(self.size, tuple | list) or len(self.size) != 2
+                or not all(whole(v) and 1 <= v <= 16384 for v in self.size)):
+            raise ValueError(f"{t}: size must be None (scale x the output) or (width, height) "
+                             f"in pixels, 1..16384, not {self.size!r}")
+        if self.filter not in ("linear", "nearest"):
+            raise ValueError(f"{t}: filter must be 'linear' or 'nearest', not {self.filter!r}")
         if self.cube and (self.size is None or self.size[0] != self.size[1]):
             raise ValueError(f"cube-map Target {self.name!r} needs a square size=(S, S), "
                              f"not {self.size}")

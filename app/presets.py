@@ -68,7 +68,11 @@ def find_preset(effect: str, folder: Path, name: str) -> Path:
     """A preset by name, or a path to a preset file."""
     presets = list_presets(effect, folder)
     if name in presets:
-        return presets[name]
+        found, builtin = presets[name], builtin_preset_dir(folder) / f"{name}.json"
+        if found != builtin and builtin.is_file():  # the same name on another machine draws
+            log.warning("preset '%s' is the user's %s, in place of the effect's built-in one "
+                        "(%s); rename it to use the built-in", name, found, builtin)
+        return found
     try:
         p = Path(name).expanduser()
         if p.suffix == ".json" and p.is_file():

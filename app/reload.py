@@ -380,14 +380,35 @@ def shader_error(program: str, err: ShaderError) -> ReloadError:
 
 def python_error(err: BaseException, folder: Path, kind: str = "python",
                  message: str | None = None) -> ReloadError:
-    """A :class:`ReloadError` located at the deepest traceback frame inside the effect's folder."""
+    """A :class:`ReloadError` located at the deepest traceback frame inside the effect's folder;
+    its traceback keeps only the plugin's own frames (the host's are no help to its author and
+    read like a crash of the app: ``shaderplay -v`` logs the whole one)."""
     tb = "".join(traceback.format_exception(err))
     if isinstance(err, EffectError):  # load_effect_class put the plugin's frames in the message
         tb = str(err)
+    else:
+        log.debug("the whole traceback:\n%s", tb.rstrip())
     out = _located_python(tb, folder, kind, message or _first_line(err))
+    if not isinstance(err, EffectError):
+        out.traceback = plugin_traceback(err, folder)
     if out.file is None and kind == "python":  # e.g. "must define exactly one Effect subclass"
         out.file = display_path(Path(folder) / "effect.py")
     return out
+
+
+def plugin_traceback(err: BaseException, folder: Path) -> str:
+    """``err``'s traceback with only the frames of files inside ``folder`` (the plugin's
+    effect.py and helpers), then the exception; empty when none of its frames is the plugin's
+    (the located message says it all)."""
+    root = os.path.join(str(Path(folder).resolve()), "")
+    frames = [f for f in traceback.extract_tb(err.__traceback__)
+              if os.path.abspath(f.filename).startswith(root)]
+    if not frames:  # (a SyntaxError's own lines point at the plugin's file)
+        return "".join(traceback.format_exception_only(type(err), err)) \
+            if isinstance(err, SyntaxError) else ""
+    return ("Traceback (the plugin's frames; shaderplay -v: all):\n"
+            + "".join(traceback.format_list(frames))
+            + "".join(traceback.format_exception_only(type(err), err)))
 
 
 def _located_python(tb: str, folder: Path, kind: str, message: str) -> ReloadError:
@@ -441,6 +462,9 @@ class ReloadEvent:
 # ---------------------------------------------------------------------------------------------
 class LiveEffect:
     """One effect under hot reload: its runtime, values, errors; call from the GL thread only."""
+
+    #: log a render() that raises as a warning (the window's terminal); ``watch`` says it itself
+    log_render_errors = True
 
     def __init__(self, renderer: Any, name: str, folder: Path,
                  values: dict[str, Any] | None = None, class_name: str | None = None,
@@ -916,7 +940,8 @@ class LiveEffect:
                 return self.render(dest_fbo, mesh, scene, size, time_s, viewport, divisor)
             if self._render_error is None or self._render_error.traceback != err.traceback:
                 self._render_error = err
-                log.warning("effect '%s': %s", self.name, err.headline())
+                if self.log_render_errors:  # (watch reports them itself, on stdout)
+                    log.warning("effect '%s': %s", self.name, err.headline())
             return False
         if self._fallback is not None:
             self._release_fallback()

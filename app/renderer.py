@@ -992,6 +992,14 @@ class Frame:
         """Copy colour and depth of ``src`` (default: the output) into ``dst`` (same sizes);
         a multisampled output is resolved (colour: the mean of the samples; depth: sample 0)."""
         dst, src = dst or self.output, src or self.output
+        if tuple(dst.size) != tuple(src.size):  # GL would crop (or refuse, multisampled)
+            def which(t: RenderTarget) -> str:
+                return "the output" if t is self.output else \
+                    f"target {getattr(getattr(t, 'spec', None), 'name', '?')!r}"
+            raise EffectError(
+                f"copy: {which(dst)} is {dst.size[0]}x{dst.size[1]} but {which(src)} is "
+                f"{src.size[0]}x{src.size[1]}: copy needs the same size (to scale, draw the "
+                f"source as a texture with draw_fullscreen)")
         if not self.renderer.copy_resolving(dst, src):
             self.ctx.copy_framebuffer(dst.fbo, src.fbo)
 

@@ -52,6 +52,7 @@ def run_watch(args: Any) -> int:
     renderer.msaa = msaa
     live = LiveEffect(renderer, args.effect, entry.folder, values, entry.class_name,
                       poll=args.poll, cls=reg.load(args.effect))
+    live.log_render_errors = False  # _report says them (stdout), with the details on stderr
     if preset_path is not None:  # a user preset or one given by path lies outside the folder
         preset_path = preset_path.resolve()
         live.extra_files.append(preset_path)
@@ -100,7 +101,9 @@ def run_watch(args: Any) -> int:
                 started = ev.detected_at or writer.t_start
                 ms = (time.perf_counter() - started) * 1e3
                 _say(f"reloaded {args.effect} in {ms:.0f} ms")
-                for note in ev.notes:
+                # what the reload changed (a parameter added, removed, a value carried over);
+                # warnings about uniforms were logged already, once each (not said twice)
+                for note in live.notes:
                     _say(f"  note: {note}", err=True)
             else:
                 _report(args.effect, live.errors, prefix="error: ")

@@ -214,3 +214,52 @@ def test_the_suggestion_is_a_name_of_the_same_size(tmp_path, caplog, decl, meant
         assert f"did you mean '{meant}'?" in said[0], said[0]
     else:
         assert "did you mean" not in said[0] and "a parameter 'mode'" in said[0], said[0]
+
+
+def target_plugin(tmp_path, target: str, call: str = "frame.clear()"):
+    d = tmp_path / "fx" / "targeted"
+    d.mkdir(parents=True)
+    (d / "effect.py").write_text(
+        "from shaderplay import Effect, Program, Target\n\n\nclass Targeted(Effect):\n"
+        "    programs = {'main': Program('fullscreen.vert', 'tint.frag')}\n"
+        f"    targets = [{target}]\n\n"
+        "    def render(self, frame):\n"
+        f"        {call}\n")
+    (d / "tint.frag").write_text(TINT)
+    return d.parent
+
+
+@pytest.mark.parametrize("target, words", [
+    ("Target('gbuf', dtype='f8')", ["Target 'gbuf': dtype must be f1", "not 'f8'"]),
+    ("Target('gbuf', components=5)", ["Target 'gbuf': components must be 1, 2, 3 or 4, not 5"]),
+    ("Target('gbuf', scale=0)", ["Target 'gbuf': scale", "not 0"]),
+    ("Target('gbuf', size=(0, 64))", ["Target 'gbuf': size must be", "not (0, 64)"]),
+    ("Target('gbuf', filter='cubic')", ["filter must be 'linear' or 'nearest'"]),
+    ("Target('gbuf', count=0, depth=False)", ["leave nothing to render into"]),
+])
+def test_a_bad_target_is_refused_where_it_is_declared(tmp_path, capsys, target, words):
+    """QA: Target('gbuf', dtype='f8') passed `list` and failed in render() with moderngl's bare
+    'invalid dtype' at the frame.target line. Now the class is BROKEN at its declaration, the
+    message names the target and what it may be."""
+    fx = target_plugin(tmp_path, target, "frame.target('gbuf'); frame.clear()")
+    assert main(["render", "targeted", "--effects-dir", str(fx), "--size", "8x8", "--out",
+                 str(tmp_path / "t.png")]) == 2
+    err = capsys.readouterr().err
+    assert "Traceback" not in err and "effect.py:6" in err, err
+    for w in words:
+        assert w in err, err
+    assert main(["list", "--effects-dir", str(fx)]) == 0
+    out = capsys.readouterr()
+    assert "BROKEN" in out.out + out.err and words[0] in out.out + out.err
+
+
+def test_a_copy_between_sizes_is_refused_with_both_sizes(tmp_path, capsys):
+    """QA: frame.copy into a half-size target was accepted (GL cropped it); the docs say
+    same-sized targets."""
+    fx = target_plugin(tmp_path, "Target('half', scale=0.5)",
+                       "frame.clear(); frame.copy(frame.target('half'))")
+    assert main(["render", "targeted", "--effects-dir", str(fx), "--size", "40x30", "--out",
+                 str(tmp_path / "t.png")]) == 2
+    err = capsys.readouterr().err
+    assert "Traceback" not in err and len(err.strip().splitlines()) <= 2, err
+    assert "copy: target 'half' is 20x15 but the output is 40x30" in err, err

@@ -242,3 +242,29 @@ def test_schema_true_and_an_empty_preset_name_are_refused(tmp_path):
     r = _cli("render", "brick", "--preset", "", "--size", "8x8", "--out", str(tmp_path / "o.png"))
     assert r.returncode == 2 and "--preset" in r.stderr and "is empty" in r.stderr, r.stderr
     assert not (tmp_path / "o.png").exists()
+
+
+def test_a_user_preset_shadowing_a_built_in_one_is_said(tmp_path, monkeypatch, caplog):
+    """QA: a user preset of a built-in preset's name silently replaced it, so the same
+    `render --preset` drew other values on another machine: it still wins, with a warning
+    naming both files; the built-in alone says nothing."""
+    import logging
+
+    from shaderplay.cli import main
+
+    monkeypatch.setenv("XDG_CONFIG_HOME", str(tmp_path / "config"))
+    out = tmp_path / "x.png"
+    builtin = sorted((Path(__file__).parents[1] / "effects" / "brick" / "presets").glob("*.json"))[0]
+    with caplog.at_level(logging.WARNING, logger="shaderplay"):
+        assert main(["render", "brick", "--preset", builtin.stem, "--size", "8x8",
+                     "--out", str(out)]) == 0
+    assert not [r for r in caplog.records if "in place of" in r.getMessage()]
+    user = tmp_path / "config" / "shaderplay" / "presets" / "brick" / builtin.name
+    user.parent.mkdir(parents=True)
+    user.write_text(json.dumps({"schema": 1, "effect": "brick", "values": {"specular": 0.9}}))
+    with caplog.at_level(logging.WARNING, logger="shaderplay"):
+        assert main(["render", "brick", "--preset", builtin.stem, "--size", "8x8",
+                     "--out", str(out)]) == 0
+    said = [r.getMessage() for r in caplog.records if "in place of" in r.getMessage()]
+    assert len(said) == 1 and f"preset '{builtin.stem}' is the user's {user}" in said[0] \
+        and str(builtin) in said[0], said

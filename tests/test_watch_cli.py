@@ -102,3 +102,28 @@ def test_watch_user_error_has_no_traceback(fx, tmp_path):
     w = Watch(fx, tmp_path / "out.jpg")
     rc, err = w.finish()
     assert rc == 2 and "must end in .png" in err and "Traceback" not in err
+
+
+def test_a_render_that_raises_is_located_with_only_the_plugins_frames(fx, tmp_path):
+    """QA: watch printed the host's whole traceback (reload.py, renderer.py) under the located
+    line when render() raised. Now: the located line on stdout; on stderr the source line and
+    the plugin's own frames, once (no WARNING repeating the line); the fix reloads."""
+    out = tmp_path / "out.png"
+    w = Watch(fx, out, "--max-reloads", "2")
+    assert w.line().startswith(f"wrote {out}")
+    py = fx / "effect.py"
+    good = py.read_text()
+    save_atomic(py, good + "\n    def render(self, frame):\n"
+                           "        frame.clear()\n"
+                           "        frame.target('gbufx')\n")
+    line = w.line()
+    n = len(good.splitlines()) + 4
+    assert line.startswith("error: ") and f"effect.py:{n}: render raised KeyError" in line, line
+    assert "declares no target 'gbufx'" in line
+    save_atomic(py, good)
+    assert w.line().startswith("reloaded brickcopy in ")
+    rc, err = w.finish()
+    assert rc == 0
+    assert f'effect.py", line {n}, in render' in err and "frame.target('gbufx')" in err, err
+    for host in ("renderer.py", "reload.py", "headless.py", "WARNING"):
+        assert host not in err, err
