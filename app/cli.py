@@ -44,7 +44,8 @@ def _add_scene_args(p: argparse.ArgumentParser) -> None:
 
 def _add_render_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--size", default="512x512", help="image size WxH (default 512x512)")
-    p.add_argument("--camera", help="orbit camera YAW,PITCH,DIST in degrees/units (default 30,20,3.2)")
+    p.add_argument("--camera", help="orbit camera YAW,PITCH,DIST in degrees/units (default: the "
+                   "effect's, usually 30,20,3.2, backed off until the whole mesh is in view)")
     p.add_argument("--time", type=parse_time, default=0.0,
                    help="time uniform in seconds (default 0)")
     p.add_argument("--out", "-o", type=Path, help="output PNG (default EFFECT.png)")

@@ -105,9 +105,9 @@ def render_command(e: EffectEntry, preset: str, mesh: str, size: tuple[int, int]
     if preset != DEFAULTS:
         argv += ["--preset", preset]
     argv += ["--mesh", mesh, "--size", f"{size[0]}x{size[1]}", "--out", out]
-    if e.external:
+    if e.external:  # absolute: the page's commands work from any folder, not only this one
         for d in effects_dirs:
-            argv += ["--effects-dir", str(d)]
+            argv += ["--effects-dir", str(Path(d).resolve())]
     return shlex.join(argv)
 
 

@@ -896,10 +896,15 @@ class LiveEffect:
             return []
         self._plugin_error = None
         self._render_error = None
-        self.placeholder = False
+        was_placeholder, self.placeholder = self.placeholder, False
         old_values = dict(self.values)
         self.values.clear()
-        self.values.update(carry_values(self.runtime.schema, new.schema, old_values, notes))
+        # the first effect.py that loads (the window started on a broken one): its parameters
+        # are not "new" to the user, who never saw the placeholder's none
+        said: list[str] = []
+        self.values.update(carry_values(self.runtime.schema, new.schema, old_values, said))
+        if not was_placeholder:
+            notes.extend(said)
         self._release_fallback()
         # the old runtime stays until the new effect has rendered once (revert if it raises)
         self._fallback = (self.runtime, old_values)

@@ -57,6 +57,8 @@ def test_a_plugin_that_does_not_load_opens_and_loads_once_fixed(tmp_path):
         frames(app, 2)
         assert not app.live.errors and "brick_color" in app.state.values
         assert not app.state.dirty
+        # its parameters are not "new parameter" notes: the user never saw the placeholder's
+        assert not [n for n in app.live.notes if "new parameter" in n], app.live.notes
         x, y, w, h = app.viewport_px
         img = np.frombuffer(app.wnd.fbo.read(viewport=(x + w // 4, y + h // 4, w // 2, h // 2),
                                              components=3), np.uint8).reshape(h // 2, w // 2, 3)

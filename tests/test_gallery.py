@@ -160,3 +160,19 @@ def test_a_plugin_without_a_default_preset_gets_its_defaults_first(tmp_path):
     cmds = commands((out / "index.html").read_text())
     assert "--preset" not in cmds["rimlight/defaults.png"]
     assert "--preset thin-gold" in cmds["rimlight/thin-gold.png"]
+
+
+def test_the_pages_commands_name_a_relative_effects_dir_absolutely(tmp_path, monkeypatch):
+    """QA: the command under each image kept `--effects-dir fx` as typed, so it worked only
+    from the folder the gallery was made in."""
+    import shlex
+    import shutil
+
+    root = Path(__file__).resolve().parents[1]
+    shutil.copytree(root / "effects" / "brick", tmp_path / "fx" / "brick2")
+    monkeypatch.chdir(tmp_path)
+    assert main(["gallery", "--effect", "brick2", "--effects-dir", "fx", "--size", "16x16",
+                 "--out", "g"]) == 0
+    page = (tmp_path / "g" / "index.html").read_text()
+    assert shlex.quote(str((tmp_path / "fx").resolve())) in page
+    assert "--effects-dir fx " not in page
