@@ -255,8 +255,6 @@ class EditorPanel:
         self.focused = False
         #: Esc in the text (find bar closed): give the keyboard back in the next frame
         self.blur = False
-        #: Ctrl+F / Ctrl+H opened the find/replace bar, whose Esc is the editor's own
-        self.find_open = False
         #: what reached the focused text since its last frame: typed characters, and whether
         #: anything else did (a key that edits or moves the cursor, a click): undo groups
         self._typed: list[str] = []
@@ -442,12 +440,29 @@ class EditorPanel:
         self._typed.append(char)
 
     def esc_is_the_widgets(self) -> bool:
-        """Whether Esc has a job in the text itself: several cursors go back to one."""
+        """Whether Esc has a job in the text itself: its find/replace bar closes, several
+        cursors go back to one."""
         t = self.current_tab
-        try:
-            return t is not None and t.editor.get_number_of_cursors() > 1
-        except Exception:  # pragma: no cover - an older widget without the call
+        if t is None:
             return False
+        try:
+            if t.editor.get_number_of_cursors() > 1:
+                return True
+        except Exception:  # pragma: no cover - an older widget without the call
+            pass
+        return self.find_bar_open()
+
+    def find_bar_open(self) -> bool:
+        """Whether the widget's find/replace bar was on screen in the last frame (the widget
+        has no call for it: its child window "find-replace" is looked up; Ctrl+F, Ctrl+H or
+        its own close button change it)."""
+        try:
+            for w in imgui.get_current_context().windows:
+                if w.was_active and "/find-replace_" in w.name and "##code." in w.name:
+                    return True
+        except Exception:  # pragma: no cover - no context (shutting down), another imgui
+            pass
+        return False
 
     def other_input(self) -> None:
         """A key that edits or moves the cursor other than by typing, or a click."""
@@ -471,7 +486,7 @@ class EditorPanel:
         imgui.push_style_var(imgui.StyleVar_.window_padding, imgui.ImVec2(6, 4))
         self.focused = False
         if self.blur:
-            self.blur = self.find_open = False
+            self.blur = False
             imgui.set_window_focus(None)  # no window has the keyboard: the viewport's keys
         if imgui.begin("Editor##editor", None, flags)[0]:
             self._toolbar()

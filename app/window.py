@@ -1060,8 +1060,6 @@ class ShaderplayApp(mglw.WindowConfig):
             self.panels.show_hud = not self.panels.show_hud
         elif ctrl and key == k.Q:
             self.request_quit()
-        elif ctrl and key in (k.F, k.H) and self.panels.editor.focused:
-            self.panels.editor.find_open = True  # its find/replace bar: Esc closes that first
         elif key == k.ESCAPE and self.panels.quit_prompt:
             self.panels.quit_prompt = []  # Esc again: cancel
             return
@@ -1073,11 +1071,9 @@ class ShaderplayApp(mglw.WindowConfig):
             return
         elif key == k.ESCAPE and self.panels.editor.focused:
             ed = self.panels.editor
-            if ed.find_open:  # the editor's own Esc closes its find bar
-                ed.find_open = False
-            elif not ed.esc_is_the_widgets():  # else the keyboard goes back to the viewport:
-                ed.blur = True                 # Esc again quits (or asks)
-            return
+            if not ed.esc_is_the_widgets():  # (its find bar, several cursors) else the
+                ed.blur = True               # keyboard goes back to the viewport: Esc again
+            return                           # quits (or asks)
         if wants or ctrl:
             return  # Esc in a text field, a popup or the editor is theirs (cancel, close)
         cam = st.scene.camera

@@ -446,3 +446,26 @@ def test_esc_with_several_cursors_is_the_editors(fresh):
     tap(app, keys.ESCAPE)
     frames(app, 2)
     assert not ed.focused and not app.panels.quit_prompt
+
+
+def test_esc_after_the_find_bar_was_closed_by_its_button_leaves_the_text(fresh):
+    """The find bar closed another way (its own close button, here the widget's call): the next
+    Esc leaves the text at once (the bar's state is read from the widget's window, not guessed
+    from Ctrl+F)."""
+    app, fx = fresh
+    ed, keys = app.panels.editor, app.gui.events.keys
+    tab = ed.select(fx / "brick.frag")
+    frames(app, 2)
+    x1, y1, x2, y2 = ed.rects["text"]
+    click(app, x1 + 120, y1 + 30)
+    _ctrl(app, keys.F)
+    frames(app, 2)
+    assert ed.find_bar_open()
+    tab.editor.close_find_replace_window()
+    frames(app, 2)
+    assert not ed.find_bar_open()
+    click(app, x1 + 120, y1 + 60)
+    assert ed.focused
+    tap(app, keys.ESCAPE)
+    frames(app, 2)
+    assert not ed.focused and not app.panels.quit_prompt
