@@ -164,34 +164,43 @@ class EditorTab:
         return self.editor.get_text()
 
     # --- undo by words -----------------------------------------------------------------------
-    def note_records(self, typed: list[str], other: bool, now: float) -> None:
-        """After the widget drew a frame: group the undo records it added. Characters typed
-        one after another form one group per word (a word character after a space or a
-        symbol starts the next, as does a pause over 1 s); anything else (Enter, Backspace,
-        a paste, a click that moved the cursor, a replace) is a group of its own."""
+    def note_records(self, events: list[tuple[str, float]]) -> None:
+        """After the widget drew a frame: group the undo records it added, matching them in
+        order with ``events`` (consumed from the front; imgui hands the widget about one input
+        a frame when frames are slow, so the rest waits for the next frame): ``(char, time)``
+        typed, ``("\0edit", t)`` a key that makes a record of its own (Enter, Backspace,
+        Delete, Tab, a paste or cut), ``("\0move", t)`` one that only moves the cursor (an
+        arrow, a click). Typed characters form one group per word: a word character after a
+        space or symbol starts the next, as do a cursor move and a pause over 1 s between the
+        keys (their own times, not the frames'); anything else is a group of its own."""
         idx = self.editor.get_undo_index()
-        if idx <= self._noted:
+        if idx <= self._noted:  # nothing new (or the widget undid by itself): moves still count
             self._noted = idx
-            if other:
+            while events and events[0][0] == "\0move":
+                events.pop(0)
                 self._last_typed = None
             return
-        added = idx - self._noted
         del self._groups[self._noted:]
         nxt = (self._groups[-1] + 1) if self._groups else 0
-        if typed and len(typed) == added and not other:
-            last = self._last_typed if self._groups else None
-            for ch in typed:
-                word = ch.isalnum() or ch == "_"
-                if last is None or now - last[1] > 1.0 or (word and not last[0]):
-                    self._groups.append(nxt)
-                    nxt += 1
-                else:
-                    self._groups.append(self._groups[-1])
-                last = ("w" if word else "", now)
-            self._last_typed = last
-        else:
-            self._groups.extend([nxt] * added)
-            self._last_typed = None
+        last = self._last_typed if self._groups else None
+        for _ in range(idx - self._noted):
+            while events and events[0][0] == "\0move":
+                events.pop(0)
+                last = None
+            ch, t = events.pop(0) if events else ("\0edit", 0.0)
+            if ch == "\0edit":  # (or a record no input explains: a replace, a paste)
+                self._groups.append(nxt)
+                nxt += 1
+                last = None
+                continue
+            word = ch.isalnum() or ch == "_"
+            if last is None or t - last[1] > 1.0 or (word and not last[0]):
+                self._groups.append(nxt)
+                nxt += 1
+            else:
+                self._groups.append(self._groups[-1])
+            last = ("w" if word else "", t)
+        self._last_typed = last
         self._noted = idx
 
     def undo(self) -> None:
@@ -255,10 +264,9 @@ class EditorPanel:
         self.focused = False
         #: Esc in the text (find bar closed): give the keyboard back in the next frame
         self.blur = False
-        #: what reached the focused text since its last frame: typed characters, and whether
-        #: anything else did (a key that edits or moves the cursor, a click): undo groups
-        self._typed: list[str] = []
-        self._other = False
+        #: what reached the focused text and the widget has not turned into undo records yet,
+        #: in order: typed characters and other keys, each with its time (the undo groups)
+        self._events: list[tuple[str, float]] = []
 
     # --- files ---------------------------------------------------------------------------------
     def files(self) -> list[Path]:
@@ -437,7 +445,7 @@ class EditorPanel:
     # --- input (from the window's events, while the text has the keyboard) ----------------------
     def typed(self, char: str) -> None:
         """A character typed into the text."""
-        self._typed.append(char)
+        self._events.append((char, time.perf_counter()))
 
     def esc_is_the_widgets(self) -> bool:
         """Whether Esc has a job in the text itself: its find/replace bar closes, several
@@ -464,9 +472,10 @@ class EditorPanel:
             pass
         return False
 
-    def other_input(self) -> None:
-        """A key that edits or moves the cursor other than by typing, or a click."""
-        self._other = True
+    def other_input(self, edits: bool = False) -> None:
+        """A key that edits (``edits``: Enter, Backspace, Delete, Tab, a paste or cut) or
+        only moves the cursor (an arrow, a click) other than by typing."""
+        self._events.append(("\0edit" if edits else "\0move", time.perf_counter()))
 
     def undo(self, redo: bool = False) -> None:
         """Ctrl+Z (Ctrl+Y, Ctrl+Shift+Z: ``redo``) in the current tab, a word at a time."""
@@ -567,8 +576,9 @@ class EditorPanel:
         t.editor.render(f"##code.{t.path}", imgui.ImVec2(0, 0))
         self.focused = imgui.is_item_focused() or imgui.is_window_focused(
             _FOCUS_CHILDREN)
-        t.note_records(self._typed, self._other, time.perf_counter())
-        self._typed, self._other = [], False
+        t.note_records(self._events)
+        if not self.focused or len(self._events) > 256:  # input that went elsewhere: drop it
+            self._events.clear()
         b = imgui.get_item_rect_max()
         self.rects["text"] = (a.x, a.y, b.x, b.y)
         if _MONO_FONT is not None:

@@ -1031,8 +1031,10 @@ class ShaderplayApp(mglw.WindowConfig):
             if ctrl and key in (k.Z, k.Y):  # a word at a time, not the widget's one character
                 ed.undo(redo=key == k.Y or bool(getattr(modifiers, "shift", False)))
                 return
-            if ctrl or key in self._editing_keys:
-                ed.other_input()  # ends the word being typed (an undo group)
+            if ctrl and key in (k.V, k.X) or key in self._edit_keys:
+                ed.other_input(edits=True)  # a record of its own (an undo group)
+            elif ctrl or key in self._editing_keys:
+                ed.other_input()  # ends the word being typed
         wants = self.gui.events.key_event(key, action, modifiers)
         popup = self._popup_open()
         wants = wants or self.gui.events.want_text_input or self.panels.editor.focused or popup
@@ -1101,12 +1103,19 @@ class ShaderplayApp(mglw.WindowConfig):
             cam.zoom(1 / 0.9)
 
     @functools.cached_property
+    def _edit_keys(self) -> frozenset:
+        """Keys that make an undo record of the editor's of their own (not a typed character)."""
+        k = self.gui.events.keys
+        return frozenset(getattr(k, n) for n in ("ENTER", "BACKSPACE", "DELETE", "TAB",
+                                                  "NUMPAD_ENTER") if hasattr(k, n))
+
+    @functools.cached_property
     def _editing_keys(self) -> frozenset:
-        """Keys that edit or move the editor's cursor other than by typing a character."""
+        """Keys that only move the editor's cursor."""
         k = self.gui.events.keys
         return frozenset(getattr(k, n) for n in (
-            "ENTER", "BACKSPACE", "DELETE", "TAB", "LEFT", "RIGHT", "UP", "DOWN", "HOME", "END",
-            "PAGE_UP", "PAGE_DOWN", "INSERT") if hasattr(k, n))
+            "LEFT", "RIGHT", "UP", "DOWN", "HOME", "END", "PAGE_UP", "PAGE_DOWN", "INSERT")
+            if hasattr(k, n))
 
     def on_unicode_char_entered(self, char: str) -> None:
         """Typed text goes to imgui only."""

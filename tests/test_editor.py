@@ -469,3 +469,31 @@ def test_esc_after_the_find_bar_was_closed_by_its_button_leaves_the_text(fresh):
     tap(app, keys.ESCAPE)
     frames(app, 2)
     assert not ed.focused and not app.panels.quit_prompt
+
+
+def test_fast_typing_on_slow_frames_still_undoes_a_word_at_a_time(fresh):
+    """QA: typing faster than the frames (imgui hands the widget about one key a frame, so the
+    rest waits) undid one character per Ctrl+Z: the records are matched with the keys in
+    order, and a pause is measured between the keys, not the frames."""
+    app, fx = fresh
+    ed, keys = app.panels.editor, app.gui.events.keys
+    tab = ed.select(fx / "brick.frag")
+    frames(app, 2)
+    x1, y1, x2, y2 = ed.rects["text"]
+    click(app, x1 + 600, y1 + 30)
+    row = tab.editor.get_main_cursor_position().line
+    start = tab.editor.get_line_text(row)
+    names = {" ": "SPACE"}
+    for ch in " alpha beta gamma":              # all before the next frame
+        key = getattr(keys, names.get(ch, ch.upper()))
+        app.on_key_event(key, keys.ACTION_PRESS, mods())
+        app.on_unicode_char_entered(ch)
+        app.on_key_event(key, keys.ACTION_RELEASE, mods())
+    frames(app, 25)
+    assert tab.editor.get_line_text(row) == start + " alpha beta gamma"
+    _ctrl(app, keys.Z)
+    assert tab.editor.get_line_text(row) == start + " alpha beta "
+    _ctrl(app, keys.Z)
+    assert tab.editor.get_line_text(row) == start + " alpha "
+    _ctrl(app, keys.Y)
+    assert tab.editor.get_line_text(row) == start + " alpha beta "
