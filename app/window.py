@@ -292,6 +292,11 @@ class ShaderplayApp(mglw.WindowConfig):
         self._entries: list[dict[str, Any]] | None = None
         self._mesh_names: tuple[float, list[str]] | None = None
         self._cam_buttons: set[Any] = set()
+        #: frames to render before imgui's answer to a click on the panels shows in its flags
+        #: (it takes the keyboard for a text field a frame after the press), and the viewport
+        #: keys pressed meanwhile, replayed then if imgui did not take the keyboard
+        self._gui_click_frames = 0
+        self._deferred_keys: list[Any] = []
         self._window_capture: Path | None | bool = None
         self._query: Any = None
         self.frame_index = 0
@@ -869,6 +874,28 @@ class ShaderplayApp(mglw.WindowConfig):
 
     def on_render(self, time_s: float, frame_time: float) -> None:
         """One frame: reload check, effect into the viewport, overlay, GUI, captures, timing."""
+        try:
+            self._render_frame(time_s, frame_time)
+        finally:
+            if self._gui_click_frames:
+                self._gui_click_frames -= 1
+                if not self._gui_click_frames:
+                    self._replay_keys()
+
+    def _replay_keys(self) -> None:
+        """The viewport keys held back after a click on the panels, now that imgui has seen
+        it: done unless it took the keyboard (a text field, the editor)."""
+        keys, self._deferred_keys = self._deferred_keys, []
+        if not keys:
+            return
+        ev = self.gui.events
+        if ev.want_capture_keyboard or ev.want_text_input or self.panels.editor.focused \
+                or self._popup_open():
+            return
+        for key in keys:
+            self._viewport_key(key)
+
+    def _render_frame(self, time_s: float, frame_time: float) -> None:
         t0 = time.perf_counter()
         # what this frame does besides drawing the effect once (a reload, a capture, a
         # thumbnail) is told by this signature changing: such a frame's time says nothing
@@ -1042,7 +1069,6 @@ class ShaderplayApp(mglw.WindowConfig):
             return
         shift = bool(getattr(modifiers, "shift", False))
         ctrl = bool(getattr(modifiers, "ctrl", False))
-        st = self.state
         if ctrl and key == k.S and self.panels.show_editor:
             self.panels.editor.save()
         elif key == k.F4:
@@ -1078,6 +1104,14 @@ class ShaderplayApp(mglw.WindowConfig):
             return                           # quits (or asks)
         if wants or ctrl:
             return  # Esc in a text field, a popup or the editor is theirs (cancel, close)
+        if self._gui_click_frames:  # a click on the panels imgui has not answered yet (slow
+            self._deferred_keys.append(key)  # frames): it may have focused a text field, so
+            return                           # its "w" must not also toggle the wireframe
+        self._viewport_key(key)
+
+    def _viewport_key(self, key: Any) -> None:
+        """The viewport's shortcuts (imgui does not want the keyboard)."""
+        k, st = self.gui.events.keys, self.state
         cam = st.scene.camera
         if key == k.ESCAPE:
             self.request_quit()
@@ -1141,6 +1175,8 @@ class ShaderplayApp(mglw.WindowConfig):
         wants = self.gui.events.mouse_press_event(x, y, button)
         if not wants and self._in_viewport(x, y):
             self._cam_buttons.add(button)
+        elif wants:  # keys until imgui has seen it wait (see on_key_event)
+            self._gui_click_frames = 3  # the press, the release (a frame each), the flags
 
     def on_mouse_release_event(self, x: int, y: int, button: int) -> None:
         """Ends a camera drag (imgui always sees the release)."""

@@ -480,9 +480,14 @@ def test_fast_typing_on_slow_frames_still_undoes_a_word_at_a_time(fresh):
     tab = ed.select(fx / "brick.frag")
     frames(app, 2)
     x1, y1, x2, y2 = ed.rects["text"]
-    click(app, x1 + 600, y1 + 30)
-    row = tab.editor.get_main_cursor_position().line
+    click(app, x1 + 600, y1 + 30)           # the keyboard to the text; then the end of line 3
+    from shaderplay.editor import TextEditor
+
+    row = 2
     start = tab.editor.get_line_text(row)
+    tab.editor.set_cursor(TextEditor.DocPos(row, len(start)))
+    frames(app, 2)
+    assert ed.focused
     names = {" ": "SPACE"}
     for ch in " alpha beta gamma":              # all before the next frame
         key = getattr(keys, names.get(ch, ch.upper()))

@@ -659,3 +659,41 @@ def test_the_performance_plot_draws_a_point_per_two_pixels_and_its_spike(fresh, 
     xs, ys = drawn["frame"]
     assert 10 < len(xs) <= app.panels.right_w / 2 + 2 and np.all(np.diff(xs) > 0)
     assert ys.max() == 200.0 and np.median(ys) == 16.0
+
+
+def test_a_key_right_after_a_click_into_a_text_field_only_types(fresh):
+    """QA (a real window on a 1 fps effect): clicking the mesh path field and typing "w" at once
+    typed it *and* toggled the wireframe -- the key came before imgui had seen the click. Keys
+    after a click on the panels now wait for imgui's answer; after a click elsewhere on the
+    panels (no text field) they still act, a frame or two later."""
+    app = fresh
+    keys = app.gui.events.keys
+    app.panels.mesh_path = ""  # (an earlier test's path)
+    frames(app)
+    x, y = center(app.panels.rects["mesh.path"])
+    app.on_mouse_position_event(x, y, 0, 0)
+    frames(app)
+    wire = app.state.wireframe
+    app.on_mouse_press_event(x, y, app.wnd.mouse.left)   # no frame between the click and "w"
+    app.on_mouse_release_event(x, y, app.wnd.mouse.left)
+    app.on_key_event(keys.W, keys.ACTION_PRESS, mods())
+    app.on_unicode_char_entered("w")
+    app.on_key_event(keys.W, keys.ACTION_RELEASE, mods())
+    frames(app, 4)
+    assert app.state.wireframe == wire, "the 'w' typed into the field toggled the wireframe"
+    assert app.panels.mesh_path == "w"
+    escape_gui(app)
+    app.panels.mesh_path = ""
+    frames(app, 2)
+    # a click on a panel's empty space, then W at once: the shortcut still works
+    x1, y1, x2, y2 = app.panels.rects["reset_all"]
+    ex, ey = x2 + 40, (y1 + y2) / 2
+    app.on_mouse_position_event(ex, ey, 0, 0)
+    frames(app)
+    app.on_mouse_press_event(ex, ey, app.wnd.mouse.left)
+    app.on_mouse_release_event(ex, ey, app.wnd.mouse.left)
+    app.on_key_event(keys.W, keys.ACTION_PRESS, mods())
+    app.on_key_event(keys.W, keys.ACTION_RELEASE, mods())
+    frames(app, 4)
+    assert app.state.wireframe != wire, "W after a click on the panel did nothing"
+    app.state.wireframe = wire
