@@ -237,6 +237,9 @@ def cmd_render(args) -> int:
     size = parse_size(args.size) if args.size else base.size
     msaa = parse_msaa(args.msaa) if args.msaa is not None else \
         (base.msaa if base.msaa is not None else 4)
+    from shaderplay.headless import usable_msaa
+
+    msaa = usable_msaa(msaa)  # what the PNG records is what it shows
     time_s = float(args.time) if args.time is not None else base.time
     mesh = args.mesh or base.mesh
     scene = base.scene

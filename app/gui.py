@@ -880,7 +880,8 @@ class Panels:
             _, c = imgui.color_edit3("##wire.color", list(st.wire_color),
                                      _COLOR_NO_INPUTS)
             st.wire_color = tuple(c)
-        choices = (1, 2, 4, 8)
+        most = max(1, int(getattr(getattr(self.host, "ctx", None), "max_samples", 8)))
+        choices = [n for n in (1, 2, 4, 8) if n <= most]  # only what the renderer can draw
         cur = max(1, st.msaa)
         imgui.set_next_item_width(imgui.calc_text_size("8x MSAA").x
                                   + imgui.get_frame_height() + 4 * imgui.get_style().frame_padding.x)
@@ -891,7 +892,7 @@ class Panels:
             imgui.end_combo()
         if imgui.is_item_hovered():
             imgui.set_tooltip("Multisampling of the render (--msaa N): smooth mesh and line "
-                              "edges. A renderer offering fewer samples uses its most.")
+                              f"edges. This renderer draws at most {most}x.")
         self.rects["msaa.combo"] = _rect()
         self._render_scale_combo()
 

@@ -47,6 +47,20 @@ def make_current(ctx: Any) -> None:
     ctx.__enter__()
 
 
+def usable_msaa(msaa: int, ctx: Any = None) -> int:
+    """``--msaa`` as the renderer can draw it: at most its ``max_samples`` (said once), so what a
+    PNG records is what it shows (8x recorded and 4x drawn would render otherwise elsewhere)."""
+    if msaa <= 1:
+        return msaa
+    most = max(1, int((ctx or get_renderer().ctx).max_samples))
+    if msaa > most:
+        from shaderplay.logs import log
+
+        log.warning("MSAA %dx is not available on this renderer: using %dx", msaa, most)
+        return most if most > 1 else 0
+    return msaa
+
+
 def get_renderer() -> Any:
     """The process's headless renderer, its context made current (callers draw with it; a
     window made in this process since may have taken the thread's current context)."""

@@ -247,7 +247,9 @@ def plan(args: Any, registry: Any) -> SweepPlan:
     from shaderplay.scene import Camera, Scene
 
     size = parse_size(args.size)
-    msaa = parse_msaa(getattr(args, "msaa", 4))
+    from shaderplay.headless import usable_msaa
+
+    msaa = usable_msaa(parse_msaa(getattr(args, "msaa", 4)))  # recorded as drawn
     cls = registry.load(args.effect)
     schema = Schema(cls.params, owner=f"effect '{args.effect}'")
     fixed, axes = split_params(schema, list(args.param))

@@ -37,7 +37,9 @@ def run_watch(args: Any) -> int:
     from shaderplay.scene import Camera, Scene
 
     size = parse_size(args.size)
-    msaa = parse_msaa(getattr(args, "msaa", 4))
+    from shaderplay.headless import usable_msaa
+
+    msaa = usable_msaa(parse_msaa(getattr(args, "msaa", 4)))  # recorded as drawn
     reg = discover(args.effects_dir)
     for prob in reg.problems:
         _say(f"warning: {prob}", err=True)

@@ -257,7 +257,9 @@ class ShaderplayApp(mglw.WindowConfig):
         self.renderer.registry = self.registry  # where composed effects come from
         self._registry_full = False
         self.state = AppState()
-        self.state.msaa = self.opts.msaa
+        from shaderplay.headless import usable_msaa
+
+        self.state.msaa = usable_msaa(self.opts.msaa, self.ctx)  # captures record what they show
         self.state.render_scale = self.opts.render_scale
         self.auto_scale = AutoScale()
         #: the divisor of the image the viewport shows, and whether its frame's work counts for

@@ -188,3 +188,23 @@ def test_render_both_reads_one_frame_both_ways(session, msaa):
     assert np.array_equal(lin, session.render_array("brick", {}, size=(48, 40), msaa=msaa,
                                                     linear=True))
     assert 0.2 < (srgb > 0).mean() and lin.max() > 0.1  # the brick sphere is there
+
+
+def test_more_samples_than_the_renderer_has_are_recorded_as_drawn(tmp_path):
+    """QA: `--msaa 8` on a renderer of at most 4 drew 4x and recorded 8 in the PNG, so
+    `render --from` it on a GPU with 8 samples drew another image. It records what it drew
+    (said once), and --from the PNG draws the same pixels."""
+    import moderngl
+
+    most = moderngl.create_standalone_context(backend="egl").max_samples
+    if most >= 16:
+        pytest.skip("this renderer has 16 samples")
+    out = tmp_path / "a.png"
+    r = run_cli("render", "brick", "--msaa", "16", "--size", "32x32", "--out", str(out))
+    assert r.returncode == 0, r.stderr
+    assert f"MSAA 16x is not available on this renderer: using {most}x" in r.stderr
+    assert Image.open(out).text["shaderplay:msaa"] == str(most)
+    again = tmp_path / "b.png"
+    r = run_cli("render", "--from", str(out), "--out", str(again))
+    assert r.returncode == 0 and "not available" not in r.stderr, r.stderr
+    assert np.array_equal(np.asarray(Image.open(out)), np.asarray(Image.open(again)))
