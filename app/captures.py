@@ -73,11 +73,17 @@ class Capturer:
         path = Path(path) if path else next_path(state.capture_dir, state.effect_name)
         return _save(state, a, path, {"shaderplay:capture": "render"})
 
-    def save_window(self, state: Any, fbo: Any, path: Path | None = None) -> Path | None:
-        """Save the whole window, GUI included, with metadata."""
+    def save_window(self, state: Any, fbo: Any, path: Path | None = None,
+                    view_size: tuple[int, int] | None = None) -> Path | None:
+        """Save the whole window, GUI included, with metadata: its size is the 3D view's
+        (``view_size``), so ``render --from`` it draws what the view showed, not the effect
+        at the window's size."""
         a = read_fbo(fbo)
         path = Path(path) if path else next_path(state.capture_dir, state.effect_name + "-window")
-        return _save(state, a, path, {"shaderplay:capture": "window"})
+        extra = {"shaderplay:capture": "window"}
+        if view_size is not None:
+            extra["shaderplay:window_size"] = f"{a.shape[1]}x{a.shape[0]}"
+        return _save(state, a, path, extra, view_size)
 
     def release(self) -> None:
         """Release the offscreen targets."""
@@ -87,10 +93,11 @@ class Capturer:
         self._fbos.clear()
 
 
-def _save(state: Any, a: np.ndarray, path: Path, extra: dict[str, str]) -> Path | None:
+def _save(state: Any, a: np.ndarray, path: Path, extra: dict[str, str],
+          size: tuple[int, int] | None = None) -> Path | None:
     from shaderplay.errors import UserError
 
-    meta = state.metadata((a.shape[1], a.shape[0]))
+    meta = state.metadata(tuple(size) if size is not None else (a.shape[1], a.shape[0]))
     meta.update(extra)
     try:
         save_png(a, path, meta)

@@ -1002,7 +1002,7 @@ class ShaderplayApp(mglw.WindowConfig):
         if self._window_capture is not None:
             path = self._window_capture if isinstance(self._window_capture, Path) else None
             self._window_capture = None
-            self.capturer.save_window(st, fbo, path)
+            self.capturer.save_window(st, fbo, path, view_size=tuple(self.viewport_px[2:]))
             self._cost_counts = False
         self._gui_s = t_gui_cpu - t_gui
         end_sig = self._frame_signature()

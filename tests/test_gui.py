@@ -457,6 +457,12 @@ def test_captures_render_window_and_sequence(fresh, tmp_path):
     tap(app, app.gui.events.keys.F12, None, mods(shift=True))
     wins = sorted(tmp_path.glob("brick-window-*.png"))
     assert len(wins) == 1 and Image.open(wins[0]).size == SIZE
+    # QA: it recorded the window's size, so `render --from` it drew the effect at 1280x800,
+    # not the view the user saw: the view's size now (the window's beside it), as F12's
+    win = Image.open(wins[0]).text
+    vw, vh = app.viewport_px[2:]
+    assert win["shaderplay:size"] == f"{vw}x{vh}" == im.text["shaderplay:size"]
+    assert win["shaderplay:window_size"] == f"{SIZE[0]}x{SIZE[1]}"
     app.state.sequence_frames, app.state.sequence_fps = 4, 10.0
     app.state.clock.time = 1.0
     app.start_sequence()
