@@ -1120,6 +1120,8 @@ class Panels:
                 self.rects["hud"] = (wp.x, wp.y, wp.x + ws.x, wp.y + ws.y)
             imgui.end()
         msg = st.last_message
+        if self.quit_prompt or self.switch_prompt is not None:
+            msg = None  # a toast drew over the question's first line (QA): it waits
         if msg is not None and time.monotonic() - msg.at < (8.0 if msg.level == "error" else 4.0):
             imgui.set_next_window_pos(imgui.ImVec2(x + 10, y + hgt - 10), 0,
                                       imgui.ImVec2(0.0, 1.0))
