@@ -84,6 +84,11 @@ WARMING_FRAME_PERIOD = 1 / 20
 #: an idle window (a still image, no input for IDLE_AFTER seconds) draws this often
 IDLE_FRAME_PERIOD = 1 / 10
 IDLE_AFTER = 0.5
+#: while typed keys wait in imgui's queue (it takes about one input a frame) and a frame of the
+#: effect costs over this, an animated effect is presented again instead of drawn, at most
+#: TYPING_HOLD_MAX seconds in a row: the keys arrive at the GUI's rate, not the effect's
+TYPING_HOLD = 0.04
+TYPING_HOLD_MAX = 1.0
 
 
 # --- the GUI stack (imgui-bundle, ~0.15 s of imports) loads while the window opens -----------
@@ -704,6 +709,12 @@ class ShaderplayApp(mglw.WindowConfig):
             reuse = (unchanged and self.live.warming and self._still[0] is None
                      and (self._draw_cost > WARMING_HOLD or
                           now - self._last_draw < max(WARMING_PERIOD, 2 * self._draw_cost)))
+            # typing into a field or the editor on a slow effect (fur at ~1 fps took a minute
+            # for a mesh path): GUI-only frames until the queued keys are in
+            reuse = reuse or (unchanged and self._still[0] is None
+                              and self._draw_cost > TYPING_HOLD
+                              and now - self._last_draw < TYPING_HOLD_MAX
+                              and self._typing_backlog())
         if reuse:
             # nothing changed: the same image again
             self.renderer.present_again(fbo, vp, self.drawn_divisor)
@@ -883,6 +894,19 @@ class ShaderplayApp(mglw.WindowConfig):
                 self._gui_click_frames -= 1
                 if not self._gui_click_frames:
                     self._replay_keys()
+
+    def _typing_backlog(self) -> bool:
+        """Whether keys typed into a text field or the editor still wait in imgui's queue."""
+        from imgui_bundle import imgui
+
+        ev = self.gui.events
+        if not (ev.want_text_input or self.panels.editor.focused):
+            return False
+        try:
+            self.gui.make_current()
+            return imgui.get_current_context().input_events_queue.size() > 1
+        except Exception:  # no imgui context (shutting down), an imgui without the field
+            return False
 
     def _replay_keys(self) -> None:
         """The viewport keys held back after a click on the panels, now that imgui has seen

@@ -703,3 +703,39 @@ def test_a_key_right_after_a_click_into_a_text_field_only_types(fresh):
     frames(app, 4)
     assert app.state.wireframe != wire, "W after a click on the panel did nothing"
     app.state.wireframe = wire
+
+
+def test_keys_typed_on_a_slow_animated_effect_arrive_at_the_guis_rate(fresh):
+    """QA: on fur at ~1 fps a typed mesh path arrived one character a frame (a minute for 38
+    characters): imgui takes about one input a frame. While typed keys wait in its queue and a
+    frame of the effect is slow, the effect is presented again instead of drawn (at least once
+    a second), so the keys arrive in GUI-only frames; then it draws again."""
+    app = fresh
+    keys = app.gui.events.keys
+    assert app.open_effect("noise")
+    app.state.clock.playing = True
+    app.panels.mesh_path = ""
+    frames(app, 3)
+    click(app, *center(app.panels.rects["mesh.path"]))
+    assert app.gui.events.want_text_input
+    app._draw_cost, app.effect_redrawn = 0.5, False  # as if a frame of it took half a second
+    text = "abcdefghij"
+    for ch in text:  # typed faster than the frames
+        key = getattr(keys, ch.upper())
+        app.on_key_event(key, keys.ACTION_PRESS, mods())
+        app.on_unicode_char_entered(ch)
+        app.on_key_event(key, keys.ACTION_RELEASE, mods())
+    drawn = []
+    for _ in range(40):
+        frames(app)
+        drawn.append(app.effect_redrawn)
+        if app.panels.mesh_path == text:
+            break
+    assert app.panels.mesh_path == text
+    assert not any(drawn[:-1]), f"the effect was drawn while keys waited: {drawn}"
+    frames(app, 3)
+    assert app.effect_redrawn  # no backlog: the animated effect draws again
+    escape_gui(app)
+    app.panels.mesh_path = ""
+    app.state.clock.playing = False
+    assert app.open_effect("brick")
