@@ -15,7 +15,7 @@ import time
 from pathlib import Path
 from typing import Any
 
-from shaderplay.errors import UserError
+from shaderplay.errors import UserError, interrupt_count
 
 #: set (to anything) to get RSS and live GL object counts on stderr when watch ends
 STATS_ENV = "SHADERPLAY_WATCH_STATS"
@@ -28,6 +28,7 @@ def _say(text: str, err: bool = False) -> None:
 
 def run_watch(args: Any) -> int:
     """Watch ``args.effect`` and rewrite ``args.out`` after every change; 0 on Ctrl+C."""
+    pressed = interrupt_count()  # Ctrl+C presses so far (see the loop)
     from shaderplay.headless import get_renderer
     from shaderplay.meshes import get_mesh
     from shaderplay.options import output_path, parse_msaa, parse_size, resolve_values
@@ -77,6 +78,8 @@ def run_watch(args: Any) -> int:
             _say(f"watching {len(live.watcher.paths)} files of {args.effect} "
                  f"({live.watcher.mode}); {out} is written once the effect builds")
         while not stop:
+            if interrupt_count() != pressed:  # a Ctrl+C that a library's `except BaseException`
+                break                         # swallowed (an import in progress): still the end
             ev = live.wait(timeout=0.5)
             if ev is None:
                 continue
