@@ -31,7 +31,11 @@ class Watch:
         self.proc = subprocess.Popen(
             [sys.executable, "-m", "shaderplay.cli", "watch", "brickcopy", "--effects-dir", str(fx.parent),
              "--out", str(out), "--size", "64x64", *extra],
-            cwd=ROOT, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+            cwd=ROOT, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+            # Ctrl+C as a terminal delivers it: a suite started in the background by a
+            # non-interactive shell (`bash .ci/run &`) ignores SIGINT, and the child would
+            # inherit the ignore (the ctrl-c test then waited forever)
+            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
         self.lines: queue.Queue[str] = queue.Queue()
         threading.Thread(target=self._read, daemon=True).start()
 
