@@ -62,10 +62,15 @@ def pack_entry(head: bytes, body: bytes) -> bytes:
     return head + digest(head, body) + body
 
 
-def unpack_entry(data: bytes, magic: bytes, head: struct.Struct
-                 ) -> tuple[tuple, memoryview] | None:
-    """(header fields, body) of an entry :func:`pack_entry` wrote, or None: another kind of
-    file (not ``magic``), truncated, or altered (its digest)."""
+def read_entry(path: Path, magic: bytes, head: struct.Struct
+               ) -> tuple[tuple, memoryview] | None:
+    """(header fields, body) of the entry :func:`pack_entry` wrote to ``path``, or None:
+    missing or unreadable, another kind of file (not ``magic``), truncated, or altered (its
+    digest)."""
+    try:
+        data = Path(path).read_bytes()
+    except OSError:
+        return None
     n = head.size
     if len(data) < n + DIGEST_SIZE or not data.startswith(magic):
         return None

@@ -145,13 +145,9 @@ def load(key: str) -> Entry | None:
     """The entry, or None (missing, unreadable or inconsistent: loaded again from the file).
     Read without numpy: the bytes go to the GPU as they are."""
     path = _entry(key)
-    try:
-        data = path.read_bytes()
-    except OSError:
-        return None
-    got = diskcache.unpack_entry(data, _MAGIC, _HEAD)
+    got = diskcache.read_entry(path, _MAGIC, _HEAD)
     if got is None:
-        return None  # truncated, overwritten or written by something else
+        return None  # missing, truncated, overwritten or written by something else
     (_, n, m, flags, radius, *box), body = got
     has_uvs = bool(flags & 1)
     parts = diskcache.split(body, (12 * n, 12 * n, 12 * m, 8 * n if has_uvs else 0)) \

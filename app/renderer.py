@@ -198,9 +198,8 @@ class EffectRuntime:
         #: a frame looks the program up, then what that frame set (see :meth:`check_unset`)
         self._unchecked: dict[str, _UniformWatch | None] = {}
         #: (program, uniform) -> the warning that nothing set it in the program's first frame
-        #: (dropped when a later frame passes it), and the programs that have one
+        #: (dropped when a later frame passes it)
         self.unset: dict[tuple[str, str], str] = {}
-        self._unset_in: set[str] = set()
         self._logged: set[str] = set()
         self._sources: dict[str, list[Path]] = {}  # files of programs not built yet
         self.textures: dict[str, Any] = {}
@@ -252,10 +251,8 @@ class EffectRuntime:
     def set_after_all(self, name: str, uniforms: Mapping[str, Any]) -> None:
         """A frame after the check passed ``uniforms`` to program ``name``, which has a warning:
         a uniform it names after all (a mode's, a bake's, a temporal one) is no longer listed."""
-        for key in [(name, u) for u in uniforms if (name, u) in self.unset]:
-            del self.unset[key]
-        if not any(k[0] == name for k in self.unset):
-            self._unset_in.discard(name)
+        for u in uniforms:
+            self.unset.pop((name, u), None)
 
     def check_unset(self) -> list[str]:
         """After a frame: for each program it drew for the first time since it was built, warn
@@ -294,7 +291,6 @@ class EffectRuntime:
                        f"render() uniform has that name, and it still holds its initial value "
                        f"{_fmt_value(now)}){hint}")
                 self.unset[(pname, uname)] = msg
-                self._unset_in.add(pname)
                 if msg not in self._logged:
                     self._logged.add(msg)
                     log.warning(msg)
@@ -428,7 +424,6 @@ class EffectRuntime:
             self._unchecked[pname] = None  # checked after the next frame that draws it
             for key in [k for k in self.unset if k[0] == pname]:
                 del self.unset[key]
-            self._unset_in.discard(pname)
             if old is not None:
                 self.renderer.forget_program(old)
                 old.release()
@@ -785,7 +780,7 @@ class Frame:
         if name in rt._unchecked:  # its first frame since it was built: what sets what
             rt.watch_uniforms(name, prog, (self._std, self._param_uniforms, uniforms or (),
                                            textures or (), buffers or ()))
-        elif name in rt._unset_in and uniforms:  # warned: a later frame may set it after all
+        elif rt.unset and uniforms:  # warned: a later frame may set it after all
             rt.set_after_all(name, uniforms)
         # prog.get, not `name in prog`: moderngl's Program has no __contains__, so `in` walks
         # every member for each of the ~30 names a draw offers (~500 steps a frame)

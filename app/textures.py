@@ -261,11 +261,7 @@ def _uploaded(ctx: Any, path: Path, entry: Path) -> Any:
     from shaderplay.resources import Sampler
 
     mips = _mips_entry(entry)
-    try:
-        data = mips.read_bytes()
-    except OSError:
-        return None
-    got = diskcache.unpack_entry(data, _MIPS_MAGIC, _MIPS_HEAD)
+    got = diskcache.read_entry(mips, _MIPS_MAGIC, _MIPS_HEAD)
     if got is None:
         return None
     (_, w, h, comps, dt), body = got

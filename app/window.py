@@ -895,6 +895,12 @@ class ShaderplayApp(mglw.WindowConfig):
                 if not self._gui_click_frames:
                     self._replay_keys()
 
+    def _keyboard_is_the_guis(self, popup: bool | None = None) -> bool:
+        """A text field or the code editor has the keyboard, or a popup is open (``popup``:
+        already asked this frame): keys are imgui's, not the viewport's shortcuts."""
+        return bool(self.gui.events.want_text_input or self.panels.editor.focused
+                    or (self._popup_open() if popup is None else popup))
+
     def _typing_backlog(self) -> bool:
         """Whether keys typed into a text field or the editor still wait in imgui's queue."""
         from imgui_bundle import imgui
@@ -914,9 +920,7 @@ class ShaderplayApp(mglw.WindowConfig):
         keys, self._deferred_keys = self._deferred_keys, []
         if not keys:
             return
-        ev = self.gui.events
-        if ev.want_capture_keyboard or ev.want_text_input or self.panels.editor.focused \
-                or self._popup_open():
+        if self.gui.events.want_capture_keyboard or self._keyboard_is_the_guis():
             return
         for key in keys:
             self._viewport_key(key)
@@ -1086,11 +1090,11 @@ class ShaderplayApp(mglw.WindowConfig):
                 return
             if ctrl and key in (k.V, k.X) or key in self._edit_keys:
                 ed.other_input(edits=True)  # a record of its own (an undo group)
-            elif ctrl or key in self._editing_keys:
+            elif ctrl or key in self._move_keys:
                 ed.other_input()  # ends the word being typed
         wants = self.gui.events.key_event(key, action, modifiers)
         popup = self._popup_open()
-        wants = wants or self.gui.events.want_text_input or self.panels.editor.focused or popup
+        wants = wants or self._keyboard_is_the_guis(popup)
         if action != k.ACTION_PRESS:
             return
         shift = bool(getattr(modifiers, "shift", False))
@@ -1170,7 +1174,7 @@ class ShaderplayApp(mglw.WindowConfig):
                                                   "NUMPAD_ENTER") if hasattr(k, n))
 
     @functools.cached_property
-    def _editing_keys(self) -> frozenset:
+    def _move_keys(self) -> frozenset:
         """Keys that only move the editor's cursor."""
         k = self.gui.events.keys
         return frozenset(getattr(k, n) for n in (

@@ -11,6 +11,7 @@ import os
 import shutil
 import time
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -52,6 +53,17 @@ def settle(app: ShaderplayApp, seconds: float = 0.35) -> None:
     while time.perf_counter() < deadline:
         frames(app)
         time.sleep(0.005)
+
+
+def click_into_text(app, path: Path, x: float = 120) -> Any:
+    """Select ``path``'s tab and click into its text (``x`` from its left edge, on line 3's
+    height): the text has the keyboard. Returns the tab."""
+    ed = app.panels.editor
+    tab = ed.select(path)
+    frames(app, 2)
+    x1, y1, x2, y2 = ed.rects["text"]
+    click(app, x1 + x, y1 + 30)
+    return tab
 
 
 def pixels(app: ShaderplayApp) -> np.ndarray:
@@ -248,10 +260,7 @@ def test_ctrl_s_saves_atomically_and_the_watcher_reloads_once(fresh):
 def test_typing_in_the_editor_goes_to_the_editor_not_the_shortcuts(fresh):
     app, fx = fresh
     ed = app.panels.editor
-    ed.select(fx / "brick.frag")
-    frames(app, 2)
-    x1, y1, x2, y2 = ed.rects["text"]
-    click(app, x1 + 120, y1 + 30)
+    click_into_text(app, fx / "brick.frag")
     assert ed.focused and app.gui.io.want_capture_keyboard
     tab = ed.current_tab
     keys = app.gui.events.keys
@@ -354,10 +363,7 @@ def test_esc_in_the_editor_closes_its_find_bar_then_gives_the_keyboard_back(fres
     shortcuts with the editor still open, and only then does Esc ask about quitting."""
     app, fx = fresh
     ed, st, keys = app.panels.editor, app.state, app.gui.events.keys
-    ed.select(fx / "brick.frag")
-    frames(app, 2)
-    x1, y1, x2, y2 = ed.rects["text"]
-    click(app, x1 + 120, y1 + 30)
+    click_into_text(app, fx / "brick.frag")
     tap(app, keys.SLASH, "/")  # an unsaved edit: quitting asks
     assert ed.focused and ed.current_tab.dirty
     app.on_key_event(keys.LEFT_CTRL, keys.ACTION_PRESS, mods())
@@ -397,11 +403,8 @@ def test_ctrl_z_undoes_a_word_at_a_time_and_ctrl_y_redoes_it(fresh):
     from tests.gui_input import type_text
 
     app, fx = fresh
-    ed, keys = app.panels.editor, app.gui.events.keys
-    tab = ed.select(fx / "brick.frag")
-    frames(app, 2)
-    x1, y1, x2, y2 = ed.rects["text"]
-    click(app, x1 + 600, y1 + 30)           # the end of line 3 (#include "brick.glsl")
+    keys = app.gui.events.keys
+    tab = click_into_text(app, fx / "brick.frag", x=600)  # the end of line 3 (#include ...)
     row = tab.editor.get_main_cursor_position().line
     start, lines = tab.editor.get_line_text(row), tab.editor.get_line_count()
 
@@ -433,10 +436,7 @@ def test_esc_with_several_cursors_is_the_editors(fresh):
     the next Esc does."""
     app, fx = fresh
     ed, keys = app.panels.editor, app.gui.events.keys
-    tab = ed.select(fx / "brick.frag")
-    frames(app, 2)
-    x1, y1, x2, y2 = ed.rects["text"]
-    click(app, x1 + 120, y1 + 30)
+    tab = click_into_text(app, fx / "brick.frag")
     tab.editor.select_all_occurrences_of("vec3")
     frames(app, 2)
     assert tab.editor.get_number_of_cursors() > 1 and ed.focused
@@ -454,16 +454,14 @@ def test_esc_after_the_find_bar_was_closed_by_its_button_leaves_the_text(fresh):
     from Ctrl+F)."""
     app, fx = fresh
     ed, keys = app.panels.editor, app.gui.events.keys
-    tab = ed.select(fx / "brick.frag")
-    frames(app, 2)
-    x1, y1, x2, y2 = ed.rects["text"]
-    click(app, x1 + 120, y1 + 30)
+    tab = click_into_text(app, fx / "brick.frag")
     _ctrl(app, keys.F)
     frames(app, 2)
     assert ed.find_bar_open()
     tab.editor.close_find_replace_window()
     frames(app, 2)
     assert not ed.find_bar_open()
+    x1, y1, x2, y2 = ed.rects["text"]
     click(app, x1 + 120, y1 + 60)
     assert ed.focused
     tap(app, keys.ESCAPE)
@@ -477,10 +475,7 @@ def test_fast_typing_on_slow_frames_still_undoes_a_word_at_a_time(fresh):
     order, and a pause is measured between the keys, not the frames."""
     app, fx = fresh
     ed, keys = app.panels.editor, app.gui.events.keys
-    tab = ed.select(fx / "brick.frag")
-    frames(app, 2)
-    x1, y1, x2, y2 = ed.rects["text"]
-    click(app, x1 + 600, y1 + 30)           # the keyboard to the text; then the end of line 3
+    tab = click_into_text(app, fx / "brick.frag", x=600)  # the keyboard; then line 3's end
     from shaderplay.editor import TextEditor
 
     row = 2

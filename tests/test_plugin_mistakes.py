@@ -70,7 +70,10 @@ def shader_plugin(tmp_path, frag: str, call: str = "frame.draw_fullscreen('main'
     return fx
 
 
-def unset_said(caplog) -> list[str]:
+def rendered_unset_said(fx, tmp_path, caplog) -> list[str]:
+    """Render the plugin (exit 0) and return its warnings of a uniform nothing sets."""
+    with caplog.at_level(logging.WARNING, logger="shaderplay"):
+        assert render(fx, tmp_path) == 0
     return [r.getMessage() for r in caplog.records if "was set by nothing" in r.getMessage()]
 
 
@@ -79,9 +82,7 @@ def test_a_declared_uniform_nothing_sets_is_said_once_with_what_it_reads(tmp_pat
     """An artist adds ``uniform vec3 u_tint`` to the GLSL and forgets the parameter: the render
     draws black and says so, once, on one line (the shader reads (0, 0, 0) every frame)."""
     fx = shader_plugin(tmp_path, TINT)
-    with caplog.at_level(logging.WARNING, logger="shaderplay"):
-        assert render(fx, tmp_path) == 0
-    said = unset_said(caplog)
+    said = rendered_unset_said(fx, tmp_path, caplog)
     assert len(said) == 1, said
     for w in ("'tinted'", "uniform 'u_tint' (vec3)", "program 'main'", "initial value (0, 0, 0)",
               "a parameter 'tint' in effect.py would set it"):
@@ -93,9 +94,7 @@ def test_a_declared_uniform_nothing_sets_is_said_once_with_what_it_reads(tmp_pat
 def test_a_misspelt_standard_uniform_names_the_one_it_meant(tmp_path, caplog):
     frag = ("#version 410 core\nuniform float u_tiem;\nout vec4 f;\n"
             "void main() { f = vec4(fract(u_tiem), 0.0, 0.0, 1.0); }\n")
-    with caplog.at_level(logging.WARNING, logger="shaderplay"):
-        assert render(shader_plugin(tmp_path, frag), tmp_path) == 0
-    said = unset_said(caplog)
+    said = rendered_unset_said(shader_plugin(tmp_path, frag), tmp_path, caplog)
     assert len(said) == 1 and "uniform 'u_tiem' (float)" in said[0], said
     assert "did you mean 'u_time'?" in said[0] and "initial value 0)" in said[0], said[0]
 
@@ -103,9 +102,7 @@ def test_a_misspelt_standard_uniform_names_the_one_it_meant(tmp_path, caplog):
 def test_an_initialised_uniform_reads_its_initializer(tmp_path, caplog):
     frag = ("#version 410 core\nuniform float u_gain = 0.5;\nout vec4 f;\n"
             "void main() { f = vec4(vec3(u_gain), 1.0); }\n")
-    with caplog.at_level(logging.WARNING, logger="shaderplay"):
-        assert render(shader_plugin(tmp_path, frag), tmp_path) == 0
-    said = unset_said(caplog)
+    said = rendered_unset_said(shader_plugin(tmp_path, frag), tmp_path, caplog)
     assert len(said) == 1 and "initial value 0.5)" in said[0], said
     from PIL import Image
     assert Image.open(tmp_path / "t.png").convert("RGB").getpixel((4, 4)) == (188, 188, 188)
@@ -120,9 +117,7 @@ def test_an_initialised_uniform_reads_its_initializer(tmp_path, caplog):
 ], ids=["render-uniforms", "parameter", "written-directly"])
 def test_a_uniform_something_sets_is_not_warned(tmp_path, caplog, call, params):
     fx = shader_plugin(tmp_path, TINT, call, params)
-    with caplog.at_level(logging.WARNING, logger="shaderplay"):
-        assert render(fx, tmp_path) == 0
-    assert not unset_said(caplog)
+    assert not rendered_unset_said(fx, tmp_path, caplog)
     from PIL import Image
     assert Image.open(tmp_path / "t.png").convert("RGB").getpixel((4, 4)) == (0, 255, 0)
 
@@ -131,9 +126,7 @@ def test_a_sampler_nothing_binds_is_not_warned(tmp_path, caplog):
     """A texture used at unit 0 needs no write to its sampler: samplers are left out."""
     frag = ("#version 410 core\nuniform sampler2D t_any;\nout vec4 f;\n"
             "void main() { f = vec4(texture(t_any, vec2(0.5)).rgb * 0.0, 1.0); }\n")
-    with caplog.at_level(logging.WARNING, logger="shaderplay"):
-        assert render(shader_plugin(tmp_path, frag), tmp_path) == 0
-    assert not unset_said(caplog)
+    assert not rendered_unset_said(shader_plugin(tmp_path, frag), tmp_path, caplog)
 
 
 
@@ -206,9 +199,7 @@ def test_the_suggestion_is_a_name_of_the_same_size(tmp_path, caplog, decl, meant
     frag = (f"#version 410 core\nuniform {decl};\nout vec4 f;\n"
             f"void main() {{ f = vec4(float({name}{'[0][0]' if 'mat' in decl else ''}"
             f"{'.x' if 'vec' in decl else ''}), 0.0, 0.0, 1.0); }}\n")
-    with caplog.at_level(logging.WARNING, logger="shaderplay"):
-        assert render(shader_plugin(tmp_path, frag), tmp_path) == 0
-    said = unset_said(caplog)
+    said = rendered_unset_said(shader_plugin(tmp_path, frag), tmp_path, caplog)
     assert len(said) == 1, said
     if meant:
         assert f"did you mean '{meant}'?" in said[0], said[0]

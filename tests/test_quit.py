@@ -7,6 +7,7 @@ from __future__ import annotations
 import json
 import shutil
 from pathlib import Path
+from typing import Any
 
 import pytest
 from shaderplay.window import AppOptions, ShaderplayApp
@@ -53,6 +54,20 @@ def press_button(app, rect: str) -> None:
     frames(app)
 
 
+def type_into_brick_frag(app) -> Any:
+    """Open the code editor on brick.frag, click into its text and type "/": an unsaved tab."""
+    keys = app.gui.events.keys
+    tap(app, keys.F4)
+    frames(app, 2)
+    ed = app.panels.editor
+    tab = ed.select("brick.frag")
+    frames(app, 2)
+    x1, y1, x2, y2 = ed.rects["text"]
+    click(app, x1 + 120, y1 + 30)
+    tap(app, keys.SLASH, "/")
+    return tab
+
+
 def test_esc_quits_at_once_when_nothing_is_unsaved(app):
     assert not app.unsaved()
     press(app, app.gui.events.keys.ESCAPE)
@@ -85,14 +100,7 @@ def test_esc_asks_about_unsaved_preset_values(app):
 
 def test_esc_asks_about_unsaved_editor_tabs_and_can_save_them(app, tmp_path):
     keys = app.gui.events.keys
-    tap(app, keys.F4)
-    frames(app, 2)
-    ed = app.panels.editor
-    tab = ed.select("brick.frag")
-    frames(app, 2)
-    x1, y1, x2, y2 = ed.rects["text"]
-    click(app, x1 + 120, y1 + 30)
-    tap(app, keys.SLASH, "/")
+    tab = type_into_brick_frag(app)
     tap(app, keys.SLASH, "/")
     assert tab.dirty
     tap(app, keys.ESCAPE)                       # Esc in the editor is the editor's
@@ -357,14 +365,7 @@ def test_enter_answers_the_questions_with_their_marked_button(app, tmp_path):
     press_button(app, "switch.discard")         # the values go only by the button
     assert st.preset == "enter-target" and not st.dirty
     # files unsaved: Enter saves them and quits (nothing else is left to lose)
-    tap(app, keys.F4)
-    frames(app, 2)
-    ed = app.panels.editor
-    tab = ed.select("brick.frag")
-    frames(app, 2)
-    x1, y1, x2, y2 = ed.rects["text"]
-    click(app, x1 + 120, y1 + 30)
-    tap(app, keys.SLASH, "/")
+    tab = type_into_brick_frag(app)
     tap(app, keys.ESCAPE)                       # leaves the text
     frames(app)
     tap(app, keys.ESCAPE)                       # asks
