@@ -86,7 +86,7 @@ IDLE_FRAME_PERIOD = 1 / 10
 IDLE_AFTER = 0.5
 #: while typed keys wait in imgui's queue (it takes about one input a frame) and a frame of the
 #: effect costs over this, an animated effect is presented again instead of drawn, at most
-#: TYPING_HOLD_MAX seconds in a row: the keys arrive at the GUI's rate, not the effect's
+#: TYPING_HOLD_MAX seconds after its last draw ended: the keys arrive at the GUI's rate
 TYPING_HOLD = 0.04
 TYPING_HOLD_MAX = 1.0
 
@@ -713,7 +713,9 @@ class ShaderplayApp(mglw.WindowConfig):
             # for a mesh path): GUI-only frames until the queued keys are in
             reuse = reuse or (unchanged and self._still[0] is None
                               and self._draw_cost > TYPING_HOLD
-                              and now - self._last_draw < TYPING_HOLD_MAX
+                              # a second since the last draw *ended* (it began at
+                              # _last_draw): a frame over 1 s drew again at once before
+                              and now - self._last_draw < TYPING_HOLD_MAX + self._draw_cost
                               and self._typing_backlog())
         if reuse:
             # nothing changed: the same image again

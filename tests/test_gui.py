@@ -739,3 +739,34 @@ def test_keys_typed_on_a_slow_animated_effect_arrive_at_the_guis_rate(fresh):
     app.panels.mesh_path = ""
     app.state.clock.playing = False
     assert app.open_effect("brick")
+
+
+def test_keys_typed_after_a_frame_over_a_second_wait_for_no_draw(fresh):
+    """The hold measured a second from the *start* of the last draw: with frames over 1 s (fur
+    on a loaded machine: bench_typing.py printed 11-12 s for 10 keys) every frame drew again.
+    A second from its end now."""
+    import time as _t
+
+    app = fresh
+    keys = app.gui.events.keys
+    assert app.open_effect("noise")
+    app.state.clock.playing = True
+    app.panels.mesh_path = ""
+    frames(app, 3)
+    click(app, *center(app.panels.rects["mesh.path"]))
+    for ch in "abcdef":
+        key = getattr(keys, ch.upper())
+        app.on_key_event(key, keys.ACTION_PRESS, mods())
+        app.on_unicode_char_entered(ch)
+        app.on_key_event(key, keys.ACTION_RELEASE, mods())
+    # as if the last draw took 1.5 s and ended 0.1 s ago
+    app._draw_cost, app._last_draw = 1.5, _t.perf_counter() - 1.6
+    app.effect_redrawn = False
+    frames(app)
+    assert not app.effect_redrawn, "a frame over a second drew again while keys waited"
+    frames(app, 8)
+    assert app.panels.mesh_path == "abcdef"
+    escape_gui(app)
+    app.panels.mesh_path = ""
+    app.state.clock.playing = False
+    assert app.open_effect("brick")
